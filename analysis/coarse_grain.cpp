@@ -108,6 +108,30 @@ FieldComparison compare_fields(const std::vector<std::array<double, 2>>& a,
         b2 += b[i][k] * b[i][k];
       }
   c.correlation = (caa > 0 && cbb > 0) ? cab / std::sqrt(caa * cbb) : 0.0;
+  for (int k = 0; k < 2; ++k) {
+    double ma_k = 0, mb_k = 0;
+    for (std::size_t i = 0; i < a.size(); ++i)
+      if (mask[i]) {
+        ma_k += a[i][k];
+        mb_k += b[i][k];
+      }
+    ma_k /= static_cast<double>(c.n_points);
+    mb_k /= static_cast<double>(c.n_points);
+    double sab = 0, saa = 0, sbb = 0, a2 = 0, b2k = 0;
+    for (std::size_t i = 0; i < a.size(); ++i)
+      if (mask[i]) {
+        sab += (a[i][k] - ma_k) * (b[i][k] - mb_k);
+        saa += (a[i][k] - ma_k) * (a[i][k] - ma_k);
+        sbb += (b[i][k] - mb_k) * (b[i][k] - mb_k);
+        a2 += a[i][k] * a[i][k];
+        b2k += b[i][k] * b[i][k];
+      }
+    // a field constant to roundoff has no correlation (its variations are rounding noise)
+    const double tiny = 1e-20;
+    const bool varies = saa > tiny * a2 && sbb > tiny * b2k && saa > 0 && sbb > 0;
+    const double rk = varies ? sab / std::sqrt(saa * sbb) : 0.0;
+    (k == 0 ? c.correlation_r : c.correlation_z) = rk;
+  }
   c.relative_l2 = b2 > 0 ? std::sqrt(d2 / b2) : std::sqrt(d2);
   return c;
 }

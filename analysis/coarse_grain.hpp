@@ -44,6 +44,10 @@ std::vector<AxiVelocity> coarse_grain_axisymmetric(const std::vector<Grain>& gra
 
 struct FieldComparison {
   double correlation = 0;  ///< Pearson correlation of (v_r, v_z) stacked over the points
+  /// Pearson correlation of each component over the points (0 when either field is constant).
+  /// The stacked value is dominated by the offset between the mean v_z and the mean v_r (two
+  /// fields that are both ~uniform upward correlate near 1 stacked); these are not.
+  double correlation_r = 0, correlation_z = 0;
   double relative_l2 = 0;  ///< ||a - b|| / ||b|| over the points
   std::size_t n_points = 0;
 };

@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "common/build_info.hpp"
+#include "common/parallel.hpp"
 #include "common/registry.hpp"
 #if FOCUSJET_HAVE_PETSC
 #include <petscversion.h>
@@ -111,14 +112,26 @@ int run_with(const fs::path& case_file, const GlobalOptions& opt, bool converge)
               << ec.message() << ")\n";
     return kCaseError;
   }
+  // Under mpirun only batch run kinds (sweep, comparison) distribute their runs over the ranks;
+  // rank 0 writes the run directory, the other ranks only their own log.
+  const int rank = par::rank();
+  const std::string kind = l->runner->kind;
+  if (par::size() > 1 && (converge || (kind != "sweep" && kind != "comparison"))) {
+    if (rank == 0)
+      std::cerr << "error: " << case_file.string() << ": key 'run.kind': run kind '" << kind
+                << "' runs on one process (threads: --threads N); only \"sweep\" and "
+                   "\"comparison\" distribute over MPI ranks; run it without mpirun\n";
+    return kCaseError;
+  }
   if (opt.threads > 0) omp_set_num_threads(opt.threads);
   const int threads = omp_get_max_threads();
-  RunContext ctx(l->c, out, threads, opt.quiet);
+  const std::string rank_tag = rank == 0 ? "" : ".rank" + std::to_string(rank);
+  RunContext ctx(l->c, out, threads, opt.quiet || rank != 0);
   int code = kOk;
   std::string status = "ok", reason;
   try {
-    atomic_write(ctx.path("case.resolved.toml"), l->c.to_toml());
-    ctx.log.open(ctx.path("log.txt"), opt.quiet);
+    if (rank == 0) atomic_write(ctx.path("case.resolved.toml"), l->c.to_toml());
+    ctx.log.open(ctx.path("log" + rank_tag + ".txt"), opt.quiet || rank != 0);
     ctx.log.info("focusjet " FOCUSJET_VERSION " (" FOCUSJET_GIT_SHA ") run " + case_file.string() +
                  "  kind " + l->runner->kind + "  threads " + std::to_string(threads) + "  -> " +
                  out.string());
@@ -157,7 +170,7 @@ int run_with(const fs::path& case_file, const GlobalOptions& opt, bool converge)
   }
   ctx.summary.set("wall_time_s", ctx.timers.total_s());
   try {
-    ctx.summary.write(ctx.path("summary.json"));
+    ctx.summary.write(ctx.path("summary" + rank_tag + ".json"));
   } catch (const std::exception& e) {
     std::cerr << "error: cannot write summary.json: " << e.what() << "\n";
     return kInternal;

@@ -24,6 +24,10 @@ int cmd_converge(const std::filesystem::path& case_file, const GlobalOptions& op
 int cmd_sweep(const std::filesystem::path& case_file, const GlobalOptions& opt);
 int cmd_check(const std::filesystem::path& case_file, const GlobalOptions& opt);
 int cmd_info();
+/// `focusjet figures --quick|--full`: the comparison study of cases/comparison/figures_<mode>.toml
+/// (or `case_file`), the convergence studies, then the paper's figures and report.md.
+int cmd_figures(const std::string& mode, const std::filesystem::path& case_file,
+                const GlobalOptions& opt);
 /// One line per run kind and per case key, for docs/case-keys.md.
 int cmd_keys();
 

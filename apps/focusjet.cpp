@@ -3,6 +3,7 @@
 #include <iostream>
 
 #include "apps/driver.hpp"
+#include "common/parallel.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"focusjet: impulsively generated focused jets in granular media and liquids"};
@@ -26,6 +27,15 @@ int main(int argc, char** argv) {
   conv->add_option("CASE", case_file, "case file (TOML)")->required();
   auto* check = app.add_subcommand("check", "validate a case; print it resolved and its physics");
   check->add_option("CASE", case_file, "case file (TOML)")->required();
+  auto* figs =
+      app.add_subcommand("figures", "run the comparison study and draw the paper's figures");
+  bool quick = false, full = false;
+  std::string fig_case;
+  auto* q = figs->add_flag("--quick", quick, "small study, minutes on 2 cores (default)");
+  figs->add_flag("--full", full, "the paper's sizes (prints the expected run time first)")
+      ->excludes(q);
+  figs->add_option("--case", fig_case,
+                   "comparison case (default cases/comparison/figures_<mode>.toml)");
   auto* info = app.add_subcommand("info", "version, build and library versions");
   auto* keys = app.add_subcommand("keys", "every case key with its range and default (Markdown)");
 
@@ -36,16 +46,22 @@ int main(int argc, char** argv) {
     return rc == 0 ? 0 : fj::kCaseError;
   }
   opt.outdir = outdir;
+  // MPI (when built with it and started by mpirun) distributes the runs of a sweep or a
+  // comparison study over the ranks; everything else runs on one process.
+  fj::par::init(&argc, &argv);
+  int rc = fj::kInternal;
   try {
-    if (*run) return fj::cmd_run(case_file, opt);
-    if (*check) return fj::cmd_check(case_file, opt);
-    if (*conv) return fj::cmd_converge(case_file, opt);
-    if (*sweep) return fj::cmd_sweep(case_file, opt);
-    if (*info) return fj::cmd_info();
-    if (*keys) return fj::cmd_keys();
+    if (*run) rc = fj::cmd_run(case_file, opt);
+    if (*check) rc = fj::cmd_check(case_file, opt);
+    if (*conv) rc = fj::cmd_converge(case_file, opt);
+    if (*sweep) rc = fj::cmd_sweep(case_file, opt);
+    if (*info) rc = fj::cmd_info();
+    if (*figs) rc = fj::cmd_figures(full ? "full" : "quick", fig_case, opt);
+    if (*keys) rc = fj::cmd_keys();
   } catch (const std::exception& e) {
     std::cerr << "error: " << e.what() << "\n";
-    return fj::kInternal;
+    rc = fj::kInternal;
   }
-  return fj::kInternal;
+  fj::par::finalize();
+  return rc;
 }

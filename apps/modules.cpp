@@ -1,5 +1,6 @@
 // focusjet: the registry of every module in this build. Each module declares its case keys and
 // run kinds in its own register_module(); this is the one place that lists them.
+#include "apps/comparison.hpp"
 #include "apps/sweep.hpp"
 #include "common/scene.hpp"
 #include "granular/module.hpp"
@@ -25,6 +26,7 @@ Registry& registry() {
     register_scene_keys(r.schema());
     register_demo(r);
     register_sweep(r);
+    register_comparison(r);
     liquid::register_module(r);
 #ifdef FJ_HAVE_CAVITATION
     cav::register_module(r);

@@ -1,19 +1,16 @@
 // focusjet: parameter sweeps (see sweep.hpp).
 #include "apps/sweep.hpp"
 
-#include <sys/prctl.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <cmath>
-#include <csignal>
-#include <fstream>
 #include <iomanip>
 #include <map>
 #include <set>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
+
+#include "apps/batch.hpp"
+#include "common/parallel.hpp"
 
 namespace fj {
 
@@ -119,41 +116,6 @@ void validate_sweep(const Case& c) {
   }
 }
 
-/// Runs `focusjet run` as a child process; returns its exit code.
-int run_child(const fs::path& base, const Point& p, const fs::path& dir, int threads) {
-  std::vector<std::string> args = {
-      "/proc/self/exe",       "-q", "run", base.string(), "-o", dir.string(), "--threads",
-      std::to_string(threads)};
-  for (const auto& s : p.sets) {
-    args.push_back("--set");
-    args.push_back(s);
-  }
-  const pid_t pid = ::fork();
-  if (pid < 0) throw std::runtime_error("sweep: fork failed");
-  if (pid == 0) {
-    ::prctl(PR_SET_PDEATHSIG, SIGKILL);  // a killed sweep takes its running point with it
-    std::vector<char*> argv;
-    for (auto& a : args) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    ::execv("/proc/self/exe", argv.data());
-    ::_exit(127);
-  }
-  int st = 0;
-  ::waitpid(pid, &st, 0);
-  return WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
-}
-
-bool finished_ok(const fs::path& dir, nlohmann::json& out) {
-  std::ifstream in(dir / "summary.json");
-  if (!in) return false;
-  try {
-    in >> out;
-  } catch (...) {
-    return false;
-  }
-  return out.value("status", "") == "ok";
-}
-
 bool is_timing_key(const std::string& k) {
   return k == "wall_time_s" || k == "threads" ||
          (k.rfind("time_", 0) == 0 && k.size() > 2 && k.substr(k.size() - 2) == "_s");
@@ -168,31 +130,18 @@ void run_sweep(RunContext& ctx) {
                           ? static_cast<int>(c.integer("sweep.threads_per_run"))
                           : ctx.threads;
   fs::create_directories(ctx.path("points"));
-  Progress prog(ctx.log, "sweep", 0.0, static_cast<std::int64_t>(pts.size()));
+  std::vector<BatchJob> jobs;
+  for (const auto& p : pts) jobs.push_back({p.name, base, p.sets, ctx.path("points") / p.name});
+  BatchCounts cnt;
+  const auto batch = run_batch(jobs, threads, ctx, &cnt);
+  if (par::rank() != 0) return;  // rank 0 gathers and writes
   std::vector<nlohmann::json> results(pts.size());
   std::vector<std::string> status(pts.size());
-  int reused = 0, ran = 0, failed = 0;
   for (std::size_t i = 0; i < pts.size(); ++i) {
-    const fs::path dir = ctx.path("points") / pts[i].name;
-    if (finished_ok(dir, results[i])) {
-      ++reused;
-      status[i] = "reused";
-    } else {
-      ScopedTimer t(ctx.timers, "runs");
-      const int code = run_child(base, pts[i], dir, threads);
-      ++ran;
-      if (code == 0 && finished_ok(dir, results[i])) {
-        status[i] = "ok";
-      } else {
-        ++failed;
-        status[i] = "failed (exit " + std::to_string(code) + ")";
-        ctx.log.warn("sweep point " + pts[i].name + " failed with exit code " +
-                     std::to_string(code) + "; see " + (dir / "log.txt").string());
-      }
-    }
-    prog.update(static_cast<std::int64_t>(i + 1), 0.0);
+    results[i] = batch[i].summary;
+    status[i] = batch[i].status;
   }
-  prog.finish(static_cast<std::int64_t>(pts.size()), 0.0);
+  const int reused = cnt.reused, ran = cnt.ran, failed = cnt.failed;
 
   ScopedTimer t(ctx.timers, "gather");
   // Numeric summary keys that every successful run has (physics only, not timings).

@@ -87,7 +87,7 @@ inline double hertz_force_of_overlap(double d, const ContactProps& p) {
   return d > 0 ? 4.0 / 3.0 * p.Y_Pa * std::sqrt(p.R_m * d) * d : 0.0;
 }
 inline double hertz_energy_of_overlap(double d, const ContactProps& p) {
-  return d > 0 ? 8.0 / 15.0 * p.Y_Pa * std::sqrt(p.R_m) * std::pow(d, 2.5) : 0.0;
+  return d > 0 ? 8.0 / 15.0 * p.Y_Pa * std::sqrt(p.R_m) * (d * d * std::sqrt(d)) : 0.0;
 }
 /// JKR pull-off force magnitude 1.5 pi W R* [N].
 inline double jkr_pulloff_force(const ContactProps& p) {

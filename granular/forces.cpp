@@ -21,16 +21,25 @@ void compute_forces_t(System& s) {
   std::vector<Dissipation> dis(static_cast<std::size_t>(T));
   {
     ScopedTimerOpt timer(s.timers, "pair forces");
+    if (s.pending.size() < static_cast<std::size_t>(T))
+      s.pending.resize(static_cast<std::size_t>(T));
+    const Vec3 g = s.prm.gravity_m_per_s2;
 #pragma omp parallel num_threads(T)
     {
+      // Each thread owns a block of rows [i0, i1) and writes the forces of its own grains
+      // directly (gravity first); a reaction on a grain j >= i1 of a later block is queued and
+      // added after the loop in thread order (deterministic for a fixed thread count).
       const int t = omp_get_thread_num();
-      std::vector<Vec3>& bf = s.buf_f[t];
-      std::vector<Vec3>& bt = s.buf_t[t];
-      bf.assign(n, Vec3{});
-      bt.assign(n, Vec3{});
+      std::vector<PendingForce>& pend = s.pending[static_cast<std::size_t>(t)];
+      pend.clear();
       Dissipation d;
+      std::uint8_t* const on = s.nb_on.data();
       const std::size_t i0 = n * static_cast<std::size_t>(t) / static_cast<std::size_t>(T);
       const std::size_t i1 = n * static_cast<std::size_t>(t + 1) / static_cast<std::size_t>(T);
+      for (std::size_t i = i0; i < i1; ++i) {
+        P.f_N[i] = P.lost[i] ? Vec3{} : P.m_kg[i] * g;
+        P.t_Nm[i] = {};
+      }
       for (std::size_t i = i0; i < i1; ++i) {
         if (P.lost[i]) continue;
         const Vec3 xi = P.x_m[i];
@@ -42,9 +51,11 @@ void compute_forces_t(System& s) {
           const double rj = P.r_m[j];
           const double cut = ri + rj + ext;
           const double d2 = norm2(dx);
-          if (!(st.flags & ContactState::kActive) && d2 >= cut * cut) continue;
+          // far and inactive: skipped without reading the history (a cache line per pair)
+          if (d2 >= cut * cut && !on[k]) continue;
           if (P.lost[j]) {
             if (st.flags & ContactState::kActive) M::end(st, d);
+            on[k] = 0;
             continue;
           }
           const double dist = std::sqrt(d2);
@@ -60,53 +71,63 @@ void compute_forces_t(System& s) {
           in.dt_s = dt;
           const ContactProps cp = s.props(i, j);
           ContactOutput out;
-          if (!M::compute(in, cp, st, out, d)) continue;
-          bf[i] += out.force_N;
-          bf[j] -= out.force_N;
+          const bool touching = M::compute(in, cp, st, out, d);
+          on[k] = (st.flags & ContactState::kActive) ? 1 : 0;
+          if (!touching) continue;
           const Vec3 tq = cross(in.n, out.force_N);  // torque lever -l n
-          bt[i] += -li * tq + out.roll_torque_Nm;
-          bt[j] += -lj * tq - out.roll_torque_Nm;
+          P.f_N[i] += out.force_N;
+          P.t_Nm[i] += -li * tq + out.roll_torque_Nm;
+          if (j < i1) {
+            P.f_N[j] -= out.force_N;
+            P.t_Nm[j] += -lj * tq - out.roll_torque_Nm;
+          } else {
+            pend.push_back(
+                {static_cast<std::uint32_t>(j), -out.force_N, -lj * tq - out.roll_torque_Nm});
+          }
         }
       }
       dis[static_cast<std::size_t>(t)] = d;
     }
+    for (int t = 0; t < T; ++t)
+      for (const PendingForce& q : s.pending[static_cast<std::size_t>(t)]) {
+        P.f_N[q.j] += q.f_N;
+        P.t_Nm[q.j] += q.t_Nm;
+      }
   }
-  // reduce in fixed thread order, add gravity; then walls (per particle, deterministic)
+  // walls: only the grains of the near-wall list (per grain, deterministic)
   std::vector<Dissipation> wdis(static_cast<std::size_t>(T));
   std::atomic<bool> overflow{false};
   {
     ScopedTimerOpt timer(s.timers, "walls");
-    const auto ni = static_cast<std::ptrdiff_t>(n);
-    const Vec3 g = s.prm.gravity_m_per_s2;
+    const auto ng = static_cast<std::ptrdiff_t>(s.near_grains.size());
 #pragma omp parallel num_threads(T)
     {
       std::vector<WallHit> hits;
+      std::vector<WallContact> old;
       Dissipation d;
-#pragma omp for schedule(static)
-      for (std::ptrdiff_t i = 0; i < ni; ++i) {
-        Vec3 f = P.m_kg[i] * g, tq{};
-        for (int t = 0; t < T; ++t) {
-          f += s.buf_f[t][i];
-          tq += s.buf_t[t][i];
-        }
-        if (P.lost[i]) {
-          P.f_N[i] = {};
-          P.t_Nm[i] = {};
-          continue;
-        }
-        const WallSlots old = s.wall_hist[i];
-        WallSlots now;
+      // chunks interleave the wall-side grains (sorted to the ends of the slot order) over threads
+#pragma omp for schedule(static, 16)
+      for (std::ptrdiff_t g_i = 0; g_i < ng; ++g_i) {
+        const std::size_t i = s.near_grains[static_cast<std::size_t>(g_i)];
+        if (P.lost[i]) continue;
+        Vec3 f = P.f_N[i], tq = P.t_Nm[i];
+        const std::uint32_t q0 = s.near_start[i], q1 = s.near_start[i + 1];
+        // the old contacts (usually none or one) are copied out; the new ones are written in place
+        WallSlots& slots = s.wall_hist[i];
+        old.assign(slots.c.begin(), slots.c.begin() + slots.n);
+        int n_now = 0;
         std::array<bool, WallSlots::kCapacity> used{};
         const Vec3 xi = P.x_m[i];
         const double ri = P.r_m[i];
-        for (std::size_t w = 0; w < s.walls.size(); ++w) {
+        for (std::uint32_t q = q0; q < q1; ++q) {
+          const std::uint32_t w = s.near_w[q];
           hits.clear();
           s.walls[w]->contacts(xi, ri, s.wall_skin_m, hits);
           for (const WallHit& hit : hits) {
             ContactState st;
-            for (int k = 0; k < old.n; ++k)
-              if (!used[k] && old.c[k].wall == w && old.c[k].feature == hit.feature_id) {
-                st = old.c[k].s;
+            for (std::size_t k = 0; k < old.size(); ++k)
+              if (!used[k] && old[k].wall == w && old[k].feature == hit.feature_id) {
+                st = old[k].s;
                 used[k] = true;
                 break;
               }
@@ -125,19 +146,22 @@ void compute_forces_t(System& s) {
             if (!M::compute(in, cp, st, out, d)) continue;
             f += out.force_N;
             tq += -li * cross(in.n, out.force_N) + out.roll_torque_Nm;
-            if (now.n == WallSlots::kCapacity) {
+            if (n_now == WallSlots::kCapacity) {
               overflow = true;
               continue;
             }
-            now.c[now.n++] = WallContact{static_cast<std::uint32_t>(w), hit.feature_id, st};
+            slots.c[n_now++] = WallContact{w, hit.feature_id, st};
           }
         }
-        for (int k = 0; k < old.n; ++k)
-          if (!used[k] && (old.c[k].s.flags & ContactState::kActive)) {
-            ContactState st = old.c[k].s;
+        for (std::size_t k = 0; k < old.size(); ++k)
+          if (!used[k] && (old[k].s.flags & ContactState::kActive)) {
+            ContactState st = old[k].s;
             M::end(st, d);
           }
-        s.wall_hist[i] = now;
+        // clear the slots that were freed (a restart file and readers see zeros past n, as before)
+        for (int k = n_now; k < slots.n; ++k) slots.c[k] = WallContact{};
+        slots.n = n_now;
+        s.wall_on[i] = n_now > 0 ? 1 : 0;
         P.f_N[i] = f;
         P.t_Nm[i] = tq;
       }

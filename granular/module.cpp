@@ -8,8 +8,14 @@
 
 #include <omp.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <functional>
+#include <iomanip>
+#include <limits>
 #include <sstream>
 
 #include "common/error.hpp"
@@ -249,6 +255,225 @@ void run_particles(RunContext& ctx) {
                std::to_string(s.lost_count));
 }
 
+// ---------------------------------------------------------------- focusjet converge
+// dt sweep of an impact case (two grains, or one grain and one wall): peak normal force, contact
+// time and normal restitution of the first contact against the elastic Hertz solution
+// (Johnson 1985, ch. 11: F_max = 4/3 Y* sqrt(R*) d_max^1.5, d_max = (15 m* v^2 / (16 Y*
+// sqrt(R*)))^0.4, t_c = 2 (d_max / v) int_0^1 (1 - x^2.5)^-1/2 dx = (4/5) B(2/5, 1/2) d_max / v,
+// e = 1) when the contact is elastic (e = 1), else against the finest dt of the sweep. The
+// contact time is taken between the zero crossings of the overlap, interpolated linearly between
+// steps (second order), not counted in whole steps (first order).
+struct ConvergeRow {
+  double frac = 0, dt_s = 0, steps_per_contact = 0;
+  double f_N = 0, t_s = 0, e = 0;
+  double err_f = 0, err_t = 0, err_e = 0;  // relative errors (restitution: absolute)
+  double run_s = 0;
+};
+
+ConvergeRow converge_level(const Case& cfg, double frac) {
+  auto sys = build_system(cfg);
+  System& s = *sys;
+  const bool pair = s.walls.empty();
+  if (!((pair && s.p.size() == 2) || (!pair && s.p.size() == 1 && s.walls.size() == 1)))
+    throw RunRefused(
+        "focusjet converge for granular.particles needs an impact case: two particles and no "
+        "wall, or one particle and one wall (this case has " +
+        std::to_string(s.p.size()) + " particles and " + std::to_string(s.walls.size()) +
+        " walls)");
+  const std::uint64_t id0 = s.p.id[0], id1 = pair ? s.p.id[1] : 0;
+  s.init();
+  check_initial_overlaps(cfg, s);
+  double t_r = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < s.p.size(); ++i)
+    t_r = std::min(t_r, rayleigh_time_s(s.materials[s.p.mat[i]], s.p.r_m[i]));
+  const double fmax = cfg.real("granular.dt_max_rayleigh_fraction");
+  if (frac > fmax * (1 + 1e-12) && !cfg.boolean("granular.force_dt"))
+    throw RunRefused("granular.converge_dt_fractions: " + fmt(frac) +
+                     " T_R exceeds the stable limit granular.dt_max_rayleigh_fraction = " +
+                     fmt(fmax) + "; lower it or set granular.force_dt = true");
+  ConvergeRow row;
+  row.frac = frac;
+  row.dt_s = frac * t_r;
+  s.set_dt(row.dt_s);
+  auto overlap = [&]() {
+    const std::size_t i = static_cast<std::size_t>(s.index_of(id0));
+    if (pair) {
+      const std::size_t j = static_cast<std::size_t>(s.index_of(id1));
+      return s.p.r_m[i] + s.p.r_m[j] - norm(s.p.x_m[i] - s.p.x_m[j]);
+    }
+    std::vector<WallHit> hits;
+    s.walls[0]->contacts(s.p.x_m[i], s.p.r_m[i], 1e300, hits);
+    double d = -std::numeric_limits<double>::infinity();
+    for (const auto& h : hits) d = std::max(d, h.overlap_m);
+    return d;
+  };
+  ImpactProbe probe;
+  const double t_end = cfg.real("granular.end_time_s");
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  double t_on = nan, t_off = nan, d_prev = overlap();
+  const auto t0 = std::chrono::steady_clock::now();
+  while (s.t_s < t_end && !(probe.result().complete && !std::isnan(t_off))) {
+    probe.before_step(s);
+    s.step();
+    probe.after_step(s);
+    const double d = overlap();
+    // zero crossing between the previous step and this one, linear in time
+    const double tc = s.t_s - row.dt_s * d / (d - d_prev);
+    if (std::isnan(t_on) && d_prev <= 0 && d > 0) t_on = tc;
+    if (!std::isnan(t_on) && std::isnan(t_off) && d_prev > 0 && d <= 0) t_off = tc;
+    d_prev = d;
+  }
+  row.run_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const ImpactResult& r = probe.result();
+  if (!r.complete || std::isnan(t_off))
+    throw RunRefused("focusjet converge: the first contact did not end by granular.end_time_s = " +
+                     fmt(t_end) + " s at dt = " + fmt(frac) + " T_R; raise end_time_s");
+  row.f_N = r.max_normal_force_N;
+  row.t_s = t_off - t_on;
+  row.e = r.restitution_normal;
+  row.steps_per_contact = row.t_s / row.dt_s;
+  return row;
+}
+
+/// The pair's restitution coefficient (1: elastic, the Hertz solution is the reference).
+double first_contact_restitution(const Case& cfg) {
+  auto sys = build_system(cfg);
+  System& s = *sys;
+  s.init();
+  const int mb = s.walls.empty() ? s.p.mat[1] : s.walls[0]->material();
+  return s.material_pair(s.p.mat[0], mb).restitution;
+}
+
+struct HertzRef {
+  double f_N, t_s, e;
+};
+HertzRef hertz_reference(const Case& cfg) {
+  auto sys = build_system(cfg);
+  System& s = *sys;
+  s.init();
+  const bool pair = s.walls.empty();
+  const ContactProps p = pair ? s.props(0, 1) : s.wall_props(0, s.walls[0]->material());
+  // relative normal approach speed along the line of centres (or the wall normal)
+  Vec3 n, v = s.p.v_m_per_s[0];
+  if (pair) {
+    n = s.p.x_m[1] - s.p.x_m[0];
+    v -= s.p.v_m_per_s[1];
+  } else {
+    std::vector<WallHit> hits;
+    s.walls[0]->contacts(s.p.x_m[0], s.p.r_m[0], 1e300, hits);
+    if (hits.empty()) throw RunRefused("focusjet converge: the particle does not face the wall");
+    n = -hits[0].normal;
+    const auto* pw = dynamic_cast<const PlaneWall*>(s.walls[0].get());
+    if (pw) v -= pw->velocity();
+  }
+  n = n / norm(n);
+  const double vn = dot(v, n);
+  if (!(vn > 0)) throw RunRefused("focusjet converge: the bodies do not approach each other");
+  const double dmax = hertz_max_overlap_m(p, vn);
+  const double integral = 0.4 * std::tgamma(0.4) * std::tgamma(0.5) / std::tgamma(0.9);
+  return {hertz_max_force_N(p, vn), 2.0 * integral * dmax / vn, 1.0};
+}
+
+/// Least-squares slope of log(err) against log(dt) over the rows with err > 0.
+double observed_order(const std::vector<ConvergeRow>& rows, double ConvergeRow::*err) {
+  double sx = 0, sy = 0, sxx = 0, sxy = 0;
+  int n = 0;
+  for (const auto& r : rows) {
+    if (!(r.*err > 0)) continue;
+    const double x = std::log(r.dt_s), y = std::log(r.*err);
+    sx += x;
+    sy += y;
+    sxx += x * x;
+    sxy += x * y;
+    ++n;
+  }
+  if (n < 2) return std::numeric_limits<double>::quiet_NaN();
+  return (n * sxy - sx * sy) / (n * sxx - sx * sx);
+}
+
+void converge_particles(RunContext& ctx) {
+  const Case& cfg = ctx.cfg;
+  std::vector<double> fr = cfg.reals("granular.converge_dt_fractions");
+  std::sort(fr.begin(), fr.end(), std::greater<>());
+  if (fr.size() < 2)
+    throw cfg.error("granular.converge_dt_fractions", "needs at least two dt fractions");
+  const bool elastic = first_contact_restitution(cfg) >= 1.0;
+  std::vector<ConvergeRow> rows;
+  Progress prog(ctx.log, "converge", static_cast<double>(fr.size()),
+                static_cast<std::int64_t>(fr.size()));
+  for (std::size_t k = 0; k < fr.size(); ++k) {
+    ScopedTimer t(ctx.timers, "levels");
+    rows.push_back(converge_level(cfg, fr[k]));
+    prog.update(static_cast<std::int64_t>(k + 1), static_cast<double>(k + 1));
+  }
+  prog.finish(static_cast<std::int64_t>(fr.size()), static_cast<double>(fr.size()));
+  HertzRef ref{};
+  std::string what;
+  std::size_t n_err = rows.size();
+  if (elastic) {
+    ref = hertz_reference(cfg);
+    what = "elastic Hertz solution";
+  } else {
+    ref = {rows.back().f_N, rows.back().t_s, rows.back().e};
+    what = "the finest dt (" + fmt(rows.back().frac) + " T_R; e < 1, no closed form)";
+    n_err = rows.size() - 1;
+  }
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    ConvergeRow& r = rows[k];
+    if (k >= n_err) continue;
+    r.err_f = std::abs(r.f_N - ref.f_N) / ref.f_N;
+    r.err_t = std::abs(r.t_s - ref.t_s) / ref.t_s;
+    r.err_e = std::abs(r.e - ref.e);
+  }
+  const std::vector<ConvergeRow> fit(rows.begin(), rows.begin() + static_cast<long>(n_err));
+  const double of = observed_order(fit, &ConvergeRow::err_f),
+               ot = observed_order(fit, &ConvergeRow::err_t),
+               oe = observed_order(fit, &ConvergeRow::err_e);
+  std::ostringstream csv, tab;
+  csv << "dt_over_rayleigh_time,dt_s,steps_per_contact,peak_force_N,contact_time_s,restitution,"
+         "err_peak_force_rel,err_contact_time_rel,err_restitution_abs,run_s\n";
+  tab << "dt/T_R     dt [s]       steps/contact  F_max [N]        t_c [s]          e            "
+         "|dF|/F     |dt_c|/t_c  |de|       run [s]\n";
+  for (const auto& r : rows) {
+    char buf[320];
+    std::snprintf(buf, sizeof buf, "%.6g,%.9e,%.3f,%.12e,%.12e,%.12f,%.6e,%.6e,%.6e,%.6e\n", r.frac,
+                  r.dt_s, r.steps_per_contact, r.f_N, r.t_s, r.e, r.err_f, r.err_t, r.err_e,
+                  r.run_s);
+    csv << buf;
+    std::snprintf(
+        buf, sizeof buf, "%-9.5g  %.4e   %-13.1f  %.9e  %.9e  %.9f  %.3e  %.3e   %.3e  %.4f\n",
+        r.frac, r.dt_s, r.steps_per_contact, r.f_N, r.t_s, r.e, r.err_f, r.err_t, r.err_e, r.run_s);
+    tab << buf;
+  }
+  std::ostringstream head;
+  head << std::setprecision(10) << "dt sweep of the first contact against " << what
+       << ": F_max = " << ref.f_N << " N, t_c = " << ref.t_s << " s, e = " << ref.e
+       << "; observed orders (least squares in log dt): peak force " << of << ", contact time "
+       << ot << ", restitution " << oe;
+  ctx.log.info(head.str());
+  ctx.log.info(tab.str());
+  atomic_write(ctx.path("converge.csv"), csv.str());
+  auto& S = ctx.summary;
+  S.set("converge_table", "converge.csv");
+  S.set("converge_reference", what);
+  S.set("reference_peak_force_N", ref.f_N);
+  S.set("reference_contact_time_s", ref.t_s);
+  S.set("reference_restitution", ref.e);
+  if (std::isfinite(of)) S.set("order_peak_force", of);
+  if (std::isfinite(ot)) S.set("order_contact_time", ot);
+  if (std::isfinite(oe)) S.set("order_restitution", oe);
+  const std::string script = std::string(FJ_GRANULAR_SOURCE_DIR) + "/plot_converge.py";
+  // Debian's interpreter first (it has python3-matplotlib), then whatever python3 is on PATH.
+  const std::string args = " \"" + script + "\" \"" + ctx.path("converge.csv").string() + "\" \"" +
+                           ctx.path("converge.png").string() + "\" > /dev/null 2>&1";
+  const std::string cmd = "/usr/bin/python3" + args + " || python3" + args;
+  if (std::system(cmd.c_str()) != 0)
+    ctx.log.warn(
+        "converge.png not written (python3 with matplotlib unavailable?); converge.csv is");
+  else
+    S.set("converge_plot", "converge.png");
+}
+
 }  // namespace
 
 std::string model_name(const Record& cfg) {
@@ -442,6 +667,9 @@ void register_module(Registry& r) {
   s.integer("granular.checkpoint_every_steps", 0, Range::closed(0, 9e18),
             "write checkpoint.bin every this many steps (0 = never)");
   s.string("granular.restart_from", "", {}, "continue from this checkpoint file");
+  s.reals("granular.converge_dt_fractions",
+          std::vector<double>{0.2, 0.1, 0.05, 0.025, 0.0125, 0.00625}, Range::positive(), 0,
+          "focusjet converge: dt as fractions of the Rayleigh time, one run each [-]");
 
   auto mat = std::make_shared<Schema>(true);
   mat->string("name", std::nullopt, {}, "material name");
@@ -494,6 +722,7 @@ void register_module(Registry& r) {
     return v;
   };
   run.run = run_particles;
+  run.converge = converge_particles;
   r.add(std::move(run));
 }
 

@@ -53,12 +53,15 @@ void System::add_particle(std::uint64_t id, Vec3 x, Vec3 v, Vec3 w, double r, in
   p.mat.push_back(material);
   p.lost.push_back(0);
   wall_hist.push_back({});
+  wall_on.push_back(0);
+  near_valid = false;
 }
 
 void System::add_wall(std::unique_ptr<Wall> w) {
   if (w->material() < 0 || w->material() >= static_cast<int>(materials.size()))
     throw std::invalid_argument("wall " + w->name() + ": unknown material index");
   walls.push_back(std::move(w));
+  near_valid = false;
 }
 
 void System::build_table() {
@@ -132,6 +135,7 @@ void System::set_dt(double dt_s) {
   prm.dt_s = dt_s;
   for (auto& h : nb_hist) h = ContactState{};
   for (auto& w : wall_hist) w = WallSlots{};
+  sync_active();
   dissipated = Dissipation{};
   compute_forces();
 }
@@ -149,6 +153,7 @@ void System::sort_by_cell(const std::vector<std::size_t>& perm) {
   permute(p.mat, perm);
   permute(p.lost, perm);
   permute(wall_hist, perm);
+  if (wall_on.size() == perm.size()) permute(wall_on, perm);
 }
 
 void System::rebuild() {
@@ -235,11 +240,103 @@ void System::rebuild() {
   }
   nb_start[n] = nb_j.size();
   nb_hist.swap(hist);
+  sync_active();
   x_ref = p.x_m;
   ++rebuilds;
+  near_valid = false;  // slots were re-sorted: rebuilt by the next compute_forces()
+}
+
+void System::sync_active() {
+  nb_on.resize(nb_hist.size());
+  for (std::size_t k = 0; k < nb_hist.size(); ++k)
+    nb_on[k] = (nb_hist[k].flags & ContactState::kActive) ? 1 : 0;
+  wall_on.resize(wall_hist.size());
+  for (std::size_t i = 0; i < wall_hist.size(); ++i) wall_on[i] = wall_hist[i].n > 0 ? 1 : 0;
+}
+
+void System::build_near_walls() {
+  const std::size_t n = p.size(), nw = walls.size();
+  wall_ref_m.assign(nw, std::nullopt);
+  if (prm.near_wall_list)
+    for (std::size_t w = 0; w < nw; ++w) wall_ref_m[w] = walls[w]->translation_m();
+  // reach: the force query's (wall_skin_m) plus more than the largest relative displacement of a
+  // grain and a wall allowed before the next refresh (see check_near_walls and the rebuild
+  // trigger: both keep it below the skin)
+  const double reach_skin = wall_skin_m + 1.1 * prm.skin_m;
+  std::vector<std::uint8_t> mark(n * nw, 0);
+  const auto ni = static_cast<std::ptrdiff_t>(n);
+#pragma omp parallel num_threads(force_threads())
+  {
+    std::vector<WallHit> hits;
+#pragma omp for schedule(static, 64)
+    for (std::ptrdiff_t i = 0; i < ni; ++i) {
+      if (p.lost[i]) continue;
+      for (std::size_t w = 0; w < nw; ++w) {
+        if (!wall_ref_m[w]) {
+          mark[static_cast<std::size_t>(i) * nw + w] = 1;
+          continue;
+        }
+        hits.clear();
+        walls[w]->contacts(p.x_m[i], p.r_m[i], reach_skin, hits);
+        mark[static_cast<std::size_t>(i) * nw + w] = hits.empty() ? 0 : 1;
+      }
+    }
+  }
+  near_start.assign(n + 1, 0);
+  near_w.clear();
+  near_grains.clear();
+  for (std::size_t i = 0; i < n; ++i) {
+    near_start[i] = static_cast<std::uint32_t>(near_w.size());
+    for (std::size_t w = 0; w < nw; ++w)
+      if (mark[i * nw + w]) near_w.push_back(static_cast<std::uint32_t>(w));
+    // a grain with old wall contacts but no listed wall is visited once to end them
+    if (near_w.size() > near_start[i] || (i < wall_on.size() && wall_on[i]))
+      near_grains.push_back(static_cast<std::uint32_t>(i));
+  }
+  near_start[n] = static_cast<std::uint32_t>(near_w.size());
+  x_near = p.x_m;
+  near_valid = true;
+  ++near_builds;
+}
+
+void System::check_near_walls() {
+  if (!near_valid) return;
+  if (wall_ref_m.size() != walls.size() || x_near.size() != p.size()) {
+    near_valid = false;
+    return;
+  }
+  // A grain not listed for wall w was farther than r + wall_skin + 1.1 skin from it at the build.
+  // Static walls: the grain has moved by less than the skin since (two half-skin bounds of the
+  // rebuild trigger). A translating wall: refresh once some grain has moved by 0.9 skin relative
+  // to it.
+  const double lim = 0.9 * prm.skin_m;
+  const auto ni = static_cast<std::ptrdiff_t>(p.size());
+  for (std::size_t w = 0; w < walls.size(); ++w) {
+    if (!wall_ref_m[w]) continue;
+    const std::optional<Vec3> tr = walls[w]->translation_m();
+    if (!tr) {
+      near_valid = false;
+      return;
+    }
+    const Vec3 dw = *tr - *wall_ref_m[w];
+    if (dw.x == 0 && dw.y == 0 && dw.z == 0) continue;
+    double m2 = 0;
+#pragma omp parallel for schedule(static) num_threads(force_threads()) reduction(max : m2)
+    for (std::ptrdiff_t i = 0; i < ni; ++i)
+      if (!p.lost[i]) m2 = std::max(m2, norm2(p.x_m[i] - x_near[i] - dw));
+    if (m2 > lim * lim) {
+      near_valid = false;
+      return;
+    }
+  }
 }
 
 void System::compute_forces() {
+  if (nb_on.size() != nb_hist.size() || wall_on.size() != wall_hist.size()) {
+    sync_active();
+    near_valid = false;  // near_grains includes the grains holding wall history
+  }
+  if (!near_valid || near_start.size() != p.size() + 1) build_near_walls();
   forces(*this);
 }
 
@@ -290,6 +387,7 @@ void System::step() {
       if (dmax > margin) ++dangerous_builds;
       rebuild();
     }
+    check_near_walls();
   }
   compute_forces();
   {
@@ -450,6 +548,8 @@ void System::load(const std::filesystem::path& file) {
   get_vec(is, x_ref);
   get_vec(is, wall_hist);
   get_vec(is, lost_ids);
+  sync_active();
+  near_valid = false;
   restored_ = true;
 }
 

@@ -5,8 +5,13 @@
 // Contact history: a pair contact is keyed by (lower id, higher id), a wall contact by
 // (particle id, wall index, feature id); both survive neighbour rebuilds, re-sorting and restarts.
 // Threads: the pair loop runs over rows of a half neighbour list split into fixed blocks per
-// thread, each thread writing into its own force buffer; buffers are reduced in thread order, so
-// a run is bitwise reproducible for a fixed thread count and equal to roundoff across counts.
+// thread; a thread writes the forces of the grains of its own block directly and queues the
+// reactions on grains of later blocks, added after the loop in thread order, so a run is bitwise
+// reproducible for a fixed thread count and equal to roundoff across counts.
+// Walls: a near-wall list (built with the neighbour list, refreshed when a translating wall has
+// moved by 0.9 skin relative to a grain) limits the wall queries to the grains within reach; it
+// is a superset of the walls a grain can touch, so the forces are bitwise those of querying every
+// wall (SystemParams::near_wall_list = false).
 #pragma once
 
 #include <array>
@@ -61,6 +66,9 @@ struct SystemParams {
   bool domain_check = false;
   Vec3 domain_min_m, domain_max_m;                ///< leak detector box
   std::string model = "hertz/mindlin/none/none";  ///< normal/tangential/rolling/cohesion
+  /// Near-wall list: a grain queries only the walls within reach at the last list build (false:
+  /// every grain queries every wall every step; the forces are the same bitwise either way).
+  bool near_wall_list = true;
 };
 
 /// A ScopedTimer when timers are attached, nothing otherwise.
@@ -72,6 +80,12 @@ class ScopedTimerOpt {
 
  private:
   std::optional<ScopedTimer> t_;
+};
+
+/// A pair reaction on a grain of a later thread block, added after the pair loop.
+struct PendingForce {
+  std::uint32_t j;
+  Vec3 f_N, t_Nm;
 };
 
 class System;
@@ -138,13 +152,33 @@ class System {
   std::vector<ContactState> nb_hist;
   std::vector<Vec3> x_ref;  ///< positions at the last build
   std::vector<WallSlots> wall_hist;
+  // compact mirrors of the active flags, so the force loops skip far pairs and wall-free grains
+  // without reading their (large) history: nb_on[k] = nb_hist[k] active, wall_on[i] = 1 if
+  // wall_hist[i] may hold a contact (conservative). Re-synced from the histories by
+  // sync_active(), called on rebuilds, restarts and whenever the sizes disagree.
+  std::vector<std::uint8_t> nb_on, wall_on;
+  void sync_active();
   double range_ext_m = 0;  ///< how far beyond touch a contact may hold (JKR neck)
   double wall_skin_m = 0;
-  // per-thread force buffers
+  // per-thread force buffers (unused since session 2: the pair loop writes forces directly and
+  // queues cross-block reactions in `pending`; kept for source compatibility)
   std::vector<std::vector<Vec3>> buf_f, buf_t;
+  std::vector<std::vector<PendingForce>> pending;  ///< per thread, reactions on later blocks
   ForceFn forces = nullptr;
+  // near-wall list (CSR over slots: the walls, in increasing index, each grain queries); a
+  // superset of the walls a grain can touch until the next refresh, so it never changes a force
+  std::vector<std::uint32_t> near_start, near_w;
+  std::vector<Vec3> x_near;                     ///< positions at the near-wall list build
+  std::vector<std::optional<Vec3>> wall_ref_m;  ///< wall translations at that build
+  std::vector<std::uint32_t> near_grains;       ///< slots that list a wall or hold wall history
+  bool near_valid = false;
+  std::int64_t near_builds = 0;  ///< near-wall list builds (with rebuilds and on wall motion)
 
   void rebuild();
+  /// Builds the near-wall list from the current positions and wall translations.
+  void build_near_walls();
+  /// Invalidates the near-wall list if a translating wall moved by a skin relative to a grain.
+  void check_near_walls();
   void compute_forces();
   /// Threads of the force loop: 1 for small systems (thread start-up would dominate), else all.
   int force_threads() const { return p.size() < kMinParallel ? 1 : threads; }

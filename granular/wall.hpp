@@ -7,10 +7,17 @@
 // step to step for the same geometric feature. Coplanar triangles of one flat patch share one id,
 // so history carries across them (a sphere rolling over a split plane feels an analytic plane).
 //
-// FROZEN interface (do not change after 20:00 UTC): granular/mesh codes against it.
+// FROZEN interface (do not change after 20:00 UTC): granular/mesh codes against it. Session 2
+// added one virtual with a default (translation_m), so every existing wall keeps compiling.
+//
+// Near-wall list: the engine queries a wall only for the grains found within reach of it at the
+// last list build (built with the neighbour list, same skin). A wall that reports its rigid
+// translation lets the engine refresh that list when the wall has moved by a skin relative to a
+// grain; a wall that reports nothing (the default) is queried by every grain on every step.
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -46,6 +53,10 @@ class Wall {
   virtual int material() const { return 0; }
   /// Short human name for logs, e.g. "plane", "cylinder", "mesh:tube.stl".
   virtual std::string name() const = 0;
+  /// Translation of the wall from its construction position [m], if the wall only ever moves by
+  /// rigid translation and its set of contacts changes only with the distance to it. std::nullopt
+  /// (the default): unknown motion, the wall is queried by every grain on every step.
+  virtual std::optional<Vec3> translation_m() const { return std::nullopt; }
 };
 
 }  // namespace fj::dem

@@ -18,7 +18,7 @@ class PlaneWall : public Wall {
  public:
   PlaneWall(Vec3 point_m, Vec3 normal, Vec3 velocity_m_per_s = {}, int material = 0,
             std::uint64_t feature_id = 0)
-      : p_(point_m), v_(velocity_m_per_s), mat_(material), feature_(feature_id) {
+      : p_(point_m), p0_(point_m), v_(velocity_m_per_s), mat_(material), feature_(feature_id) {
     const double l = norm(normal);
     if (!(l > 0)) throw std::invalid_argument("PlaneWall: zero normal");
     n_ = normal / l;
@@ -31,12 +31,13 @@ class PlaneWall : public Wall {
   void advance(double, double dt_s) override { p_ += v_ * dt_s; }
   int material() const override { return mat_; }
   std::string name() const override { return "plane"; }
+  std::optional<Vec3> translation_m() const override { return p_ - p0_; }
   const Vec3& point() const { return p_; }
   const Vec3& normal() const { return n_; }
   const Vec3& velocity() const { return v_; }
 
  private:
-  Vec3 p_, n_, v_;
+  Vec3 p_, p0_, n_, v_;
   int mat_;
   std::uint64_t feature_;
 };
@@ -48,7 +49,12 @@ class CylinderWall : public Wall {
  public:
   CylinderWall(Vec3 axis_point_m, Vec3 axis, double radius_m, Vec3 velocity_m_per_s = {},
                int material = 0, std::uint64_t feature_id = 0)
-      : p_(axis_point_m), R_(radius_m), v_(velocity_m_per_s), mat_(material), feature_(feature_id) {
+      : p_(axis_point_m),
+        p0_(axis_point_m),
+        R_(radius_m),
+        v_(velocity_m_per_s),
+        mat_(material),
+        feature_(feature_id) {
     const double l = norm(axis);
     if (!(l > 0) || !(radius_m > 0)) throw std::invalid_argument("CylinderWall: bad axis/radius");
     a_ = axis / l;
@@ -65,9 +71,10 @@ class CylinderWall : public Wall {
   void advance(double, double dt_s) override { p_ += v_ * dt_s; }
   int material() const override { return mat_; }
   std::string name() const override { return "cylinder"; }
+  std::optional<Vec3> translation_m() const override { return p_ - p0_; }
 
  private:
-  Vec3 p_, a_;
+  Vec3 p_, p0_, a_;
   double R_;
   Vec3 v_;
   int mat_;

@@ -160,6 +160,12 @@ FemSolution solve_laplace(const Mesh& m, const LaplaceData& data, const SolverOp
   bool bad = false;
   Point2 bad_at{};
   const long ntri = static_cast<long>(m.tri.size());
+  // CHOLMOD reads only the lower triangle (Eigen::Lower below): store only that half, which halves
+  // the triplet memory that dominates the assembly of multi-million-dof meshes. PETSc needs both.
+  const bool lower_only = opt.backend == Backend::Cholmod;
+  for (int th = 0; th < nthreads; ++th)
+    tf[th].reserve(static_cast<std::size_t>(ntri / nthreads + 1) *
+                   (lower_only ? np * (np + 1) / 2 : np * np));
 #pragma omp parallel for num_threads(nthreads) schedule(static)
   for (long e = 0; e < ntri; ++e) {
 #ifdef _OPENMP
@@ -193,9 +199,9 @@ FemSolution solve_laplace(const Mesh& m, const LaplaceData& data, const SolverOp
       if (fidx[A] >= 0) {
         for (int c = 0; c < np; ++c) {
           const int C = t[c];
-          if (fidx[C] >= 0)
-            tf[th].emplace_back(fidx[A], fidx[C], K[a][c]);
-          else
+          if (fidx[C] >= 0) {
+            if (!lower_only || fidx[A] >= fidx[C]) tf[th].emplace_back(fidx[A], fidx[C], K[a][c]);
+          } else
             bt[th][A] -= K[a][c] * ud[C];
         }
       } else {
@@ -231,14 +237,24 @@ FemSolution solve_laplace(const Mesh& m, const LaplaceData& data, const SolverOp
   Eigen::SparseMatrix<double> Kd(nd, n);
   Kd.setFromTriplets(all.begin(), all.end());
   sol.dofs = nf;
-  sol.nnz = A.nonZeros();
+  const auto stored = static_cast<std::size_t>(A.nonZeros());
+  sol.nnz = lower_only ? 2 * stored - nf : stored;  // of the full matrix
   sol.assembly_s = since(t0);
 
   const auto t1 = Clock::now();
   Eigen::VectorXd x;
   if (opt.backend == Backend::Cholmod) {
     Eigen::CholmodDecomposition<Eigen::SparseMatrix<double>, Eigen::Lower> chol;
-    chol.compute(A);
+    const bool metis = opt.ordering == SolverOptions::Ordering::Metis;
+    if (opt.ordering != SolverOptions::Ordering::CholmodDefault) {
+      chol.cholmod().nmethods = 1;
+      chol.cholmod().method[0].ordering = metis ? CHOLMOD_METIS : CHOLMOD_AMD;
+    }
+    chol.analyzePattern(A);  // fill-reducing ordering and symbolic factorisation
+    sol.analyze_s = since(t1);
+    chol.factorize(A);
+    sol.factor_nnz = chol.cholmod().lnz;
+    sol.factor_flops = chol.cholmod().fl;
     if (chol.info() != Eigen::Success)
       throw RunRefused("CHOLMOD factorisation failed (matrix not positive definite?)");
     x = chol.solve(bf);

@@ -44,6 +44,11 @@ struct SolverOptions {
   std::string petsc_options;  ///< e.g. "-ksp_type cg -pc_type gamg" (PETSc builds only)
   double rtol = 1e-12;        ///< PETSc KSP relative tolerance
   int threads = 1;            ///< OpenMP threads for the assembly
+  /// CHOLMOD fill-reducing ordering. Default: CHOLMOD's own choice (AMD, and METIS too when AMD
+  /// fills much, keeping the better; at 4.4 M dofs the METIS attempt is a third of the solve
+  /// time, at 0.7 M dofs METIS alone halves the flops but its analysis costs as much): or force
+  /// Amd or Metis.
+  enum class Ordering { CholmodDefault, Amd, Metis } ordering = Ordering::CholmodDefault;
 };
 
 struct FemSolution {
@@ -53,7 +58,9 @@ struct FemSolution {
   std::size_t dofs = 0;                  ///< free unknowns
   std::size_t nnz = 0;                   ///< stored non-zeros of the free-free matrix
   double assembly_s = 0, solve_s = 0, recovery_s = 0;
-  int iterations = 0;  ///< Krylov iterations (PETSc), 0 for CHOLMOD
+  double analyze_s = 0;  ///< CHOLMOD ordering + symbolic analysis (part of solve_s)
+  double factor_nnz = 0, factor_flops = 0;  ///< CHOLMOD nnz(L) and factorisation flop count
+  int iterations = 0;                       ///< Krylov iterations (PETSc), 0 for CHOLMOD
 };
 
 /// Assembles and solves. Throws fj::RunRefused for an element with a non-positive Jacobian, or

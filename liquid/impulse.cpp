@@ -1,6 +1,7 @@
 // focusjet liquid: pressure-impulse solve, case setup and the convergence study (impulse.hpp).
 #include "liquid/impulse.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -10,6 +11,7 @@
 
 #include "common/error.hpp"
 #include "common/scene.hpp"
+#include "liquid/series.hpp"
 
 namespace fj::liquid {
 
@@ -78,25 +80,54 @@ ImpulseCase impulse_case(const Case& c) {
 }
 
 namespace {
+// Surface samples, uniform in the profile parameter t over the whole surface (apex to contact
+// line).
 std::vector<double> profile_samples() {
   std::vector<double> t;
-  for (int i = 0; i <= 45; ++i) t.push_back(0.9 * i / 45.0);  // judged inside the contact line
+  for (int i = 0; i <= 2000; ++i) t.push_back(i / 2000.0);
   return t;
+}
+// du_n / U0 = -grad P . n (n the outward normal, out of the liquid) of the collocation solution at
+// profile parameter t; the tangent by a one-sided/central difference of the profile.
+double collocation_du_n(const MeniscusCollocation& mc, const Column& col, double t) {
+  const double dt = 1e-6;
+  const double ta = std::max(0.0, t - dt), tb = std::min(1.0, t + dt);
+  const Point2 pa = col.profile->at(ta), pb = col.profile->at(tb), p = col.profile->at(t);
+  const double Tr = pb.r - pa.r, Tz = pb.z - pa.z, T = std::hypot(Tr, Tz);
+  const auto g = mc.grad(p.r, col.depth_below_apex_m + p.z);
+  return -(g[0] * (-Tz / T) + g[1] * (Tr / T));
 }
 }  // namespace
 
 std::vector<ConvergeRow> converge_study(const Column& col, const MeshParams& base,
                                         const SolverOptions& so, int levels_p1, int levels_p2,
-                                        double* f_reference) {
+                                        double* f_reference, std::string* reference) {
   const double h0 = base.h_over_R;
-  MeshParams ref = base;
-  ref.order = 2;
-  ref.h_over_R = h0 / std::pow(2.0, levels_p2);
-  const ImpulseSolution rs = solve_impulse(col, ref, so);
+  const double R = col.radius_m();
   const auto ts = profile_samples();
   std::vector<double> pref;
-  for (double t : ts) pref.push_back(rs.surface_du_n(t));
-  if (f_reference) *f_reference = rs.f;
+  double fref = 0;
+  // Reference: the independent Bessel collocation (liquid/series.hpp) when it resolves the
+  // meniscus (P = 0 residual below 1e-9 of the depth), else P2 one level finer than the finest row.
+  const MeniscusCollocation mc(col, 200);
+  std::string what;
+  if (mc.residual_rms() < 1e-9) {
+    fref = mc.focusing_factor();
+    for (double t : ts) pref.push_back(collocation_du_n(mc, col, t));
+    what = "Bessel collocation (200 modes)";
+  } else {
+    MeshParams ref = base;
+    ref.order = 2;
+    ref.h_over_R = h0 / std::pow(2.0, levels_p2);
+    const ImpulseSolution rs = solve_impulse(col, ref, so);
+    fref = rs.f;
+    for (double t : ts) pref.push_back(rs.surface_du_n(t));
+    std::ostringstream o;
+    o << "P2 at h/R = " << ref.h_over_R << " (collocation residual " << mc.residual_rms() << ")";
+    what = o.str();
+  }
+  if (f_reference) *f_reference = fref;
+  if (reference) *reference = what;
   std::vector<ConvergeRow> rows;
   for (int order : {1, 2}) {
     const int L = order == 1 ? levels_p1 : levels_p2;
@@ -110,9 +141,13 @@ std::vector<ConvergeRow> converge_study(const Column& col, const MeshParams& bas
       r.h_over_R = mp.h_over_R;
       r.dofs = s.fem.dofs;
       r.f = s.f;
-      r.err_f = std::abs(s.f - rs.f);
-      for (std::size_t i = 0; i < ts.size(); ++i)
-        r.err_profile = std::max(r.err_profile, std::abs(s.surface_du_n(ts[i]) - pref[i]));
+      r.err_f = std::abs(s.f - fref);
+      for (std::size_t i = 0; i < ts.size(); ++i) {
+        const double e = std::abs(s.surface_du_n(ts[i]) - pref[i]);
+        r.err_profile = std::max(r.err_profile, e);
+        if (col.profile->at(ts[i]).r <= 0.9 * R)
+          r.err_profile_inner = std::max(r.err_profile_inner, e);
+      }
       r.assembly_s = s.fem.assembly_s;
       r.solve_s = s.fem.solve_s;
       rows.push_back(r);
@@ -127,25 +162,29 @@ int converge(const Case& c, const std::filesystem::path& outdir, Log& log) {
   MeshParams base = ic.mesh;
   base.h_over_R = 0.1;
   double fref = 0;
-  const auto rows = converge_study(ic.column, base, ic.solver, L + 1, L, &fref);
+  std::string what;
+  const auto rows = converge_study(ic.column, base, ic.solver, L + 1, L, &fref, &what);
   std::ostringstream csv, tab;
-  csv << "order,h_over_R,dofs,f,err_f,err_profile,assembly_s,solve_s\n";
+  csv << "order,h_over_R,dofs,f,err_f,err_profile,err_profile_r_below_0.9R,assembly_s,solve_s\n";
   tab << "order  h/R       dofs        f               |f - f_ref|  max|du_n - ref|/U0  "
-         "assembly_s  solve_s\n";
+         "(r <= 0.9 R)  assembly_s  solve_s\n";
   for (const auto& r : rows) {
     char buf[256];
-    std::snprintf(buf, sizeof buf, "%d,%.6g,%zu,%.12f,%.6e,%.6e,%.6e,%.6e\n", r.order, r.h_over_R,
-                  r.dofs, r.f, r.err_f, r.err_profile, r.assembly_s, r.solve_s);
+    std::snprintf(buf, sizeof buf, "%d,%.6g,%zu,%.12f,%.6e,%.6e,%.6e,%.6e,%.6e\n", r.order,
+                  r.h_over_R, r.dofs, r.f, r.err_f, r.err_profile, r.err_profile_inner,
+                  r.assembly_s, r.solve_s);
     csv << buf;
     std::snprintf(buf, sizeof buf,
-                  "P%d     %-8.5g  %-10zu  %.12f  %.3e    %.3e           %.4f      %.4f\n", r.order,
-                  r.h_over_R, r.dofs, r.f, r.err_f, r.err_profile, r.assembly_s, r.solve_s);
+                  "P%d     %-8.5g  %-10zu  %.12f  %.3e    %.3e           %.3e     %.4f      %.4f\n",
+                  r.order, r.h_over_R, r.dofs, r.f, r.err_f, r.err_profile, r.err_profile_inner,
+                  r.assembly_s, r.solve_s);
     tab << buf;
   }
   std::ostringstream head;
   head << std::setprecision(12) << "convergence of the pressure impulse: " << ic.profile->describe()
        << ", liquid under the apex " << ic.column.depth_below_apex_m / ic.column.radius_m()
-       << " R; reference: P2 at h/R = " << base.h_over_R / std::pow(2.0, L) << ", f_ref = " << fref;
+       << " R; reference: " << what << ", f_ref = " << fref
+       << "; profile error = max over the whole surface (apex to contact line) and over r <= 0.9 R";
   log.info(head.str());
   log.info(tab.str());
   atomic_write(outdir / "converge.csv", csv.str());

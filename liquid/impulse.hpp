@@ -77,12 +77,16 @@ struct ConvergeRow {
   int order = 0;
   double h_over_R = 0;
   std::size_t dofs = 0;
-  double f = 0, err_f = 0, err_profile = 0, assembly_s = 0, solve_s = 0;
+  double f = 0, err_f = 0, assembly_s = 0, solve_s = 0;
+  double err_profile = 0;        ///< max |du_n - ref| / U0 over the whole surface
+  double err_profile_inner = 0;  ///< the same over r <= 0.9 R (away from the contact line)
 };
-/// The study itself (no files): levels h0, h0/2, ... for P1 and P2 against a reference (the
-/// finest P2 mesh refined once more). `levels_p1`, `levels_p2` count the levels.
+/// The study itself (no files): levels h0, h0/2, ... for P1 and P2 against a reference: the
+/// independent Bessel collocation (liquid/series.hpp) when it resolves the meniscus, else the
+/// finest P2 mesh refined once more (named in *reference). `levels_p1`, `levels_p2` count the
+/// levels.
 std::vector<ConvergeRow> converge_study(const Column& col, const MeshParams& base,
                                         const SolverOptions& so, int levels_p1, int levels_p2,
-                                        double* f_reference);
+                                        double* f_reference, std::string* reference = nullptr);
 
 }  // namespace fj::liquid

@@ -28,6 +28,9 @@ def main():
         ep = [max(float(r["err_profile"]), 1e-16) for r in rr]
         ax[0].loglog(dofs, ef, mk + "-", label=f"P{order}: |f - f_ref|")
         ax[0].loglog(dofs, ep, mk + "--", label=f"P{order}: max |du_n - ref| / U0")
+        if "err_profile_r_below_0.9R" in rr[0]:
+            ei = [max(float(r["err_profile_r_below_0.9R"]), 1e-16) for r in rr]
+            ax[0].loglog(dofs, ei, mk + ":", label=f"P{order}: same, r <= 0.9 R")
         ax[1].loglog(t, ef, mk + "-", label=f"P{order}: |f - f_ref|")
     ax[0].set_xlabel("dofs")
     ax[1].set_xlabel("assembly + solve [s]")

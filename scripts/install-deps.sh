@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Installs every Debian 12 package focusjet needs (idempotent; run as root).
-#   bash scripts/install-deps.sh            build + tests + figures
+#   bash scripts/install-deps.sh            build (with MPI) + tests + figures
 #   bash scripts/install-deps.sh --petsc    also PETSc (the optional linear-solver backend)
 #   bash scripts/install-deps.sh --bench    also LIGGGHTS and FreeFEM (side-by-side benchmarks)
 set -euo pipefail
@@ -8,11 +8,12 @@ pkgs=(build-essential cmake pkg-config git clang libclang-rt-14-dev clang-format
       libeigen3-dev libsuitesparse-dev libhdf5-dev libgsl-dev zlib1g-dev
       libcli11-dev libtomlplusplus-dev nlohmann-json3-dev
       libgtest-dev libgmock-dev libbenchmark-dev
+      libopenmpi-dev openmpi-bin
       python3 python3-numpy python3-matplotlib)
 for a in "$@"; do
   case "$a" in
     --petsc) pkgs+=(petsc-dev) ;;
-    --bench) pkgs+=(liggghts freefem++ openmpi-bin) ;;
+    --bench) pkgs+=(liggghts freefem++) ;;
     *) echo "install-deps.sh: unknown option $a (allowed: --petsc --bench)" >&2; exit 2 ;;
   esac
 done

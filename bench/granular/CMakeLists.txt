@@ -1,7 +1,7 @@
 # Granular benchmarks (never part of ctest):
 #  bench_mesh_query   Google Benchmark: ns per sphere query of the tube mesh wall
 #  bench_dem_scene    the tube-scene driver of run_bench.sh (focusjet vs LIGGGHTS, see there)
-#  bench_kernels.cpp  (DEM core's Google Benchmark kernels, added when present)
+#  bench_granular_kernels  Google Benchmark: ns per pair interaction of the contact kernels
 if(TARGET focusjet_granular_mesh)
   add_executable(bench_mesh_query bench_mesh_query.cpp)
   target_link_libraries(bench_mesh_query PRIVATE focusjet_granular_mesh benchmark::benchmark)
@@ -10,5 +10,5 @@ if(TARGET focusjet_granular_mesh)
 endif()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench_kernels.cpp)
   add_executable(bench_granular_kernels bench_kernels.cpp)
-  target_link_libraries(bench_granular_kernels PRIVATE focusjet_modules benchmark::benchmark)
+  target_link_libraries(bench_granular_kernels PRIVATE focusjet_granular benchmark::benchmark)
 endif()

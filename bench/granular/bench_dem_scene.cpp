@@ -50,7 +50,7 @@ double cpu_s() {
 [[noreturn]] void usage() {
   std::fprintf(stderr,
                "usage: bench_dem_scene --data settled_N20000.data[.gz] --meshes DIR "
-               "[--steps 1000] [--warmup 100] [--threads 1] [--prim] [--model "
+               "[--steps 1000] [--warmup 100] [--threads 1] [--prim] [--timers] [--model "
                "hertz/mindlin/epsd2/sjkr]\n");
   std::exit(2);
 }
@@ -62,7 +62,7 @@ int main(int argc, char** argv) {
   std::string data, meshes, model = "hertz/mindlin/epsd2/sjkr";
   long steps = 1000, warmup = 100;
   int threads = 1;
-  bool prim = false;
+  bool prim = false, timers = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto val = [&]() -> std::string {
@@ -83,6 +83,8 @@ int main(int argc, char** argv) {
       model = val();
     else if (a == "--prim")
       prim = true;
+    else if (a == "--timers")
+      timers = true;
     else
       usage();
   }
@@ -130,6 +132,8 @@ int main(int argc, char** argv) {
     sys.run(warmup);
     const double rss1 = rss_bytes();
     const long rebuilds0 = static_cast<long>(sys.rebuilds);
+    fj::Timers tm;  // --timers: section times of the timed loop on stderr
+    if (timers) sys.timers = &tm;
     const double c0 = cpu_s();
     const auto w0 = std::chrono::steady_clock::now();
     sys.run(steps);
@@ -140,10 +144,12 @@ int main(int argc, char** argv) {
     std::printf(
         "FOCUSJET N=%zu threads=%d steps=%ld dt=%.6e model=%s walls=%s loop_s=%.4f cpu_s=%.4f "
         "psteps_per_s=%.4e psteps_per_cpu_s=%.4e bytes_per_particle=%.1f rebuilds=%ld "
-        "contacts=%zu\n",
+        "contacts=%zu near_wall_entries=%zu neighbour_entries=%zu\n",
         pk.size(), sys.threads, steps, prm.dt_s, model.c_str(), prim ? "prim" : "mesh", wall_s, cpu,
         n * static_cast<double>(steps) / wall_s, n * static_cast<double>(steps) / cpu,
-        (rss1 - rss0) / n, static_cast<long>(sys.rebuilds) - rebuilds0, sys.n_contacts());
+        (rss1 - rss0) / n, static_cast<long>(sys.rebuilds) - rebuilds0, sys.n_contacts(),
+        sys.near_w.size(), sys.nb_j.size());
+    if (timers) std::fprintf(stderr, "%s\n", tm.table().c_str());
   } catch (const std::exception& e) {
     std::fprintf(stderr, "bench_dem_scene: %s\n", e.what());
     return 1;

@@ -89,6 +89,7 @@ class TriangleMeshWall final : public Wall {
   void advance(double t_s, double dt_s) override;
   int material() const override { return opt_.material; }
   std::string name() const override { return "mesh:" + opt_.name; }
+  std::optional<Vec3> translation_m() const override { return offset_; }
 
   /// Changes the translation velocity from the current time on (the offset stays continuous).
   void set_velocity(const Vec3& v_m_per_s);

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <fstream>
 #include <iomanip>
+#include <limits>
 #include <random>
 #include <sstream>
 
@@ -152,6 +153,7 @@ struct JetProtocol::Impl {
     j["carved"] = carved;
     j["press_jammed"] = press_jammed;
     j["cap_centre_z"] = cap_centre_z;
+    j["cap_radius_m"] = Rc;
     j["tube_schedule"] = to_json(*tube_sched);
     j["cap_schedule"] = to_json(*cap_sched);
     j["model"] = model();
@@ -215,11 +217,11 @@ struct JetProtocol::Impl {
     return rec;
   }
 
+  /// Height of the top grain centres: the median over equal-area cells of side d of the highest
+  /// grain top, minus r (robust against a few grains perched or bouncing above the bed; the
+  /// maximum over all grains, used before, put the crater up to 3 d too high).
   double bed_top(const System& s) const {
-    double z = -1e300;
-    for (std::size_t i = 0; i < s.p.size(); ++i)
-      if (!s.p.lost[i]) z = std::max(z, s.p.x_m[i].z);
-    return z;
+    return surface_height_median(s.p.x_m, s.p.r_m, s.p.lost, cfg.diameter_m, R_T) - r;
   }
 
   /// Max overlap of any grain with the cap.
@@ -274,6 +276,7 @@ JetResults JetProtocol::run() {
     M.carved = j["carved"];
     M.press_jammed = j["press_jammed"];
     M.cap_centre_z = j["cap_centre_z"];
+    if (j.contains("cap_radius_m")) M.Rc = j["cap_radius_m"];
     from_json_sched(j["tube_schedule"], *M.tube_sched);
     from_json_sched(j["cap_schedule"], *M.cap_sched);
     for (const auto& rj : j["records"]) {
@@ -307,22 +310,37 @@ JetResults JetProtocol::run() {
       ScopedTimerOpt t(M.timers, "read packing");
       const mesh::Packing pk = mesh::read_lammps_data(C.packing_file);
       sys_ = M.make_system(0);
+      const double sc = C.packing_scale;
+      std::size_t kept = 0;
       for (std::size_t i = 0; i < pk.size(); ++i) {
-        if (std::abs(pk.diameter_m[i] - C.diameter_m) > 1e-9 * C.diameter_m)
+        if (std::abs(sc * pk.diameter_m[i] - C.diameter_m) > 1e-9 * C.diameter_m)
           throw RunRefused("packing " + C.packing_file + " has grains of diameter " +
-                           fmt(pk.diameter_m[i]) + " m, the case says " + fmt(C.diameter_m) +
+                           fmt(sc * pk.diameter_m[i]) + " m (scale " + fmt(sc) +
+                           "), the case says " + fmt(C.diameter_m) +
                            " m (granular.particle_diameter_m)");
-        sys_->add_particle(static_cast<std::uint64_t>(pk.id[i]), pk.position_m[i],
-                           pk.velocity_m_per_s[i], pk.omega_rad_per_s[i], 0.5 * pk.diameter_m[i],
-                           0);
+        const Vec3 x = sc * pk.position_m[i];
+        if (C.packing_max_height_m > 0 && x.z >= C.packing_max_height_m) continue;
+        if (std::hypot(x.x, x.y) > M.R_T - 0.9 * M.r)  // an overlap with the wall above 0.1 r
+          throw RunRefused("packing " + C.packing_file + ": grain " + std::to_string(pk.id[i]) +
+                           " (scaled by " + fmt(sc) + ") lies outside the tube of diameter " +
+                           fmt(C.tube_diameter_m) + " m (granular_jet.tube_diameter_m)");
+        // velocities scale with sqrt(scale) under gravity (Froude); they are ~1e-3 U0 anyway
+        sys_->add_particle(static_cast<std::uint64_t>(pk.id[i]), x,
+                           std::sqrt(sc) * pk.velocity_m_per_s[i],
+                           pk.omega_rad_per_s[i] / std::sqrt(sc), 0.5 * sc * pk.diameter_m[i], 0);
+        ++kept;
       }
+      if (kept == 0)
+        throw RunRefused("no grain of " + C.packing_file + " lies below packing_max_height_m = " +
+                         fmt(C.packing_max_height_m) + " m");
       sys_->init();
       StageRecord rec;
       rec.name = "settle";
       rec.ended_by = "loaded";
       rec.rms_speed_m_per_s = rms_speed(*sys_);
       M.info("settle: read " + std::to_string(pk.size()) + " grains from " + C.packing_file +
-             " (rms speed " + fmt(rec.rms_speed_m_per_s) + " m/s)");
+             ", kept " + std::to_string(kept) + " (cut at " + fmt(C.packing_max_height_m) +
+             " m, scale " + fmt(sc) + ")" + " (rms speed " + fmt(rec.rms_speed_m_per_s) + " m/s)");
       finish_stage(rec);
     } else {
       sys_ = M.make_system(C.settle_youngs_modulus_Pa);
@@ -375,7 +393,15 @@ JetResults JetProtocol::run() {
     if (C.meniscus == "flat") {
       rec.ended_by = "skipped";
     } else {
-      const double zc = M.z_top_m - M.r;  // as in.jet.liggghts: centre d/2 below the top centre
+      // as in.jet.liggghts: centre d/2 below the top centre (hemisphere of R_c); with a crater
+      // contact angle theta > 0, a sphere of R_s = R_T / cos(theta) meeting the wall at the bed top
+      double zc = M.z_top_m - M.r;
+      if (C.crater_contact_angle_deg > 0) {
+        M.Rc = M.R_T / std::cos(C.crater_contact_angle_deg * kPi / 180.0);
+        zc = M.z_top_m + M.r + std::sqrt(M.Rc * M.Rc - M.R_T * M.R_T);
+        sys_->walls[kWallCap] = std::make_unique<ScheduledWall>(
+            std::make_unique<HemisphereCap>(Vec3{0, 0, 0}, M.Rc, 1), M.cap_sched);
+      }
       bool carve = C.meniscus_method == "carve_hold";
       if (!carve) {
         // press: cap pole starts one grain above the top, moves down until its equator is at zc
@@ -460,8 +486,28 @@ JetResults JetProtocol::run() {
   const double t_imp = S.t_s;
   {
     // pre-impact geometry: surface profile, fill height, packing fraction
-    const auto prof = surface_profile(S.p.x_m, S.p.r_m, S.p.lost, C.diameter_m, M.R_T);
-    res.meniscus = fit_meniscus(prof, M.R_T);
+    auto prof = surface_profile_cells(S.p.x_m, S.p.r_m, S.p.lost, C.diameter_m, M.R_T);
+    if (prof.size() < 3) {
+      // a bed so small that fewer than three radial bins hold a grain under the crater: the
+      // annulus maxima (biased, see observables.hpp) are the only profile left
+      M.info(
+          "surface profile: fewer than 3 radial bins of cells hold grains; using the annulus "
+          "maxima for the contact angle");
+      prof = surface_profile(S.p.x_m, S.p.r_m, S.p.lost, C.diameter_m, M.R_T);
+    }
+    res.profile_bins = static_cast<int>(prof.size());
+    if (prof.size() >= 3) {
+      res.meniscus = fit_meniscus(prof, M.R_T);
+    } else {
+      // the crater reaches the floor (tiny beds): no surface to fit; its flank meets the wall
+      // vertically (0 deg), as a hemisphere narrower than the tube
+      M.info("surface profile: " + std::to_string(prof.size()) +
+             " radial bins hold grains: the crater reaches the floor; contact angle set to 0");
+      res.meniscus.contact_angle_deg = 0;
+      res.meniscus.sphere_radius_m = M.Rc;
+      res.meniscus.axis_height_m = prof.empty() ? 0.0 : prof.front().second;
+      res.meniscus.wall_height_m = prof.empty() ? M.z_top_m + M.r : prof.back().second;
+    }
     res.surface_axis_m = res.meniscus.axis_height_m;
     res.surface_wall_m = res.meniscus.wall_height_m;
     res.fill_height_m = res.surface_wall_m;
@@ -653,6 +699,38 @@ JetResults JetProtocol::run() {
   if (!(res.t_arrival_s > 0))
     throw RunRefused("the stress wave did not reach the meniscus within the measurement time " +
                      fmt(C.measurement_time_s) + " s (or the bottom force never rose): run longer");
+  {
+    // wave speed: arrival time of every slab from the bottom to the meniscus slab
+    std::vector<double> ta, za;
+    for (int s = 0; s <= res.meniscus_slab; ++s) {
+      std::vector<double> rise(ns);
+      for (std::size_t k = 0; k < ns; ++k)
+        rise[k] = res.slab_force_N[k][static_cast<std::size_t>(s)] -
+                  res.slab_force_N[0][static_cast<std::size_t>(s)];
+      const double t = first_crossing(res.t_s, rise, C.arrival_fraction * bmax);
+      if (std::isfinite(t)) {
+        ta.push_back(t);
+        za.push_back(res.slabs.centre(s));
+      }
+    }
+    res.wave_speed_m_per_s = ta.size() >= 3 ? slope_fit(ta, za, -1e300, 1e300)
+                                            : std::numeric_limits<double>::quiet_NaN();
+    const Material& m = C.material;
+    res.wave_speed_estimate_m_per_s =
+        0.6802 *
+        std::pow(2 * m.youngs_modulus_Pa /
+                     (kPi * m.density_kg_per_m3 * (1 - m.poisson_ratio * m.poisson_ratio)),
+                 0.4) *
+        std::pow(C.U0_m_per_s, 0.2);
+    double mv = 0, mm = 0;
+    const Vec3 vw = M.tube_sched->velocity(S.t_s);
+    for (std::size_t i = 0; i < S.p.size(); ++i)
+      if (!S.p.lost[i]) {
+        mv += S.p.m_kg[i] * (S.p.v_m_per_s[i].z - vw.z);
+        mm += S.p.m_kg[i];
+      }
+    res.bed_mean_vz_end_m_per_s = mm > 0 ? mv / mm : 0.0;
+  }
   res.impulse_N_s.assign(static_cast<std::size_t>(res.slabs.n), 0.0);
   for (int s = 0; s < res.slabs.n; ++s) {
     std::vector<double> y(ns);

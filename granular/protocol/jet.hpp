@@ -53,6 +53,12 @@ struct JetConfig {
   double U0_m_per_s = 0.767;
   // settle
   std::string packing_file;  ///< LAMMPS data file; empty = fill and settle
+  /// keep only the grains of the packing whose centre is below this height (after scaling; 0 =
+  /// all): a shorter settled bed with a flat cut surface, relaxed in stage 3
+  double packing_max_height_m = 0;
+  /// multiply the packing's positions and diameters by this (the same packing in units of d for
+  /// another grain size, e.g. 70/45; the tube diameter is a separate key) [-]
+  double packing_scale = 1;
   double lattice_spacing_d = 1.05, lattice_jitter_d = 0.04;
   double settle_youngs_modulus_Pa = 0;  ///< 0 = the material's own
   double settle_rms_speed_m_per_s = 2e-3, settle_min_time_s = 1e-3, settle_max_time_s = 0.05;
@@ -60,6 +66,10 @@ struct JetConfig {
   std::string meniscus = "hemisphere";         ///< hemisphere | flat
   std::string meniscus_method = "carve_hold";  ///< carve_hold | press
   double cap_radius_over_RT = 0.98;
+  /// carve_hold: 0 = the baseline's hemisphere of cap_radius_over_RT R_T centred d/2 below the
+  /// top grain centres; theta > 0 = a spherical crater of R_s = R_T / cos(theta) meeting the wall
+  /// at the bed top at the angle theta (the paper's ~30 deg), held by a cap of that radius
+  double crater_contact_angle_deg = 0;
   double press_speed_m_per_s = 0.05;
   double jam_overlap_fraction = 0.05;     ///< press jams when a cap overlap exceeds this x r
   std::string cap_release = "at_impact";  ///< at_impact | withdraw
@@ -101,12 +111,21 @@ struct JetResults {
   std::vector<Dissipation> dissipated;            ///< since impact, per sample [J]
   double impact_kinetic_J = 0;
   double t_arrival_s = 0;
+  /// stress-wave speed from |F|(z,t): least-squares slope of z against the arrival time of the
+  /// slabs from the bottom to the meniscus (same arrival criterion as t_arrival_s) [m/s]; NaN if
+  /// fewer than 3 slabs were reached
+  double wave_speed_m_per_s = 0;
+  /// the Hertzian-chain estimate (Nesterenko): 0.6802 (2 E / (pi rho (1 - nu^2)))^(2/5) U0^(1/5)
+  double wave_speed_estimate_m_per_s = 0;
+  /// mass-weighted mean vertical velocity of the bed relative to the tube at the end [m/s]
+  double bed_mean_vz_end_m_per_s = 0;
   int meniscus_slab = 0;
   std::vector<double> impulse_N_s;  ///< I(z) per slab, to t_arrival
   double vjet_m_per_s = 0, vjet_slope_m_per_s = 0, impulse_ratio = 0;
   double packing_fraction = 0, packing_fraction_global = 0, fill_height_m = 0;
   double surface_axis_m = 0, surface_wall_m = 0;
   MeniscusFit meniscus;
+  int profile_bins = 0;  ///< radial bins of the surface profile that held grains
   std::size_t n_particles = 0, carved = 0;
   std::int64_t lost = 0, steps_total = 0, impact_steps = 0;
   bool press_jammed = false;

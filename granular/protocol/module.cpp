@@ -9,6 +9,7 @@
 
 #include "common/scene.hpp"
 #include "granular/protocol/jet.hpp"
+#include "granular/protocol/repose.hpp"
 
 namespace fj::dem::protocol {
 
@@ -100,6 +101,9 @@ void run(RunContext& ctx) {
   S.set("axial_max_upward_speed_over_U0", vmax / U0);
   S.set("impulse_ratio_meniscus_over_bottom", r.impulse_ratio);
   S.set("stress_wave_arrival_s", r.t_arrival_s);
+  if (std::isfinite(r.wave_speed_m_per_s)) S.set("stress_wave_speed_m_per_s", r.wave_speed_m_per_s);
+  S.set("stress_wave_speed_chain_estimate_m_per_s", r.wave_speed_estimate_m_per_s);
+  S.set("bed_mean_vz_end_over_U0", r.bed_mean_vz_end_m_per_s / U0);
   S.set("packing_fraction", r.packing_fraction);
   S.set("packing_fraction_global", r.packing_fraction_global);
   S.set("n_particles", r.n_particles);
@@ -108,7 +112,9 @@ void run(RunContext& ctx) {
   S.set("fill_height_m", r.fill_height_m);
   S.set("surface_height_axis_m", r.surface_axis_m);
   S.set("meniscus_contact_angle_deg", r.meniscus.contact_angle_deg);
-  S.set("meniscus_sphere_radius_m", r.meniscus.sphere_radius_m);
+  if (std::isfinite(r.meniscus.sphere_radius_m))
+    S.set("meniscus_sphere_radius_m", r.meniscus.sphere_radius_m);
+  S.set("meniscus_profile_bins", r.profile_bins);
   const Dissipation& dend = r.dissipated.back();
   S.set("dissipated_energy_fraction", dend.total() / r.impact_kinetic_J);
   S.set("impact_kinetic_energy_J", r.impact_kinetic_J);
@@ -199,6 +205,8 @@ JetConfig jet_config_from(const Case& c) {
   j.gravity_m_per_s2 = sc.gravity_m_per_s2;
   j.U0_m_per_s = sc.U0_m_per_s();
   j.packing_file = resolve(c, g + "packing_file");
+  j.packing_max_height_m = c.real(g + "packing_max_height_m");
+  j.packing_scale = c.real(g + "packing_scale");
   j.lattice_spacing_d = c.real(g + "lattice_spacing_d");
   j.lattice_jitter_d = c.real(g + "lattice_jitter_d");
   j.settle_youngs_modulus_Pa = c.real(g + "settle_youngs_modulus_Pa");
@@ -207,6 +215,7 @@ JetConfig jet_config_from(const Case& c) {
   j.settle_max_time_s = c.real(g + "settle_max_time_s");
   j.meniscus_method = c.str(g + "meniscus_method");
   j.cap_radius_over_RT = c.real(g + "cap_radius_over_RT");
+  j.crater_contact_angle_deg = c.real(g + "crater_contact_angle_deg");
   j.press_speed_m_per_s = c.real(g + "press_speed_m_per_s");
   j.jam_overlap_fraction = c.real(g + "jam_overlap_fraction");
   j.cap_release = c.str(g + "cap_release");
@@ -255,6 +264,12 @@ void register_jet(Registry& r) {
       g + "packing_file", std::string(""), {},
       "settled packing (LAMMPS data file, .gz allowed; relative to the case file); empty: fill "
       "and settle granular.n_particles grains");
+  s.real(g + "packing_max_height_m", 0.0, Range::nonnegative(),
+         "packing file: keep the grains whose centre is below this height (0 = all): a shorter "
+         "settled bed with a flat cut surface [m]");
+  s.real(g + "packing_scale", 1.0, Range::positive(),
+         "packing file: scale positions and diameters by this (the same packing for another "
+         "grain size, e.g. 70/45) [-]");
   s.string(g + "from_checkpoint", std::string(""), {},
            "start from a stage checkpoint <run>/checkpoints/<k>_<stage>.restart (with its .json)");
   s.boolean(g + "write_checkpoints", true, "write a checkpoint after every stage");
@@ -274,6 +289,10 @@ void register_jet(Registry& r) {
            "it jams)");
   s.real(g + "cap_radius_over_RT", 0.98, Range::open(0.0, 1.0),
          "hemispherical cap radius / tube radius [-] (baseline cap.stl: 0.98)");
+  s.real(g + "crater_contact_angle_deg", 0.0, Range::closed(0.0, 80.0),
+         "carve_hold: 0 = the baseline hemisphere of cap_radius_over_RT R_T centred d/2 below the "
+         "top; theta > 0 = a spherical crater of radius R_T/cos(theta) meeting the wall at the bed "
+         "top at theta (the paper: ~30) [deg]");
   s.real(g + "press_speed_m_per_s", 0.05, Range::positive(), "press: cap speed [m/s]");
   s.real(g + "jam_overlap_fraction", 0.05, Range::positive(),
          "press: the cap jams when a grain overlaps it by more than this x r [-]");
@@ -321,6 +340,7 @@ void register_jet(Registry& r) {
 
 void register_module(Registry& r) {
   register_jet(r);
+  register_repose(r);
 }
 
 }  // namespace fj::dem::protocol

@@ -147,6 +147,59 @@ std::vector<std::pair<double, double>> surface_profile(const std::vector<Vec3>& 
   return out;
 }
 
+std::vector<std::pair<double, double>> surface_profile_cells(
+    const std::vector<Vec3>& x, const std::vector<double>& radius,
+    const std::vector<std::uint8_t>& lost, double cell_m, double r_max_m,
+    std::vector<std::pair<double, double>>* cell_heights) {
+  // cells [i d, (i+1) d) x [j d, (j+1) d), i, j in [-n, n): the grid is offset by d/2 from the
+  // axis, so four cells share the axis bin
+  const int n = std::max(1, static_cast<int>(std::ceil(r_max_m / cell_m)));
+  const auto side = static_cast<std::size_t>(2 * n);
+  std::vector<double> h(side * side, -std::numeric_limits<double>::infinity());
+  for (std::size_t k = 0; k < x.size(); ++k) {
+    if (is_lost(lost, k)) continue;
+    const int i = static_cast<int>(std::floor(x[k].x / cell_m)) + n;
+    const int j = static_cast<int>(std::floor(x[k].y / cell_m)) + n;
+    if (i < 0 || j < 0 || i >= 2 * n || j >= 2 * n) continue;
+    double& c = h[static_cast<std::size_t>(i) * side + static_cast<std::size_t>(j)];
+    c = std::max(c, x[k].z + radius[k]);
+  }
+  const int nb = n;
+  std::vector<double> sum(static_cast<std::size_t>(nb), 0.0);
+  std::vector<int> cnt(static_cast<std::size_t>(nb), 0);
+  if (cell_heights) cell_heights->clear();
+  for (int i = 0; i < 2 * n; ++i)
+    for (int j = 0; j < 2 * n; ++j) {
+      const double v = h[static_cast<std::size_t>(i) * side + static_cast<std::size_t>(j)];
+      if (!std::isfinite(v)) continue;
+      const double rc = std::hypot((i - n + 0.5) * cell_m, (j - n + 0.5) * cell_m);
+      if (rc > r_max_m - 0.5 * cell_m) continue;  // cells cut by the wall hold fewer grains
+      const int b = static_cast<int>(rc / cell_m);
+      if (b >= nb) continue;
+      sum[static_cast<std::size_t>(b)] += v;
+      ++cnt[static_cast<std::size_t>(b)];
+      if (cell_heights) cell_heights->emplace_back(rc, v);
+    }
+  std::vector<std::pair<double, double>> out;
+  for (int b = 0; b < nb; ++b)
+    if (cnt[static_cast<std::size_t>(b)] > 0)
+      out.emplace_back((b + 0.5) * cell_m,
+                       sum[static_cast<std::size_t>(b)] / cnt[static_cast<std::size_t>(b)]);
+  return out;
+}
+
+double surface_height_median(const std::vector<Vec3>& x, const std::vector<double>& radius,
+                             const std::vector<std::uint8_t>& lost, double cell_m, double r_max_m) {
+  std::vector<std::pair<double, double>> cells;
+  surface_profile_cells(x, radius, lost, cell_m, r_max_m, &cells);
+  if (cells.empty()) return kNaN;
+  std::vector<double> h;
+  for (const auto& c : cells) h.push_back(c.second);
+  const auto mid = h.begin() + static_cast<std::ptrdiff_t>(h.size() / 2);
+  std::nth_element(h.begin(), mid, h.end());
+  return *mid;
+}
+
 MeniscusFit fit_meniscus(const std::vector<std::pair<double, double>>& profile,
                          double tube_radius_m) {
   if (profile.size() < 3) throw std::invalid_argument("fit_meniscus: fewer than 3 profile bins");

@@ -13,8 +13,15 @@
 //  * Plane-averaged force |F|(z, t): mean contact-force magnitude of the grains whose centres lie
 //    in each horizontal slab (Fig. 7). Impulse I(z) = integral of it from the impact to the
 //    arrival of the stress wave at the meniscus (Fig. 8), trapezoid rule on the sampled series.
+//  * Surface profile: the cross-section is cut into square cells of side d (a grid offset by d/2
+//    from the axis, cells whose centre lies within R_T - d/2); the surface height of a cell is the
+//    highest grain top in it, and h(r) is the mean over the cells whose centre falls in each radial
+//    bin of width d. Cells of equal area make the estimator's upward bias (the maximum of more
+//    grains is higher) the same at every radius, so a flat rough surface gives a flat h(r); the
+//    older "highest grain top per annulus" (surface_profile) takes the maximum over an area that
+//    grows with r and makes a flat surface look concave (test Meniscus.FlatRoughSurface*).
 //  * Meniscus contact angle: a circle with its centre on the axis fitted (linear least squares,
-//    r^2 + z^2 = 2 z_c z + c) to the surface profile h(r) (highest grain top per radial bin); the
+//    r^2 + z^2 = 2 z_c z + c) to the surface profile h(r) (surface_profile_cells); the
 //    angle between the wall and the surface measured through the grains is acos(R_T / R_s) for a
 //    concave circle reaching the wall (R_s > R_T), 90 deg for a flat surface, 0 deg when the fitted
 //    crater is narrower than the tube (its flank meets the wall vertically).
@@ -85,6 +92,18 @@ std::vector<std::pair<double, double>> surface_profile(const std::vector<Vec3>& 
                                                        const std::vector<double>& radius,
                                                        const std::vector<std::uint8_t>& lost,
                                                        double dr_m, double r_max_m);
+
+/// The equal-area surface profile (see the header comment): cells of side cell_m, mean of the
+/// cell maxima per radial bin of width cell_m over [0, r_max_m). Returns (r_centre, h) pairs;
+/// `cell_heights` (optional) receives every cell's (r_cell, h_cell).
+std::vector<std::pair<double, double>> surface_profile_cells(
+    const std::vector<Vec3>& x, const std::vector<double>& radius,
+    const std::vector<std::uint8_t>& lost, double cell_m, double r_max_m,
+    std::vector<std::pair<double, double>>* cell_heights = nullptr);
+
+/// Robust bed-top height: the median over the equal-area cells of the highest grain top [m].
+double surface_height_median(const std::vector<Vec3>& x, const std::vector<double>& radius,
+                             const std::vector<std::uint8_t>& lost, double cell_m, double r_max_m);
 
 struct MeniscusFit {
   double contact_angle_deg = 90;  ///< see the header comment

@@ -10,6 +10,7 @@
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -51,6 +52,18 @@ class ScheduledWall final : public Wall {
   void advance(double t_s, double dt_s) override { now_s_ = t_s + dt_s; }
   int material() const override { return inner_->material(); }
   std::string name() const override { return "scheduled:" + inner_->name(); }
+  /// The schedule's offset plus the inner wall's own translation, for the engine's near-wall list
+  /// (granular/wall.hpp); nullopt if the inner wall reports none. A disabled wall reports its
+  /// offset shifted by kDisabledShift_m, so that enabling or disabling it moves it by far more than
+  /// a skin and the engine rebuilds the list (a disabled wall is in no grain's list).
+  std::optional<Vec3> translation_m() const override {
+    const std::optional<Vec3> t = inner_->translation_m();
+    if (!t) return std::nullopt;
+    Vec3 o = offset() + *t;
+    if (!enabled()) o.z += kDisabledShift_m;
+    return o;
+  }
+  static constexpr double kDisabledShift_m = 1.0;
   void set_time(double t_s) { now_s_ = t_s; }
   double time_s() const { return now_s_; }
   Vec3 offset() const { return sched_->offset(now_s_); }
@@ -71,6 +84,7 @@ class HemisphereCap final : public Wall {
                 std::vector<WallHit>& out) const override;
   int material() const override { return mat_; }
   std::string name() const override { return "hemisphere_cap"; }
+  std::optional<Vec3> translation_m() const override { return Vec3{}; }  // never moves itself
   const Vec3& centre() const { return c_; }
   double radius() const { return R_; }
 

@@ -267,16 +267,31 @@ BemSolution solve(const BemProblem& p) {
   return s;
 }
 
-double interior_phi(const BemProblem& p, const BemSolution& s, double r, double z) {
-  const Chain c = build_chain(p);
+namespace {
+double representation(const Chain& c, const BemSolution& s, bool image, double r, double z) {
   const std::size_t ne = c.nodes.size() - 1, ns = c.ns;
   double v = 0;
   for (std::size_t e = 0; e < ne; ++e) {
-    const ElemInt I = element(c, e, r, z, -1, p.image_bottom);
+    const ElemInt I = element(c, e, r, z, -1, image);
     const double qa = e + 1 < ns ? s.q_s[e] : c.qa[e];
     const double qb = e + 1 < ns ? s.q_s[e + 1] : c.qb[e];
     v += I.g0 * qa + I.g1 * qb - I.h0 * s.phi[e] - I.h1 * s.phi[e + 1];
   }
+  return v;
+}
+}  // namespace
+
+double interior_phi(const BemProblem& p, const BemSolution& s, double r, double z) {
+  return representation(build_chain(p), s, p.image_bottom, r, z);
+}
+
+std::vector<double> interior_phi(const BemProblem& p, const BemSolution& s,
+                                 const std::vector<Node>& points) {
+  const Chain c = build_chain(p);
+  std::vector<double> v(points.size());
+#pragma omp parallel for schedule(dynamic, 16)
+  for (long i = 0; i < static_cast<long>(points.size()); ++i)
+    v[i] = representation(c, s, p.image_bottom, points[i].r, points[i].z);
   return v;
 }
 

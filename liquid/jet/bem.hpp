@@ -68,6 +68,10 @@ BemSolution solve(const BemProblem& p);
 /// Potential at an interior point from the boundary solution (Green's representation formula).
 double interior_phi(const BemProblem& p, const BemSolution& s, double r, double z);
 
+/// The same at many points (the boundary chain is built once) [m^2/s].
+std::vector<double> interior_phi(const BemProblem& p, const BemSolution& s,
+                                 const std::vector<Node>& points);
+
 /// Wall node z-coordinates from the contact line z_cl [m] down to 0, graded so that the first
 /// spacing matches `h_cl` [m] and growing by at most 15 % per node to `h_max`.
 std::vector<double> wall_nodes_z(double z_cl, double h_cl, double h_max);

@@ -41,11 +41,31 @@ BemProblem problem(const JetParams& p, const Curve& c, const std::vector<double>
   return b;
 }
 
-Rates rates(const JetParams& p, const Curve& c, const std::vector<double>& phi) {
-  const BemSolution sol = solve(problem(p, c, phi));
+double bottom_w(const JetParams& p, double t) {
+  return p.bottom_velocity ? p.bottom_velocity(t) : 0.0;
+}
+
+/// Effective gravity in the tube frame: g after the stop plus the tube's deceleration.
+double gravity_eff(const JetParams& p, double t) {
+  return p.gravity_m_per_s2 + (p.tube_acceleration ? p.tube_acceleration(t) : 0.0);
+}
+
+/// phi' = phi - w z on the surface (the uniform bottom piston w e_z taken out).
+std::vector<double> reduced_phi(const Curve& c, const std::vector<double>& phi, double w) {
+  std::vector<double> q(phi);
+  if (w != 0)
+    for (std::size_t i = 0; i < q.size(); ++i) q[i] -= w * c.z[i];
+  return q;
+}
+
+Rates rates(const JetParams& p, const Curve& c, const std::vector<double>& phi, double t) {
+  const double w = bottom_w(p, t);
+  const std::vector<double> phr = reduced_phi(c, phi, w);
+  const BemSolution sol = solve(problem(p, c, phr));
   const Geometry g = geometry(c);
   std::vector<double> dphi, d2;
-  derivatives(g.s, phi, false, dphi, d2);
+  derivatives(g.s, phr, false, dphi, d2);
+  const double geff = gravity_eff(p, t);
   const std::size_t n = c.size();
   Rates k;
   k.dr.resize(n);
@@ -59,7 +79,7 @@ Rates rates(const JetParams& p, const Curve& c, const std::vector<double>& phi) 
   if (c.size() >= 3) k.kappa.back() = k.kappa[c.size() - 2];
   for (std::size_t i = 0; i < n; ++i) {
     double ur = sol.q_s[i] * g.nr[i] + dphi[i] * g.tr[i];
-    double uz = sol.q_s[i] * g.nz[i] + dphi[i] * g.tz[i];
+    double uz = sol.q_s[i] * g.nz[i] + dphi[i] * g.tz[i] + w;
     if (i == 0) ur = 0;  // axis
     k.ur[i] = ur;
     k.uz[i] = uz;
@@ -77,8 +97,8 @@ Rates rates(const JetParams& p, const Curve& c, const std::vector<double>& phi) 
     k.dr[i] = vr;
     k.dz[i] = vz;
     // D phi / Dt along the marker path: d phi/dt = phi_t + v.u, phi_t = -u^2/2 - p/rho - g z.
-    k.dphi[i] = -0.5 * u2 - p.sigma_N_per_m * k.kappa[i] / p.rho_kg_per_m3 -
-                p.gravity_m_per_s2 * c.z[i] + vr * ur + vz * uz;
+    k.dphi[i] = -0.5 * u2 - p.sigma_N_per_m * k.kappa[i] / p.rho_kg_per_m3 - geff * c.z[i] +
+                vr * ur + vz * uz;
     k.umax = std::max(k.umax, std::sqrt(u2));
   }
   return k;
@@ -154,6 +174,63 @@ double apex_velocity_tube_over_U0(const JetParams& p, const Curve& c) {
   return s.q_s[0] / p.U0_m_per_s;  // normal at the apex is +e_z
 }
 
+VelocityGrid velocity_grid(const JetParams& p, const Curve& c, const std::vector<double>& phi,
+                           int nr_cells, double delta_over_R, double bottom_velocity_m_per_s) {
+  if (nr_cells < 1) throw std::invalid_argument("velocity_grid: nr_cells >= 1");
+  VelocityGrid g;
+  const double h = p.R_m / nr_cells, d = delta_over_R * p.R_m;
+  const double ztop = *std::max_element(c.z.begin(), c.z.end());
+  g.nr = nr_cells;
+  g.nz = std::max(1, static_cast<int>(std::ceil(ztop / h)));
+  for (int i = 0; i < g.nr; ++i) g.r_m.push_back((i + 0.5) * h);
+  for (int j = 0; j < g.nz; ++j) g.z_m.push_back((j + 0.5) * h);
+  // Liquid region: the polygon axis -> free surface -> contact line -> (R, 0) -> (0, 0).
+  std::vector<double> pr(c.r), pz(c.z);
+  pr.insert(pr.end(), {p.R_m, 0.0});
+  pz.insert(pz.end(), {0.0, 0.0});
+  auto in_liquid = [&](double r, double z) {
+    if (r < 0 || r > p.R_m || z < 0) return false;
+    bool in = false;
+    for (std::size_t a = 0, b = pr.size() - 1; a < pr.size(); b = a++)
+      if ((pz[a] > z) != (pz[b] > z) && r < (pr[b] - pr[a]) * (z - pz[a]) / (pz[b] - pz[a]) + pr[a])
+        in = !in;
+    return in;
+  };
+  const std::size_t np = static_cast<std::size_t>(g.nr) * static_cast<std::size_t>(g.nz);
+  g.phi.assign(np, 0);
+  g.ur.assign(np, 0);
+  g.uz.assign(np, 0);
+  g.inside.assign(np, 0);
+  std::vector<Node> pts;
+  std::vector<std::size_t> idx;
+  for (int j = 0; j < g.nz; ++j)
+    for (int i = 0; i < g.nr; ++i) {
+      const double r = g.r_m[i], z = g.z_m[j];
+      if (!(in_liquid(r, z) && in_liquid(r + d, z) && in_liquid(r - d, z) && in_liquid(r, z + d) &&
+            in_liquid(r, z - d)))
+        continue;
+      idx.push_back(static_cast<std::size_t>(j) * g.nr + i);
+      pts.insert(pts.end(), {{r, z}, {r + d, z}, {r - d, z}, {r, z + d}, {r, z - d}});
+    }
+  if (idx.empty()) return g;
+  const double wb = bottom_velocity_m_per_s;
+  const BemProblem b = problem(p, c, reduced_phi(c, phi, wb));
+  const BemSolution s = solve(b);
+  std::vector<double> v = interior_phi(b, s, pts);
+  for (std::size_t k = 0; k < v.size(); ++k) v[k] += wb * pts[k].z;
+  for (std::size_t k = 0; k < idx.size(); ++k) {
+    const double* w = &v[5 * k];
+    if (!(std::isfinite(w[0]) && std::isfinite(w[1]) && std::isfinite(w[2]) &&
+          std::isfinite(w[3]) && std::isfinite(w[4])))
+      continue;  // left as outside (never write a NaN)
+    g.inside[idx[k]] = 1;
+    g.phi[idx[k]] = w[0];
+    g.ur[idx[k]] = (w[1] - w[2]) / (2 * d);
+    g.uz[idx[k]] = (w[3] - w[4]) / (2 * d);
+  }
+  return g;
+}
+
 JetResult run_jet(const JetParams& p, double snapshot_dt_s, const Snapshot& snap,
                   const std::function<void(long, double)>& progress) {
   JetResult res;
@@ -164,7 +241,9 @@ JetResult run_jet(const JetParams& p, double snapshot_dt_s, const Snapshot& snap
   res.z_apex0_m = c.z[0];
   res.z_cl_m = c.z.back();
   std::vector<double> phi(c.size());
-  for (std::size_t i = 0; i < c.size(); ++i) phi[i] = -p.U0_m_per_s * (c.z[i] - c.z[0]);
+  const bool forced = static_cast<bool>(p.tube_acceleration);
+  for (std::size_t i = 0; i < c.size(); ++i)
+    phi[i] = forced ? 0.0 : -p.U0_m_per_s * (c.z[i] - c.z[0]);
   redistribute(c, {&phi}, red);
   res.apex_velocity_tube_over_U0 = p.U0_m_per_s > 0 ? apex_velocity_tube_over_U0(p, c) : 0.0;
   res.apex_jump_over_U0 = 1.0 + res.apex_velocity_tube_over_U0;
@@ -174,7 +253,7 @@ JetResult run_jet(const JetParams& p, double snapshot_dt_s, const Snapshot& snap
   const std::size_t n0 = c.size();
   (void)n0;
   while (true) {
-    Rates k1 = rates(p, c, phi);
+    Rates k1 = rates(p, c, phi, t);
     if (!finite(k1.dr) || !finite(k1.dz) || !finite(k1.dphi) || k1.umax > 50 * u_ref) {
       res.stop_reason =
           "lost_mesh_quality: surface velocity blew up (> 50 x the velocity scale "
@@ -202,6 +281,8 @@ JetResult run_jet(const JetParams& p, double snapshot_dt_s, const Snapshot& snap
       dt = std::min(dt, p.capillary_factor * std::sqrt(p.rho_kg_per_m3 * h * h * h /
                                                        (std::numbers::pi * p.sigma_N_per_m)));
     if (p.gravity_m_per_s2 > 0) dt = std::min(dt, p.cfl * std::sqrt(h / p.gravity_m_per_s2));
+    if (t < p.forcing_end_s) dt = std::min(dt, p.forcing_dt_max_s);
+    if (t < p.piston_end_s) dt = std::min(dt, p.piston_dt_max_s);
     if (t + dt > p.t_end_s) dt = p.t_end_s - t;
     if (!(dt > 1e-14 * std::max(p.t_end_s, 1e-30))) {
       res.stop_reason = "time_step_collapse: dt fell below 1e-14 t_end";
@@ -240,6 +321,20 @@ JetResult run_jet(const JetParams& p, double snapshot_dt_s, const Snapshot& snap
           return;
         }
     };
+    // Free-slip potential flow is singular at a contact-line corner whose angle in the liquid
+    // exceeds 90 deg (phi ~ rho^(pi / (2 alpha)), Dirichlet-Neumann corner). Such a corner
+    // appears where the wetting wedge closes on the wall (merge_wall) and the interface meets
+    // the wall from above. For the wetting liquid (theta <= 90 deg) capillarity relaxes it on
+    // the time scale of one element; the limiter raises the contact line to the height of its
+    // neighbour (corner angle 90 deg) and counts it (contact_angle_limited).
+    auto limit_corner = [&](Curve& cc) {
+      if (!p.limit_corner_angle || cc.size() < 3 || p.contact_line == "pinned") return;
+      const std::size_t m = cc.size();
+      if (cc.z[m - 2] > cc.z[m - 1]) {
+        cc.z[m - 1] = cc.z[m - 2];
+        ++res.contact_angle_limited;
+      }
+    };
     // Stages may put a near-wall marker up to 1e-3 R beyond the wall (theta -> 0 cusp); the
     // completed step resolves it by moving the contact line (below).
     constexpr double kStageTol = 1e-3;
@@ -247,17 +342,17 @@ JetResult run_jet(const JetParams& p, double snapshot_dt_s, const Snapshot& snap
     bad = check_surface(p, cs, ps, kStageTol);
     Rates k2, k3, k4;
     if (bad.empty()) {
-      k2 = rates(p, cs, ps);
+      k2 = rates(p, cs, ps, t + 0.5 * dt);
       stage(k2, 0.5 * dt, cs, ps);
       bad = check_surface(p, cs, ps, kStageTol);
     }
     if (bad.empty()) {
-      k3 = rates(p, cs, ps);
+      k3 = rates(p, cs, ps, t + 0.5 * dt);
       stage(k3, dt, cs, ps);
       bad = check_surface(p, cs, ps, kStageTol);
     }
     if (bad.empty()) {
-      k4 = rates(p, cs, ps);
+      k4 = rates(p, cs, ps, t + dt);
       for (std::size_t i = 0; i < c.size(); ++i) {
         cs.r[i] = c.r[i] + dt / 6 * (k1.dr[i] + 2 * k2.dr[i] + 2 * k3.dr[i] + k4.dr[i]);
         cs.z[i] = c.z[i] + dt / 6 * (k1.dz[i] + 2 * k2.dz[i] + 2 * k3.dz[i] + k4.dz[i]);
@@ -265,12 +360,14 @@ JetResult run_jet(const JetParams& p, double snapshot_dt_s, const Snapshot& snap
       }
       cs.r[0] = 0;
       merge_wall(cs, ps);
+      limit_corner(cs);
       bad = cs.size() < 4 ? "lost_mesh_quality: fewer than 4 surface markers left"
                           : check_surface(p, cs, ps);
     }
     if (bad.empty()) {
       redistribute(cs, {&ps}, red);
       merge_wall(cs, ps);
+      limit_corner(cs);
       bad = cs.size() < 4 ? "lost_mesh_quality: fewer than 4 surface markers left"
                           : check_surface(p, cs, ps);
       if (!bad.empty()) bad += " (after redistribution)";

@@ -11,6 +11,7 @@
 // z_tip(t) on the axis relative to the initial interface, V_jet = L_jet / dt at dt = 10 ms.
 #pragma once
 
+#include <cstdint>
 #include <functional>
 #include <string>
 #include <vector>
@@ -47,6 +48,23 @@ struct JetParams {
   /// Verification: adds eta = a J0(k r) (k R = first root of J1) to the initial meniscus and
   /// starts from rest instead of the impulse when U0_m_per_s = 0 [m].
   double initial_mode_amplitude_m = 0;
+  /// Time-dependent forcing (issue 5, part 5). If `tube_acceleration` is set the run starts at
+  /// contact (t = 0) from the liquid at rest in the tube frame (phi = 0) instead of the impulsive
+  /// phi = -U0 z: the tube's upward acceleration a(t) [m/s^2] (its integral is U0) enters the
+  /// tube-frame Bernoulli equation as the effective gravity a(t) + g. `bottom_velocity` w_b(t)
+  /// [m/s] is a uniform upward velocity of the liquid at the bottom relative to the tube (the
+  /// cavity at the bottom growing, w_b > 0, or collapsing): phi = w_b z + phi', phi' with no flux
+  /// on bottom and wall (exact for a uniform piston; the bottom stays at z = 0, i.e. the cavity's
+  /// thickness is neglected against L_G). The time step is kept <= forcing_dt_max_s while
+  /// t < forcing_end_s.
+  std::function<double(double)> tube_acceleration;
+  std::function<double(double)> bottom_velocity;
+  double forcing_end_s = 0;
+  double forcing_dt_max_s = 1e300;
+  double piston_end_s = 0;  ///< dt <= piston_dt_max_s while t < piston_end_s
+  double piston_dt_max_s = 1e300;
+  /// Keeps the contact-line corner angle in the liquid <= 90 deg (see jet.cpp, limit_corner).
+  bool limit_corner_angle = true;
 };
 
 struct JetSample {
@@ -65,7 +83,8 @@ struct JetResult {
   long steps = 0;
   std::size_t markers_final = 0;
   double z_cl_final_m = 0;
-  long contact_line_moves = 0;  ///< times the interface met the wall below the CL
+  long contact_line_moves = 0;     ///< times the interface met the wall below the CL
+  long contact_angle_limited = 0;  ///< steps where the corner-angle limiter raised the CL
   std::vector<JetSample> history;
 };
 
@@ -78,6 +97,23 @@ Curve initial_meniscus(const JetParams& p, int n);
 
 /// The tube-frame apex velocity u_z / U0 at t = 0+ for a meniscus (pressure-impulse problem).
 double apex_velocity_tube_over_U0(const JetParams& p, const Curve& c);
+
+/// The velocity field inside the liquid on a regular cell-centred (r, z) grid in the meridian
+/// plane, tube frame (= lab frame once the tube rests on the floor): u = grad(phi) by central
+/// differences (step delta_over_R R) of the Green's representation formula of the boundary
+/// solution. r_i = (i + 1/2) R / nr_cells, z_j = (j + 1/2) R / nr_cells up to the highest surface
+/// marker; index j * nr + i. `inside` = 1 where the point and its four stencil points lie in the
+/// liquid (else phi = u = 0 there: gas, or within delta of the free surface).
+struct VelocityGrid {
+  int nr = 0, nz = 0;
+  std::vector<double> r_m, z_m;  ///< cell centres
+  std::vector<double> phi;       ///< [m^2/s], tube frame
+  std::vector<double> ur, uz;    ///< [m/s], tube frame
+  std::vector<std::int8_t> inside;
+};
+VelocityGrid velocity_grid(const JetParams& p, const Curve& c, const std::vector<double>& phi,
+                           int nr_cells, double delta_over_R = 1e-3,
+                           double bottom_velocity_m_per_s = 0);
 
 /// Runs to p.t_end_s or stops with a reason. `snapshot_dt_s` > 0 calls `snap` at that interval;
 /// `progress(t)` is called every step.

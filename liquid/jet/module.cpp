@@ -5,13 +5,16 @@
 // V_jet = L_jet / dt at dt = jet.measurement_time_s, relative to the tube.
 #include "liquid/jet/module.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <memory>
 #include <numbers>
 #include <sstream>
 
 #include "common/scene.hpp"
 #include "liquid/cavitation/check.hpp"
+#include "liquid/cavitation/simulate.hpp"
 #include "liquid/jet/jet.hpp"
 
 namespace fj::jet {
@@ -52,10 +55,71 @@ std::string fmt(double x) {
   return b;
 }
 
+/// The bottom forcing of jet.bottom_forcing (issue 5, part 5): impulse (phi = -U0 z at 0+),
+/// impact (the tube's deceleration a(t) of impact.model, rigid incompressible column) or
+/// cavitation (a(t) plus the bottom piston w_b = (dV_cavity/dt) / A of the 1-D column with
+/// separation and the nuclei cloud, liquid/cavitation/simulate.hpp; after
+/// cavitation.end_time_s the cavity is frozen, w_b = 0). Returns a description for the log.
+std::string apply_forcing(RunContext& ctx, JetParams& p) {
+  const std::string f = ctx.cfg.str("jet.bottom_forcing");
+  if (f == "impulse") return "impulsive stop (phi = -U0 z at t = 0+)";
+  auto loading = std::make_shared<cav::ImpactLoading>();
+  std::shared_ptr<std::vector<double>> tw, ww;
+  double t_cav = 0;
+  if (f == "impact") {
+    *loading = cav::impact_from(ctx.cfg);
+  } else {
+    ScopedTimer tm(ctx.timers, "cavitation (1-D column, nuclei)");
+    const cav::CavitationRun run = cav::simulate_cavitation(ctx.cfg, &ctx.log);
+    *loading = run.impact;
+    const cav::BottomHistory& b = run.bottom;
+    tw = std::make_shared<std::vector<double>>();
+    ww = std::make_shared<std::vector<double>>();
+    for (std::size_t i = 0; i + 1 < b.t_s.size(); ++i) {
+      const double dt = b.t_s[i + 1] - b.t_s[i];
+      if (!(dt > 0)) continue;
+      const double dV = b.gap_volume_m3[i + 1] + b.cloud_volume_m3[i + 1] - b.gap_volume_m3[i] -
+                        b.cloud_volume_m3[i];
+      tw->push_back(0.5 * (b.t_s[i] + b.t_s[i + 1]));
+      ww->push_back(dV / dt / b.area_m2);
+    }
+    if (tw->empty()) throw RunRefused("cavitation forcing: the bottom history has < 2 samples");
+    t_cav = b.t_s.back();
+    double wmax = 0;
+    for (double w : *ww) wmax = std::max(wmax, std::abs(w));
+    ctx.summary.set("bottom_piston_max_m_per_s", wmax);
+    ctx.summary.set("cavity_volume_end_m3", b.cavity_volume_at(t_cav));
+  }
+  p.U0_m_per_s = loading->U0_m_per_s();
+  p.tube_acceleration = [loading](double t) { return loading->acceleration(t); };
+  p.forcing_end_s = loading->duration_s;
+  p.forcing_dt_max_s = loading->duration_s / ctx.cfg.real("jet.forcing_steps_per_impact");
+  p.piston_end_s = t_cav;
+  p.piston_dt_max_s = ctx.cfg.real("jet.piston_max_dt_s");
+  if (tw) {
+    const double tend = t_cav;
+    p.bottom_velocity = [tw, ww, tend](double t) {
+      if (t >= tend) return 0.0;
+      if (t <= tw->front()) return ww->front();
+      const auto it = std::upper_bound(tw->begin(), tw->end(), t);
+      if (it == tw->end()) return ww->back();
+      const std::size_t k = static_cast<std::size_t>(it - tw->begin());
+      const double a = (t - (*tw)[k - 1]) / ((*tw)[k] - (*tw)[k - 1]);
+      return (*ww)[k - 1] + a * ((*ww)[k] - (*ww)[k - 1]);
+    };
+  }
+  ctx.summary.set("forcing_impact_duration_s", loading->duration_s);
+  return f + ": " + loading->source + ", duration " + fmt(loading->duration_s) +
+         " s, U0 = " + fmt(p.U0_m_per_s) + " m/s" +
+         (tw ? ", cavity piston to " + fmt(t_cav) + " s (then frozen)" : "");
+}
+
 void run(RunContext& ctx) {
-  const JetParams p = params_from(ctx.cfg);
+  JetParams p = params_from(ctx.cfg);
   if (!(p.U0_m_per_s > 0))
     throw RunRefused("U0 = 0 (drop height 0 and no rebound): there is no impulse and no jet");
+  const double U0_scene = p.U0_m_per_s;
+  ctx.log.info("bottom forcing: " + apply_forcing(ctx, p));
   const double out_dt = ctx.cfg.real("jet.output_interval_s");
   ctx.log.info("liquid.jet: R = " + fmt(p.R_m) + " m, L_G = " + fmt(p.fill_height_m) +
                " m, U0 = " + fmt(p.U0_m_per_s) + " m/s, meniscus " + p.meniscus +
@@ -69,8 +133,12 @@ void run(RunContext& ctx) {
   H5Writer h5(ctx.path("interface.h5"));
   XdmfIndex xdmf;
   xdmf.temporal = true;
-  int frame = 0;
+  int frame = 0, grid_frames = 0;
   const int nth = 32;
+  XdmfIndex grid_xdmf;
+  grid_xdmf.temporal = true;
+  const int grid_cells = static_cast<int>(ctx.cfg.integer("jet.velocity_grid_r_cells"));
+  const bool grid_all = ctx.cfg.str("jet.velocity_grid_frames") == "all";
   Snapshot snap = [&](double t, const Curve& c, const std::vector<double>& phi,
                       const std::vector<double>& ur, const std::vector<double>& uz,
                       const std::vector<double>& kappa) {
@@ -116,6 +184,56 @@ void run(RunContext& ctx) {
     gr.attributes.push_back(
         {"curvature_per_m", "interface.h5:" + g + "/curvature_per_m", ka.size(), 1, false});
     xdmf.add(gr);
+    if (grid_cells > 0 && (frame == 0 || grid_all)) {
+      // Interior velocity on the regular (r, z) grid, meridian plane x = r, y = z (tube frame =
+      // lab frame after the stop; velocity_jump = u + U0 e_z, the change from the pre-impact
+      // state, i.e. grad of the pressure impulse / rho at t = 0+). Cells: two triangles each.
+      const VelocityGrid vg = velocity_grid(p, c, phi, grid_cells, 1e-3,
+                                            p.bottom_velocity ? p.bottom_velocity(t) : 0.0);
+      std::vector<double> gp, gu, gj, gphi, gin;
+      std::vector<std::int64_t> gt;
+      for (int j = 0; j < vg.nz; ++j)
+        for (int i = 0; i < vg.nr; ++i) {
+          const std::size_t m = static_cast<std::size_t>(j) * vg.nr + i;
+          gp.insert(gp.end(), {vg.r_m[i], vg.z_m[j], 0.0});
+          gu.insert(gu.end(), {vg.ur[m], vg.uz[m], 0.0});
+          gj.insert(gj.end(), {vg.ur[m], vg.inside[m] ? vg.uz[m] + p.U0_m_per_s : 0.0, 0.0});
+          gphi.push_back(vg.phi[m]);
+          gin.push_back(vg.inside[m]);
+        }
+      for (int j = 0; j + 1 < vg.nz; ++j)
+        for (int i = 0; i + 1 < vg.nr; ++i) {
+          const std::int64_t a = static_cast<std::int64_t>(j) * vg.nr + i, b = a + vg.nr;
+          gt.insert(gt.end(), {a, a + 1, b + 1, a, b + 1, b});
+        }
+      const std::string q = "/velocity_grid_" + std::to_string(frame);
+      h5.write(q + "/r_m", vg.r_m);
+      h5.write(q + "/z_m", vg.z_m);
+      h5.write(q + "/points", gp, 3);
+      h5.write(q + "/velocity_m_per_s", gu, 3);
+      h5.write(q + "/velocity_jump_m_per_s", gj, 3);
+      h5.write(q + "/phi_m2_per_s", gphi);
+      h5.write(q + "/inside", gin);
+      h5.write(q + "/time_s", std::vector<double>{t});
+      ++grid_frames;
+      if (!gt.empty()) {
+        h5.write(q + "/triangles", gt, 3);
+        XdmfIndex::Grid vgx;
+        vgx.name = "velocity_grid_" + std::to_string(frame);
+        vgx.time = t;
+        vgx.topology = "Triangle";
+        vgx.topology_h5 = "interface.h5:" + q + "/triangles";
+        vgx.n_cells = gt.size() / 3;
+        vgx.nodes_per_cell = 3;
+        vgx.geometry_h5 = "interface.h5:" + q + "/points";
+        vgx.n_points = gp.size() / 3;
+        for (const char* a : {"velocity_m_per_s", "velocity_jump_m_per_s"})
+          vgx.attributes.push_back({a, "interface.h5:" + q + "/" + a, gp.size() / 3, 3, false});
+        for (const char* a : {"phi_m2_per_s", "inside"})
+          vgx.attributes.push_back({a, "interface.h5:" + q + "/" + a, gp.size() / 3, 1, false});
+        grid_xdmf.add(vgx);
+      }
+    }
     ++frame;
   };
   Progress prog(ctx.log, "liquid.jet", p.t_end_s);
@@ -125,8 +243,21 @@ void run(RunContext& ctx) {
     r = run_jet(p, out_dt, snap, [&](long step, double t) { prog.update(step, t); });
   }
   prog.finish(r.steps, r.t_end_s);
+  if (ctx.cfg.str("jet.bottom_forcing") != "impulse" &&
+      ctx.cfg.boolean("jet.compare_with_impulse")) {
+    ScopedTimer tm(ctx.timers, "reference impulsive run (BEM)");
+    JetParams q = params_from(ctx.cfg);
+    q.U0_m_per_s = U0_scene;
+    const JetResult ri = run_jet(q);
+    ctx.summary.set("vjet_over_U0_incompressible",
+                    ri.t_end_s > 0 ? ri.L_jet_m / ri.t_end_s / q.U0_m_per_s : 0.0);
+    ctx.summary.set("stop_reason_incompressible", ri.stop_reason);
+    ctx.log.info("reference impulsive run: V_jet/U0 = " +
+                 fmt(ri.L_jet_m / ri.t_end_s / q.U0_m_per_s) + " (" + ri.stop_reason + ")");
+  }
   h5.commit();
   xdmf.write(ctx.path("interface.xdmf"));
+  if (grid_frames > 0) grid_xdmf.write(ctx.path("velocity_grid.xdmf"));
   atomic_write(ctx.path("tip.csv"), [&](std::ostream& os) {
     os << "t_s,z_tip_m,u_tip_m_per_s,z_tip_over_R,u_tip_over_U0\n";
     os.precision(10);
@@ -159,6 +290,8 @@ void run(RunContext& ctx) {
   ctx.summary.set("contact_line_moves", r.contact_line_moves);
   ctx.summary.set("contact_line_height_final_m", r.z_cl_final_m);
   ctx.summary.set("output_frames", frame);
+  ctx.summary.set("velocity_grid_frames", grid_frames);
+  ctx.summary.set("contact_angle_limited_steps", r.contact_angle_limited);
   ctx.log.info("stop: " + r.stop_reason + " at t = " + fmt(r.t_end_s) + " s after " +
                std::to_string(r.steps) + " steps");
   ctx.log.info("apex jump f = " + fmt(r.apex_jump_over_U0) + ", V_jet/U0 = " + fmt(vjet / U0) +
@@ -204,6 +337,23 @@ void register_module(Registry& r) {
   s.integer("jet.max_steps", 200000, Range::closed(1, 100000000), "time-step limit");
   s.real("jet.output_interval_s", 0.5e-3, Range::nonnegative(),
          "interval of interface frames in interface.h5/.xdmf [s] (0 = none)");
+  s.string("jet.bottom_forcing", "impulse", {"impulse", "impact", "cavitation"},
+           "bottom forcing: impulse (instantaneous stop, phi = -U0 z at t = 0+), impact (the "
+           "tube deceleration a(t) of impact.model over its duration, rigid column) or cavitation "
+           "(a(t) plus the bottom cavity/cloud volume history of the 1-D column as a piston)");
+  s.real("jet.forcing_steps_per_impact", 40.0, Range::closed(4.0, 1e6),
+         "time steps per impact duration while the forcing acts [-]");
+  s.real("jet.piston_max_dt_s", 5e-6, Range::positive(),
+         "largest time step while the cavity piston of bottom_forcing = cavitation acts [s]");
+  s.boolean("jet.compare_with_impulse", true,
+            "with a non-impulsive forcing, also run the impulsive stop and write "
+            "vjet_over_U0_incompressible");
+  s.integer("jet.velocity_grid_r_cells", 12, Range::closed(0, 200),
+            "interior velocity grad(phi) on a regular (r, z) grid of this many cells across R "
+            "(square cells), in interface.h5 /velocity_grid_<frame> and velocity_grid.xdmf "
+            "(0 = none)");
+  s.string("jet.velocity_grid_frames", "initial", {"initial", "all"},
+           "velocity grid at t = 0+ only (initial) or at every interface frame (all)");
 
   Runner run_kind;
   run_kind.kind = "liquid.jet";

@@ -5,6 +5,9 @@ focusjet_add_gtest(NAME granular_engine_tests SOURCES engine_test.cpp LABELS ver
                    TIMEOUT 300)
 focusjet_add_gtest(NAME granular_chung_ooi_tests SOURCES chung_ooi_test.cpp LABELS verification
                    TIMEOUT 300)
+focusjet_add_gtest(NAME granular_converge_tests SOURCES converge_test.cpp LABELS verification
+                   TIMEOUT 120)
 if(TARGET focusjet)
   add_dependencies(granular_chung_ooi_tests focusjet)
+  add_dependencies(granular_converge_tests focusjet)
 endif()

@@ -4,5 +4,6 @@ focusjet_add_gtest(NAME granular_jet_observables_test SOURCES observables_test.c
                    LABELS unit TIMEOUT 60)
 focusjet_add_gtest(NAME granular_jet_protocol_test SOURCES protocol_test.cpp
                    LABELS verification TIMEOUT 300)
+# ~1.5 min on 2 loaded cores (settled beds cut from the baseline packing, 0.4 ms windows)
 focusjet_add_gtest(NAME granular_jet_validation_test SOURCES validation_test.cpp
-                   LABELS validation slow TIMEOUT 900)
+                   LABELS validation TIMEOUT 600)

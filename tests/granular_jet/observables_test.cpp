@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <random>
 
 #include "granular/protocol/schedule_wall.hpp"
@@ -84,6 +85,78 @@ TEST(Meniscus, CircleFitGivesContactAngle) {
   std::vector<std::pair<double, double>> flat;
   for (int b = 0; b < 10; ++b) flat.emplace_back((b + 0.5) * RT / 10, 1e-3);
   EXPECT_DOUBLE_EQ(fit_meniscus(flat, RT).contact_angle_deg, 90);
+}
+
+namespace {
+// A flat but rough surface at height H in a tube of radius R_T: a bulk below H - d and a top layer
+// of grains at uniformly random xy (one per d^2) and z = H - d U(0, 1): statistically the same at
+// every radius, so an unbiased profile estimator must give a flat h(r).
+void rough_flat_bed(double RT, double H, unsigned seed, std::vector<Vec3>& x,
+                    std::vector<double>& rad) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  x.clear();
+  const double rin = RT - 0.5 * kD;
+  const auto n_top = static_cast<int>(M_PI * rin * rin / (kD * kD));
+  for (int layer = 0; layer < 3; ++layer)  // bulk: three lower layers, not touching the top
+    for (int k = 0; k < n_top; ++k) {
+      double px, py;
+      do {
+        px = rin * (2 * u(rng) - 1), py = rin * (2 * u(rng) - 1);
+      } while (px * px + py * py > rin * rin);
+      x.push_back({px, py, H - kD * (2.5 + layer)});
+    }
+  for (int k = 0; k < n_top; ++k) {
+    double px, py;
+    do {
+      px = rin * (2 * u(rng) - 1), py = rin * (2 * u(rng) - 1);
+    } while (px * px + py * py > rin * rin);
+    x.push_back({px, py, H - 0.5 * kD - kD * u(rng)});
+  }
+  rad.assign(x.size(), 0.5 * kD);
+}
+}  // namespace
+
+// The flat-surface contact angle of session 1 (52.7 deg on a 10 d tube): the "highest grain top per
+// annulus" estimator takes the maximum over an area growing with r, so the outer bins of a flat
+// rough surface are higher by a fraction of d (E[max of n uniform] = 1 - 1/(n+1)) and the surface
+// looks concave; the equal-area cells remove that bias. Measured over 40 beds: the rise from the
+// axis bin to the wall bin is ~0 (within the sampling error) for the cells, clearly positive for
+// the annuli.
+TEST(Meniscus, FlatRoughSurfaceIsFlatWithEqualAreaCells) {
+  const double RT = 5 * kD, H = 1e-3;  // the 10 d tube of the small validation runs
+  const int n = 40;
+  double rise_cells = 0, rise_annuli = 0, rise_cells2 = 0;
+  std::vector<std::pair<double, double>> mean_cells;
+  for (int s = 0; s < n; ++s) {
+    std::vector<Vec3> x;
+    std::vector<double> rad;
+    rough_flat_bed(RT, H, 100u + static_cast<unsigned>(s), x, rad);
+    const auto pc = surface_profile_cells(x, rad, {}, kD, RT);
+    const auto pa = surface_profile(x, rad, {}, kD, RT);
+    const double rc = pc.back().second - pc.front().second;
+    rise_cells += rc / n;
+    rise_cells2 += rc * rc / n;
+    rise_annuli += (pa.back().second - pa.front().second) / n;
+    if (mean_cells.empty()) mean_cells.assign(pc.size(), {0, 0});
+    ASSERT_EQ(mean_cells.size(), pc.size());
+    for (std::size_t b = 0; b < pc.size(); ++b) {
+      mean_cells[b].first = pc[b].first;
+      mean_cells[b].second += pc[b].second / n;
+    }
+    // the median cell height is the top layer's upper part: within [H - d, H]
+    const double hm = surface_height_median(x, rad, {}, kD, RT);
+    EXPECT_GT(hm, H - kD);
+    EXPECT_LE(hm, H);
+  }
+  const double sd = std::sqrt((rise_cells2 - rise_cells * rise_cells) * n / (n - 1));
+  const double sem = sd / std::sqrt(static_cast<double>(n));  // standard error of the mean rise
+  std::printf(
+      "flat rough surface, 10 d tube: rise axis->wall %.3f d (cells, +-%.3f) %.3f d (annuli)\n",
+      rise_cells / kD, sem / kD, rise_annuli / kD);
+  EXPECT_LT(std::abs(rise_cells), 3 * sem + 0.02 * kD);  // flat within the sampling error
+  EXPECT_GT(rise_annuli, 0.2 * kD);                      // the old estimator's bias
+  EXPECT_GT(fit_meniscus(mean_cells, RT).contact_angle_deg, 75.0);
 }
 
 TEST(Packing, CoreFractionOfASimpleCubicLattice) {

@@ -139,8 +139,10 @@ TEST(JetProtocol, PressedCapIsReportedAndFallsBackToCarving) {
   c.meniscus = "hemisphere";
   c.meniscus_method = "press";
   c.press_speed_m_per_s = 1.0;
-  c.measurement_time_s = 1e-5;
-  c.vjet_window_s = 1e-5;
+  c.n_particles = 400;  // a bed deeper than the carved crater (200 grains: it reaches the floor)
+  // long enough for the stress wave to reach the bottom of the (robustly placed, deeper) crater
+  c.measurement_time_s = 5e-5;
+  c.vjet_window_s = 5e-5;
   JetProtocol p(c, scratch("press"));
   const JetResults r = p.run();
   // with a cap-wall gap of 0.02 R_T = 0.08 d the displaced grains cannot escape: the press jams

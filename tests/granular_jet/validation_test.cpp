@@ -1,7 +1,14 @@
-// Validation of the granular jet protocol on small beds (the paper's trends, Kobayashi, Pradipto &
-// Tagawa, "Granular focused jet"): a concave meniscus focuses the jet (V_jet/U0 clearly above the
-// flat surface's); I_m/I_b falls with the bed height L_G (Fig. 8). The numbers are printed for the
-// report. The paper-size runs (N = 10k/20k/35k) are the cases under cases/granular/.
+// Validation of the granular jet protocol on small settled beds (the paper's trends, Kobayashi,
+// Pradipto & Tagawa, "Granular focused jet"): a concave meniscus focuses the jet (V_jet/U0 clearly
+// above the flat surface's); I_m/I_b < 1 and falling with the bed height L_G (Fig. 8).
+//
+// Beds: the LIGGGHTS baseline's settled N = 10000 packing (20 d tube, core packing fraction 0.57,
+// ../shared/anchors/dem-baseline/data) cut at a height (granular_jet.packing_max_height_m): settled
+// beds of any L_G up to 32 d without a settle stage. The window (0.4 ms) is many stress-wave
+// transit times (measured wave speed ~50-60 m/s: ~12 us through a 16 d bed), so the wave has
+// reached the meniscus and the tip has reached its rise speed (session 1's 0.3 ms on 487-800
+// lattice-settled grains left the beds loose, phi ~0.52, and the impact spent the window compacting
+// them). The numbers are printed for docs/granular_jet.md.
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -15,6 +22,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
+const fs::path kPacking =
+    fs::path(FOCUSJET_SOURCE_DIR) / "../shared/anchors/dem-baseline/data/settled_N10000.data.gz";
+
 fs::path scratch(const std::string& name) {
   const fs::path p = fs::path(FOCUSJET_BINARY_DIR) / "test-scratch" / "granular_jet_val" / name;
   fs::remove_all(p);
@@ -22,19 +32,18 @@ fs::path scratch(const std::string& name) {
   return p;
 }
 
-JetConfig small(int n) {
+/// The cut baseline bed: 20 d tube, bed of height cut_d grain diameters, tube frame, H = 30 mm.
+JetConfig cut_bed(double cut_d) {
   JetConfig c;
-  c.n_particles = n;
-  c.tube_diameter_m = 10 * 45e-6;
-  c.settle_youngs_modulus_Pa = 1e6;
-  c.settle_rms_speed_m_per_s = 2e-3;
-  c.settle_min_time_s = 6e-3;
-  c.settle_max_time_s = 0.03;
-  c.relax_min_time_s = 2e-4;
-  c.relax_max_time_s = 1e-3;
-  c.measurement_time_s = 3e-4;
-  c.vjet_window_s = 3e-4;
-  c.sample_interval_s = 5e-6;
+  c.packing_file = kPacking.string();
+  c.packing_max_height_m = cut_d * c.diameter_m;
+  c.tube_diameter_m = 0.9e-3;
+  c.relax_min_time_s = 1e-4;
+  c.relax_max_time_s = 1e-4;
+  c.relax_rms_speed_m_per_s = 0;  // fixed time, as the baseline's 4000-step hold
+  c.measurement_time_s = 4e-4;
+  c.vjet_window_s = 4e-4;
+  c.sample_interval_s = 2e-6;
   return c;
 }
 
@@ -46,8 +55,10 @@ JetResults run(JetConfig c, const std::string& name) {
 }  // namespace
 
 TEST(JetValidation, ConcaveMeniscusJetsFasterThanFlat) {
-  JetConfig c = small(800);
+  if (!fs::exists(kPacking)) GTEST_SKIP() << "baseline packing not found: " << kPacking;
+  JetConfig c = cut_bed(16);
   c.meniscus = "hemisphere";
+  c.crater_contact_angle_deg = 30;  // the paper's meniscus: meets the wall at ~30 deg
   const JetResults h = run(c, "curved");
   JetConfig f = c;
   f.meniscus = "flat";
@@ -55,25 +66,61 @@ TEST(JetValidation, ConcaveMeniscusJetsFasterThanFlat) {
   const JetResults fl = run(f, "flat");
   const double U0 = c.U0_m_per_s;
   std::printf(
-      "N %zu/%zu: V_jet/U0 curved %.3f flat %.3f (window %.1e s); I_m/I_b %.3f %.3f; "
-      "contact angle %.1f / %.1f deg; phi %.3f\n",
+      "L_G 16 d (N %zu/%zu): V_jet/U0 curved %.3f flat %.3f (window %.1e s; pre-impact frame "
+      "%.3f / %.3f); bed mean v_z at the end %.3f / %.3f U0; contact angle %.1f / %.1f deg; "
+      "wave speed %.1f / %.1f m/s (chain estimate %.1f), arrival %.2e / %.2e s; phi %.3f\n",
       h.n_particles, fl.n_particles, h.vjet_m_per_s / U0, fl.vjet_m_per_s / U0, c.vjet_window_s,
-      h.impulse_ratio, fl.impulse_ratio, h.meniscus.contact_angle_deg,
-      fl.meniscus.contact_angle_deg, h.packing_fraction);
-  EXPECT_GT(h.vjet_m_per_s / U0, fl.vjet_m_per_s / U0 + 0.1);
-  EXPECT_LT(h.meniscus.contact_angle_deg, 60.0);   // the carved crater is curved
-  EXPECT_GT(fl.meniscus.contact_angle_deg, 60.0);  // the flat surface is not
+      1 + h.vjet_m_per_s / U0, 1 + fl.vjet_m_per_s / U0, h.bed_mean_vz_end_m_per_s / U0,
+      fl.bed_mean_vz_end_m_per_s / U0, h.meniscus.contact_angle_deg, fl.meniscus.contact_angle_deg,
+      h.wave_speed_m_per_s, fl.wave_speed_m_per_s, h.wave_speed_estimate_m_per_s, h.t_arrival_s,
+      fl.t_arrival_s, fl.packing_fraction);
+  // the prepared surfaces: the crater meets the wall near its imposed 30 deg, the cut bed is flat
+  // (90 deg for a smooth plane; a rough surface of 20 d scatters by ~10 deg)
+  EXPECT_NEAR(h.meniscus.contact_angle_deg, 30.0, 10.0);
+  EXPECT_GT(fl.meniscus.contact_angle_deg, 70.0);
+  // a settled bed (the baseline's core packing fraction 0.568-0.572)
+  EXPECT_NEAR(fl.packing_fraction, 0.57, 0.02);
+  // the stress wave crossed the bed early in the window: V_jet measures the developed jet
+  EXPECT_LT(h.t_arrival_s, 0.1 * c.vjet_window_s);
+  EXPECT_LT(fl.t_arrival_s, 0.1 * c.vjet_window_s);
+  // its speed is of the order of the Hertzian-chain estimate (a 3D packing is slower)
+  EXPECT_GT(fl.wave_speed_m_per_s, 0.3 * fl.wave_speed_estimate_m_per_s);
+  EXPECT_LT(fl.wave_speed_m_per_s, 1.5 * fl.wave_speed_estimate_m_per_s);
+  // focusing: the curved surface's tip rises clearly faster than the flat surface's, and faster
+  // than its own bed (the flat tip rises with the rebounding bed plus the top layer's spall)
+  EXPECT_GT(h.vjet_m_per_s / U0, fl.vjet_m_per_s / U0 + 0.05);
+  EXPECT_GT((h.vjet_m_per_s - h.bed_mean_vz_end_m_per_s) / U0,
+            (fl.vjet_m_per_s - fl.bed_mean_vz_end_m_per_s) / U0 + 0.05);
   EXPECT_EQ(h.lost, 0);
+  EXPECT_EQ(fl.lost, 0);
 }
 
-TEST(JetValidation, ImpulseRatioFallsWithFillHeight) {
-  JetConfig a = small(500);
-  a.meniscus = "flat";
-  JetConfig b = small(1500);
-  b.meniscus = "flat";
-  const JetResults ra = run(a, "short_bed"), rb = run(b, "tall_bed");
-  std::printf("L_G %.3e m: I_m/I_b %.3f;  L_G %.3e m: I_m/I_b %.3f\n", ra.fill_height_m,
-              ra.impulse_ratio, rb.fill_height_m, rb.impulse_ratio);
-  EXPECT_GT(rb.fill_height_m, 2 * ra.fill_height_m);
-  EXPECT_LT(rb.impulse_ratio, ra.impulse_ratio);
+TEST(JetValidation, ImpulseRatioBelowOneAndFallingWithFillHeight) {
+  if (!fs::exists(kPacking)) GTEST_SKIP() << "baseline packing not found: " << kPacking;
+  // flat beds of 8, 16 and 32 d (the whole packing) cut from one settled packing; the impulse is
+  // integrated to the wave's arrival at the surface (< 40 us even at 32 d), so 0.1 ms suffice
+  std::vector<double> LG, ratio;
+  for (double cut : {8.0, 16.0, 40.0}) {
+    JetConfig c = cut_bed(cut);
+    c.meniscus = "flat";
+    c.relax_min_time_s = c.relax_max_time_s = 5e-5;
+    c.measurement_time_s = c.vjet_window_s = 1e-4;
+    c.write_checkpoints = false;
+    const JetResults r = run(c, "flat_" + std::to_string(static_cast<int>(cut)) + "d");
+    std::printf(
+        "flat bed L_G %.3e m (%.1f d, N %zu): I_m/I_b %.4f, arrival %.2e s, wave %.1f m/s\n",
+        r.fill_height_m, r.fill_height_m / c.diameter_m, r.n_particles, r.impulse_ratio,
+        r.t_arrival_s, r.wave_speed_m_per_s);
+    LG.push_back(r.fill_height_m);
+    ratio.push_back(r.impulse_ratio);
+  }
+  for (std::size_t k = 0; k < LG.size(); ++k) {
+    EXPECT_GT(ratio[k], 0.0);
+    EXPECT_LT(ratio[k], 1.0);
+    if (k > 0) {
+      EXPECT_GT(LG[k], 1.5 * LG[k - 1]);
+      EXPECT_LT(ratio[k], ratio[k - 1])
+          << "I_m/I_b did not fall from L_G " << LG[k - 1] << " to " << LG[k];
+    }
+  }
 }

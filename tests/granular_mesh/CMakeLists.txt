@@ -5,6 +5,8 @@ if(TARGET focusjet_granular_mesh)
                      SOURCES mesh_plane_test.cpp mesh_box_test.cpp mesh_tube_test.cpp
                              mesh_motion_test.cpp
                      LABELS verification TIMEOUT 120 LIBS focusjet_granular_mesh)
+  focusjet_add_gtest(NAME mesh_near_wall_tests SOURCES mesh_near_wall_test.cpp
+                     LABELS verification TIMEOUT 120 LIBS focusjet_granular_mesh)
   focusjet_add_gtest(NAME mesh_io_tests
                      SOURCES mesh_stl_test.cpp mesh_lammps_data_test.cpp
                      LABELS unit TIMEOUT 120 LIBS focusjet_granular_mesh ZLIB::ZLIB)

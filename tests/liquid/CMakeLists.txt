@@ -9,4 +9,4 @@ if(FOCUSJET_WITH_PETSC)
   focusjet_add_gtest(NAME liquid_petsc_test SOURCES petsc_test.cpp LABELS verification TIMEOUT 300)
 endif()
 focusjet_add_gtest(NAME liquid_extreme_slow_test SOURCES extreme_slow_test.cpp
-                   LABELS slow TIMEOUT 1800)
+                   LABELS verification slow TIMEOUT 1800)

@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <string>
 
 #include "liquid/impulse.hpp"
 #include "liquid/series.hpp"
@@ -112,6 +113,26 @@ TEST(LiquidFem, EnergyGreenIdentity) {
   const auto s = solve_impulse(col, MeshParams{2, 0.05, 0.99, 0.15}, {});
   EXPECT_NEAR(s.energy_m3, bottom_moment(s.mesh, s.fem.u), 1e-9 * s.energy_m3);
   EXPECT_GT(s.energy_m3, 0.5 * 2.0);  // focusing adds kinetic energy over the flat column
+}
+
+// The convergence study (focusjet converge) against the independent collocation, theta = 0: the
+// P2 surface-velocity profile converges at P2's max-norm flux rate (2; pre-asymptotic 1.7 between
+// h = 0.05 and 0.025 R, docs/liquid.md), the error away from the contact line (r <= 0.9 R) is no
+// larger than on the whole surface, and f converges faster (graded apex).
+TEST(LiquidFem, ConvergeStudyProfileRate) {
+  auto p = spherical_cap(1.0, 0.0);
+  const Column col{p.get(), 4.633803};
+  double fref = 0;
+  std::string what;
+  const auto rows = converge_study(col, MeshParams{2, 0.05, 0.99, 0.15}, {}, 0, 2, &fref, &what);
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_NE(what.find("collocation"), std::string::npos);
+  EXPECT_NEAR(fref, MeniscusCollocation(col, 100).focusing_factor(), 1e-10);
+  const double rate_profile = std::log2(rows[0].err_profile / rows[1].err_profile);
+  const double rate_f = std::log2(rows[0].err_f / rows[1].err_f);
+  EXPECT_GT(rate_profile, 1.5);
+  EXPECT_GT(rate_f, rate_profile);
+  for (const auto& r : rows) EXPECT_LE(r.err_profile_inner, r.err_profile);
 }
 
 // (d) curved meniscus: FEM against the independent Bessel collocation, 1e-4 in f, for theta in

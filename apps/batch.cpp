@@ -1,0 +1,109 @@
+// focusjet: batches of child runs (see batch.hpp).
+#include "apps/batch.hpp"
+
+#include <sys/prctl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <csignal>
+#include <fstream>
+
+#include "common/parallel.hpp"
+
+namespace fj {
+
+namespace {
+
+/// Runs `focusjet run` as a child process; returns its exit code.
+int run_child(const BatchJob& j, int threads) {
+  std::vector<std::string> args = {
+      "/proc/self/exe",       "-q", "run", j.case_file.string(), "-o", j.dir.string(), "--threads",
+      std::to_string(threads)};
+  for (const auto& s : j.sets) {
+    args.push_back("--set");
+    args.push_back(s);
+  }
+  const pid_t pid = ::fork();
+  if (pid < 0) throw std::runtime_error("batch: fork failed");
+  if (pid == 0) {
+    ::prctl(PR_SET_PDEATHSIG, SIGKILL);  // a killed batch takes its running job with it
+    std::vector<char*> argv;
+    for (auto& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    // The child is a plain serial run: hide the MPI launcher's environment from it.
+    for (const char* v : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_RANK"}) ::unsetenv(v);
+    ::execv("/proc/self/exe", argv.data());
+    ::_exit(127);
+  }
+  int st = 0;
+  ::waitpid(pid, &st, 0);
+  return WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
+}
+
+}  // namespace
+
+bool finished_ok(const fs::path& dir, nlohmann::json& out) {
+  std::ifstream in(dir / "summary.json");
+  if (!in) return false;
+  try {
+    in >> out;
+  } catch (...) {
+    return false;
+  }
+  return out.value("status", "") == "ok";
+}
+
+std::vector<BatchResult> run_batch(const std::vector<BatchJob>& jobs, int threads, RunContext& ctx,
+                                   BatchCounts* counts) {
+  const int rank = par::rank(), nranks = par::size();
+  std::vector<BatchResult> res(jobs.size());
+  // Every rank decides what is left to do from the same state of the disk.
+  std::vector<std::size_t> todo;
+  for (std::size_t i = 0; i < jobs.size(); ++i) {
+    if (finished_ok(jobs[i].dir, res[i].summary))
+      res[i].status = "reused";
+    else
+      todo.push_back(i);
+  }
+  par::barrier();
+  // code + 1 for the jobs this rank ran (0 = not this rank's), summed over the ranks.
+  std::vector<long long> codes(jobs.size(), 0);
+  std::int64_t mine = 0, done = 0;
+  for (std::size_t k = 0; k < todo.size(); ++k)
+    if (static_cast<int>(k % static_cast<std::size_t>(nranks)) == rank) ++mine;
+  Progress prog(ctx.log, "batch", 0.0, mine);
+  for (std::size_t k = 0; k < todo.size(); ++k) {
+    if (static_cast<int>(k % static_cast<std::size_t>(nranks)) != rank) continue;
+    const std::size_t i = todo[k];
+    {
+      ScopedTimer t(ctx.timers, "runs");
+      ctx.log.info("run " + jobs[i].name + " -> " + jobs[i].dir.string());
+      codes[i] = run_child(jobs[i], threads) + 1;
+    }
+    if (codes[i] != 1)
+      ctx.log.warn("run " + jobs[i].name + " failed with exit code " +
+                   std::to_string(codes[i] - 1) + "; see " + (jobs[i].dir / "log.txt").string());
+    prog.update(++done, 0.0);
+  }
+  prog.finish(mine, 0.0);
+  codes = par::allreduce_sum(codes);  // also the barrier: every rank has finished its share
+  BatchCounts c;
+  for (std::size_t i = 0; i < jobs.size(); ++i) {
+    if (res[i].status == "reused") {
+      ++c.reused;
+      continue;
+    }
+    ++c.ran;
+    const int code = static_cast<int>(codes[i] - 1);
+    if (code == 0 && finished_ok(jobs[i].dir, res[i].summary)) {
+      res[i].status = "ok";
+    } else {
+      ++c.failed;
+      res[i].status = "failed (exit " + std::to_string(code) + ")";
+    }
+  }
+  if (counts) *counts = c;
+  return res;
+}
+
+}  // namespace fj

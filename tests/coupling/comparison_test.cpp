@@ -1,0 +1,148 @@
+// The comparison study (run.kind = "comparison", apps/comparison.hpp): killed at random points and
+// started again it finishes with exactly the tables of an uninterrupted study; 2 MPI ranks give
+// the tables of 1; bad input is refused before any run; `focusjet figures` draws from it.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <random>
+#include <thread>
+
+#include "tests/support/run_binary.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using fj::test::read_file;
+using fj::test::run_focusjet;
+using fj::test::source_path;
+
+const std::string kCase = source_path("tests/cases/comparison_tiny.toml");
+
+bool run_and_kill(const fs::path& dir, int ms) {
+  const std::string bin = std::string(FOCUSJET_BINARY_DIR) + "/focusjet";
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    ::execl(bin.c_str(), bin.c_str(), "-q", "--threads", "1", "run", kCase.c_str(), "-o",
+            dir.c_str(), nullptr);
+    ::_exit(127);
+  }
+  for (int t = 0; t < ms; t += 5) {
+    int st = 0;
+    if (::waitpid(pid, &st, WNOHANG) == pid) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  ::kill(pid, SIGKILL);
+  int st = 0;
+  ::waitpid(pid, &st, 0);
+  return true;
+}
+
+/// The reference study, run once for all tests.
+const fs::path& reference() {
+  static const fs::path ref = [] {
+    const auto d = fj::test::scratch_dir("comparison_ref");
+    const auto r = run_focusjet("-q --threads 1 run " + kCase + " -o " + d.string());
+    EXPECT_EQ(r.code, 0) << r.err;
+    return d;
+  }();
+  return ref;
+}
+
+TEST(Comparison, TablesHaveBothMediaAndTheFieldComparison) {
+  const auto& ref = reference();
+  const std::string table = read_file(ref / "comparison.csv");
+  for (const char* run : {"liquid_LG25_H30", "liquid_LG40_H30", "liquid_LG25_H70", "field_LG25",
+                          "field_LG40", "granular_LG25_H30_d45_r00", "granular_LG40_H30_d45_r00",
+                          "granular_LG25_H70_d45_r00", "granular_LG40_H70_d45_r00"})
+    EXPECT_NE(table.find(std::string("\n") + run + ","), std::string::npos) << run << "\n" << table;
+  EXPECT_EQ(table.find("failed"), std::string::npos) << table;
+  EXPECT_TRUE(fs::exists(ref / "field_comparison_LG25.csv"));
+  const std::string s = read_file(ref / "summary.json");
+  EXPECT_NE(s.find("\"field_correlation\""), std::string::npos) << s;
+  EXPECT_NE(s.find("\"comparison_runs_failed\": 0"), std::string::npos) << s;
+  // The run at the second drop height starts from the packing prepared at the first, so both
+  // impacts start from the same grains (comparison.reuse_packing).
+  const std::string log = read_file(ref / "runs" / "granular_LG25_H70_d45_r00" / "log.txt");
+  EXPECT_NE(log.find("restarted from"), std::string::npos) << log;
+  EXPECT_NE(log.find("granular_LG25_H30_d45_r00/checkpoints/4_withdraw.restart"), std::string::npos)
+      << log;
+}
+
+TEST(Comparison, ResumesAfterRandomKillsAndMatchesUninterrupted) {
+  const auto& ref = reference();
+  const auto dir = fj::test::scratch_dir("comparison_killed");
+  std::mt19937 rng(20261215);
+  std::uniform_int_distribution<int> delay(300, 2500);
+  int kills = 0;
+  for (int attempt = 0; attempt < 5; ++attempt) kills += run_and_kill(dir, delay(rng)) ? 1 : 0;
+  EXPECT_GE(kills, 1) << "the study was never interrupted; the test proves nothing";
+  const auto fin = run_focusjet("-q --threads 1 run " + kCase + " -o " + dir.string());
+  ASSERT_EQ(fin.code, 0) << fin.err;
+  for (const char* f : {"comparison.csv", "comparison_stats.csv"})
+    EXPECT_EQ(read_file(dir / f), read_file(ref / f)) << f;
+  EXPECT_EQ(read_file(dir / "summary.json").find("\"comparison_runs_reused\": 0,"),
+            std::string::npos);
+}
+
+TEST(Comparison, TooManyGrainsIsRefusedNamingTheKey) {
+  const auto r = run_focusjet("check " + kCase + " --set comparison.dem_max_particles=60");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("comparison.dem_max_particles"), std::string::npos) << r.err;
+}
+
+TEST(Comparison, BaseCaseOfTheWrongKindIsRefused) {
+  const auto r = run_focusjet(
+      "check " + kCase + " --set comparison.granular_case=" + source_path("cases/liquid/jet.toml"));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("granular.jet"), std::string::npos) << r.err;
+}
+
+#ifdef FOCUSJET_TEST_MPIEXEC
+TEST(Comparison, TwoMpiRanksGiveTheTablesOfOne) {
+  const auto& ref = reference();
+  const auto dir = fj::test::scratch_dir("comparison_mpi");
+  const std::string cmd =
+      "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 "
+      "OMPI_MCA_mpi_warn_on_fork=0 " FOCUSJET_TEST_MPIEXEC " -np 2 --oversubscribe " +
+      std::string(FOCUSJET_BINARY_DIR) + "/focusjet -q --threads 1 run " + kCase + " -o " +
+      dir.string() + " > " + (dir / "mpi.out").string() + " 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << read_file(dir / "mpi.out");
+  for (const char* f : {"comparison.csv", "comparison_stats.csv"})
+    EXPECT_EQ(read_file(dir / f), read_file(ref / f)) << f;
+  // Both ranks ran a share: rank 1 logged its own runs.
+  const std::string log1 = read_file(dir / "log.rank1.txt");
+  EXPECT_NE(log1.find("run "), std::string::npos) << log1;
+  const std::string log0 = read_file(dir / "log.txt");
+  EXPECT_NE(log0.find("2 rank(s)"), std::string::npos) << log0;
+}
+
+TEST(Comparison, NonBatchRunUnderMpiIsRefused) {
+  const auto dir = fj::test::scratch_dir("mpi_refused");
+  const std::string cmd =
+      "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 " FOCUSJET_TEST_MPIEXEC
+      " -np 2 --oversubscribe " +
+      std::string(FOCUSJET_BINARY_DIR) + "/focusjet -q run " + source_path("cases/demo.toml") +
+      " -o " + dir.string() + " > " + (dir / "mpi.out").string() + " 2>&1";
+  EXPECT_NE(std::system(cmd.c_str()), 0);
+  EXPECT_NE(read_file(dir / "mpi.out").find("without mpirun"), std::string::npos)
+      << read_file(dir / "mpi.out");
+}
+#endif
+
+TEST(Figures, TinyStudyGivesTheFiguresAndTheReport) {
+  const auto dir = fj::test::scratch_dir("figures_tiny");
+  const auto r =
+      run_focusjet("-q --threads 1 figures --quick --case " + kCase + " -o " + dir.string());
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  for (const char* f : {"fig3.png", "fig3.svg", "fig5.png", "fig7.png", "fig8.png",
+                        "fig_liquid_contact_angle.png", "report.md"})
+    EXPECT_TRUE(fs::exists(dir / f)) << f;
+  const std::string rep = read_file(dir / "report.md");
+  EXPECT_NE(rep.find("| claim | focusjet | verdict |"), std::string::npos) << rep;
+  EXPECT_NE(rep.find("liquid alpha ~ 1.95"), std::string::npos) << rep;
+  EXPECT_NE(r.out.find("expected run time"), std::string::npos) << r.out;
+}
+
+}  // namespace

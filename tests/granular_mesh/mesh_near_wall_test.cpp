@@ -1,0 +1,125 @@
+// The engine's near-wall list (granular/system.hpp): a grain queries only the walls it was within
+// reach of at the last list build. The list is a superset of the walls a grain can touch, so the
+// run must be bitwise the same as with every grain querying every wall on every step
+// (SystemParams::near_wall_list = false), for static and for translating walls (mesh and analytic),
+// while interior grains are really left out of the list.
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <memory>
+#include <random>
+#include <vector>
+
+#include "granular/mesh/builders.hpp"
+#include "granular/mesh/triangle_mesh_wall.hpp"
+#include "granular/system.hpp"
+#include "granular/walls.hpp"
+
+namespace fj::dem::mesh {
+namespace {
+
+constexpr double kR = 22.5e-6;
+
+struct BoxRun {
+  std::vector<Vec3> x, v, w;
+  std::int64_t rebuilds = 0, near_builds = 0;
+  std::size_t listed = 0, max_contacts = 0, n = 0, n_walls = 0;
+};
+
+// nside^3 grains on a jittered lattice in a box, random grain velocities up to vel, gravity
+// along -z. lid_v_m_per_s < 0: the box is one radius taller and closes on the grains: the whole
+// mesh box translates down at lid_v (its side faces slide past the grains), or, with planes, the
+// top plane alone does.
+BoxRun run_box(bool mesh_walls, bool near, double lid_v_m_per_s, int steps, double vel = 0.3) {
+  Material m;
+  m.restitution = 0.5;
+  SystemParams prm;
+  prm.model = "hertz/mindlin/epsd2/none";
+  prm.gravity_m_per_s2 = {0, 0, -9.81};
+  prm.dt_s = 0.05 * rayleigh_time_s(m, kR);
+  prm.near_wall_list = near;
+  System s(prm);
+  s.add_material(m);
+  const int nside = 8;
+  const double a = 2.05 * kR, L = nside * a;
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<double> u(-1, 1);
+  std::uint64_t id = 0;
+  for (int i = 0; i < nside; ++i)
+    for (int j = 0; j < nside; ++j)
+      for (int k = 0; k < nside; ++k)
+        s.add_particle(id++, {(i + 0.5) * a, (j + 0.5) * a, (k + 0.5) * a},
+                       vel * Vec3{u(rng), u(rng), u(rng)},
+                       (vel / kR) * Vec3{u(rng), u(rng), u(rng)}, kR * (1 + 0.01 * u(rng)), 0);
+  const Vec3 lo{0, 0, 0}, hi{L, L, L + (lid_v_m_per_s < 0 ? kR : 0.0)};
+  const Vec3 lid_v{0, 0, lid_v_m_per_s};
+  if (mesh_walls) {
+    MeshWallOptions o;
+    o.velocity_m_per_s = lid_v;
+    s.add_wall(std::make_unique<TriangleMeshWall>(box(lo, hi, 3), o));
+  } else {
+    s.add_wall(std::make_unique<PlaneWall>(lo, Vec3{1, 0, 0}));
+    s.add_wall(std::make_unique<PlaneWall>(lo, Vec3{0, 1, 0}));
+    s.add_wall(std::make_unique<PlaneWall>(lo, Vec3{0, 0, 1}));
+    s.add_wall(std::make_unique<PlaneWall>(hi, Vec3{-1, 0, 0}));
+    s.add_wall(std::make_unique<PlaneWall>(hi, Vec3{0, -1, 0}));
+    s.add_wall(std::make_unique<PlaneWall>(hi, Vec3{0, 0, -1}, lid_v));
+  }
+  s.init();
+  BoxRun r;
+  r.listed = s.near_w.size();
+  for (int k = 0; k < steps; ++k) {
+    s.step();
+    std::size_t c = 0;
+    for (const auto& h : s.wall_hist) c += static_cast<std::size_t>(h.n);
+    r.max_contacts = std::max(r.max_contacts, c);
+  }
+  r.x = s.p.x_m;
+  r.v = s.p.v_m_per_s;
+  r.w = s.p.w_rad_s;
+  r.rebuilds = s.rebuilds;
+  r.near_builds = s.near_builds;
+  r.n = s.p.size();
+  r.n_walls = s.walls.size();
+  return r;
+}
+
+bool same_bits(const std::vector<Vec3>& a, const std::vector<Vec3>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(Vec3)) == 0;
+}
+
+void expect_same(const BoxRun& on, const BoxRun& off, std::size_t listed_on) {
+  EXPECT_TRUE(same_bits(on.x, off.x));
+  EXPECT_TRUE(same_bits(on.v, off.v));
+  EXPECT_TRUE(same_bits(on.w, off.w));
+  EXPECT_EQ(on.rebuilds, off.rebuilds);
+  EXPECT_GT(on.max_contacts, 20u) << "grains must hit the walls";
+  // with near_wall_list off every grain lists every wall; on, at the start only the outer layer
+  // (centres 0.025 r + 1 % radius jitter from the wall, the next layer 2.05 r farther)
+  EXPECT_EQ(off.listed, off.n * off.n_walls);
+  EXPECT_EQ(on.listed, listed_on);
+}
+
+TEST(NearWallList, StaticMeshBoxBitwiseEqualToQueryingEveryWall) {
+  const BoxRun on = run_box(true, true, 0, 1500), off = run_box(true, false, 0, 1500);
+  expect_same(on, off, 8 * 8 * 8 - 6 * 6 * 6);  // one mesh: the grains of the outer layer
+  EXPECT_GT(on.rebuilds, 2) << "grains must move by more than the skin";
+}
+
+TEST(NearWallList, TranslatingMeshBoxClosingOnTheGrainsBitwiseEqual) {
+  const BoxRun on = run_box(true, true, -2.0, 1500, 0.05),
+               off = run_box(true, false, -2.0, 1500, 0.05);
+  expect_same(on, off, 8 * 8 * 8 - 7 * 6 * 6);  // the top layer is a radius off the lid
+  // the list was refreshed because the walls moved, not only at neighbour rebuilds
+  EXPECT_GT(on.near_builds, on.rebuilds + 2);
+}
+
+TEST(NearWallList, LidPlaneClosingOnTheGrainsBitwiseEqual) {
+  const BoxRun on = run_box(false, true, -2.0, 1500, 0.05),
+               off = run_box(false, false, -2.0, 1500, 0.05);
+  expect_same(on, off, 5 * 8 * 8);  // one face layer for each plane but the lid
+  EXPECT_GT(on.near_builds, on.rebuilds + 2);
+}
+
+}  // namespace
+}  // namespace fj::dem::mesh
