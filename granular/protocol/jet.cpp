@@ -14,6 +14,7 @@
 
 #include "common/error.hpp"
 #include "granular/mesh/lammps_data.hpp"
+#include "granular/protocol/util.hpp"
 #include "granular/walls.hpp"
 
 namespace fj::dem::protocol {
@@ -38,22 +39,6 @@ void from_json_sched(const json& a, MotionSchedule& s) {
                           {g[1].get<double>(), g[2].get<double>(), g[3].get<double>()},
                           {g[4].get<double>(), g[5].get<double>(), g[6].get<double>()},
                           g[7].get<bool>()});
-}
-
-std::string fmt(double x, int prec = 4) {
-  std::ostringstream o;
-  o << std::setprecision(prec) << x;
-  return o.str();
-}
-
-double rms_speed(const System& s) {
-  double m = 0, e = 0;
-  for (std::size_t i = 0; i < s.p.size(); ++i) {
-    if (s.p.lost[i]) continue;
-    m += s.p.m_kg[i];
-    e += s.p.m_kg[i] * norm2(s.p.v_m_per_s[i]);
-  }
-  return m > 0 ? std::sqrt(e / m) : 0.0;
 }
 
 }  // namespace

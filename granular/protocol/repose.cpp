@@ -12,27 +12,12 @@
 #include "common/error.hpp"
 #include "granular/protocol/observables.hpp"
 #include "granular/protocol/schedule_wall.hpp"
+#include "granular/protocol/util.hpp"
 #include "granular/system.hpp"
 
 namespace fj::dem::protocol {
 
 namespace {
-
-std::string fmt(double x, int prec = 4) {
-  std::ostringstream o;
-  o << std::setprecision(prec) << x;
-  return o.str();
-}
-
-double rms_speed(const System& s) {
-  double m = 0, e = 0;
-  for (std::size_t i = 0; i < s.p.size(); ++i) {
-    if (s.p.lost[i]) continue;
-    m += s.p.m_kg[i];
-    e += s.p.m_kg[i] * norm2(s.p.v_m_per_s[i]);
-  }
-  return m > 0 ? std::sqrt(e / m) : 0.0;
-}
 
 /// Steps until rms < thr (after t_min, checked every `every` steps) or t_max; returns the steps.
 std::int64_t run_until(System& s, double t_min, double t_max, double thr, int every,

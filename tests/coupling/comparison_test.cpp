@@ -21,22 +21,7 @@ using fj::test::source_path;
 const std::string kCase = source_path("tests/cases/comparison_tiny.toml");
 
 bool run_and_kill(const fs::path& dir, int ms) {
-  const std::string bin = std::string(FOCUSJET_BINARY_DIR) + "/focusjet";
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    ::execl(bin.c_str(), bin.c_str(), "-q", "--threads", "1", "run", kCase.c_str(), "-o",
-            dir.c_str(), nullptr);
-    ::_exit(127);
-  }
-  for (int t = 0; t < ms; t += 5) {
-    int st = 0;
-    if (::waitpid(pid, &st, WNOHANG) == pid) return false;
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
-  ::kill(pid, SIGKILL);
-  int st = 0;
-  ::waitpid(pid, &st, 0);
-  return true;
+  return fj::test::run_and_kill({"-q", "--threads", "1", "run", kCase, "-o", dir.string()}, ms);
 }
 
 /// The reference study, run once for all tests.

@@ -20,22 +20,8 @@ using fj::test::source_path;
 /// Starts `focusjet -q sweep CASE -o DIR` and SIGKILLs it after `ms` milliseconds (if still
 /// running). Returns true if it was killed.
 bool run_and_kill(const fs::path& dir, int ms) {
-  const std::string bin = std::string(FOCUSJET_BINARY_DIR) + "/focusjet";
-  const std::string cse = source_path("cases/sweep_demo.toml");
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    ::execl(bin.c_str(), bin.c_str(), "-q", "sweep", cse.c_str(), "-o", dir.c_str(), nullptr);
-    ::_exit(127);
-  }
-  for (int t = 0; t < ms; t += 5) {
-    int st = 0;
-    if (::waitpid(pid, &st, WNOHANG) == pid) return false;
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
-  ::kill(pid, SIGKILL);
-  int st = 0;
-  ::waitpid(pid, &st, 0);
-  return true;
+  return fj::test::run_and_kill(
+      {"-q", "sweep", source_path("cases/sweep_demo.toml"), "-o", dir.string()}, ms);
 }
 
 TEST(Sweep, ResumesAfterRandomKillsAndMatchesUninterrupted) {

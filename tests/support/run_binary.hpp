@@ -1,6 +1,7 @@
 // Test support: run the focusjet executable and capture exit code, stdout and stderr.
 #pragma once
 
+#include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -9,6 +10,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 namespace fj::test {
 
@@ -46,6 +48,31 @@ inline BinaryResult run_focusjet(const std::string& args) {
   r.err = read_file(dir / "err");
   std::filesystem::remove_all(dir);
   return r;
+}
+
+/// Starts `build/focusjet <argv...>` and SIGKILLs it after `ms` milliseconds if it is still
+/// running. Returns true if it was killed (the resume tests kill studies at random points).
+inline bool run_and_kill(const std::vector<std::string>& argv, int ms) {
+  const std::string bin = std::string(FOCUSJET_BINARY_DIR) + "/focusjet";
+  std::vector<std::string> args = {bin};
+  args.insert(args.end(), argv.begin(), argv.end());
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    std::vector<char*> a;
+    for (auto& s : args) a.push_back(s.data());
+    a.push_back(nullptr);
+    ::execv(bin.c_str(), a.data());
+    ::_exit(127);
+  }
+  for (int t = 0; t < ms; t += 5) {
+    int st = 0;
+    if (::waitpid(pid, &st, WNOHANG) == pid) return false;
+    ::usleep(5000);
+  }
+  ::kill(pid, SIGKILL);
+  int st = 0;
+  ::waitpid(pid, &st, 0);
+  return true;
 }
 
 inline std::string source_path(const std::string& rel) {

@@ -1,0 +1,31 @@
+// focusjet granular/protocol: small helpers shared by the protocol's run kinds (jet, repose).
+#pragma once
+
+#include <cmath>
+#include <iomanip>
+#include <sstream>
+#include <string>
+
+#include "granular/system.hpp"
+
+namespace fj::dem::protocol {
+
+/// A number for log lines, `prec` significant digits.
+inline std::string fmt(double x, int prec = 4) {
+  std::ostringstream o;
+  o << std::setprecision(prec) << x;
+  return o.str();
+}
+
+/// Mass-weighted rms speed of the grains still in the domain [m/s].
+inline double rms_speed(const System& s) {
+  double m = 0, e = 0;
+  for (std::size_t i = 0; i < s.p.size(); ++i) {
+    if (s.p.lost[i]) continue;
+    m += s.p.m_kg[i];
+    e += s.p.m_kg[i] * norm2(s.p.v_m_per_s[i]);
+  }
+  return m > 0 ? std::sqrt(e / m) : 0.0;
+}
+
+}  // namespace fj::dem::protocol
