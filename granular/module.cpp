@@ -54,21 +54,6 @@ void material_keys(Schema& s, const std::string& pre) {
          "epsd rolling viscous damping ratio eta_r [-] (used by rolling_model = epsd)");
 }
 
-Material material_from(const Record& r, const std::string& pre, const std::string& name) {
-  Material m;
-  m.name = name;
-  m.density_kg_per_m3 = r.real(pre + "density_kg_per_m3");
-  m.youngs_modulus_Pa = r.real(pre + "youngs_modulus_Pa");
-  m.poisson_ratio = r.real(pre + "poisson_ratio");
-  m.restitution = r.real(pre + "restitution");
-  m.friction = r.real(pre + "friction");
-  m.rolling_friction = r.real(pre + "rolling_friction");
-  m.work_of_adhesion_J_per_m2 = r.real(pre + "work_of_adhesion_J_per_m2");
-  m.cohesion_energy_density_J_per_m3 = r.real(pre + "cohesion_energy_density_J_per_m3");
-  m.rolling_viscous_damping = r.real(pre + "rolling_viscous_damping");
-  return m;
-}
-
 int material_index(const Record& cfg, const System& s, const std::string& name,
                    const std::string& key) {
   if (name.empty()) return 0;
@@ -475,6 +460,21 @@ void converge_particles(RunContext& ctx) {
 }
 
 }  // namespace
+
+Material material_from(const Record& r, const std::string& pre, const std::string& name) {
+  Material m;
+  m.name = name;
+  m.density_kg_per_m3 = r.real(pre + "density_kg_per_m3");
+  m.youngs_modulus_Pa = r.real(pre + "youngs_modulus_Pa");
+  m.poisson_ratio = r.real(pre + "poisson_ratio");
+  m.restitution = r.real(pre + "restitution");
+  m.friction = r.real(pre + "friction");
+  m.rolling_friction = r.real(pre + "rolling_friction");
+  m.work_of_adhesion_J_per_m2 = r.real(pre + "work_of_adhesion_J_per_m2");
+  m.cohesion_energy_density_J_per_m3 = r.real(pre + "cohesion_energy_density_J_per_m3");
+  m.rolling_viscous_damping = r.real(pre + "rolling_viscous_damping");
+  return m;
+}
 
 std::string model_name(const Record& cfg) {
   return "hertz/mindlin/" + cfg.str("granular.rolling_model") + "/" +

@@ -3,6 +3,8 @@
 // Paper: Kobayashi, Pradipto & Tagawa, "Granular focused jet" (Eq. 2 for V_jet, Figs. 4-8).
 #include "granular/protocol/module.hpp"
 
+#include "granular/module.hpp"
+
 #include <cmath>
 #include <iomanip>
 #include <sstream>
@@ -187,12 +189,7 @@ JetConfig jet_config_from(const Case& c) {
   j.n_particles = static_cast<int>(c.integer("granular.n_particles"));
   j.diameter_m = c.real("granular.particle_diameter_m");
   j.seed = static_cast<std::uint64_t>(c.integer("granular.seed"));
-  j.material.density_kg_per_m3 = c.real("granular.density_kg_per_m3");
-  j.material.youngs_modulus_Pa = c.real("granular.youngs_modulus_Pa");
-  j.material.poisson_ratio = c.real("granular.poisson_ratio");
-  j.material.restitution = c.real("granular.restitution");
-  j.material.friction = c.real("granular.friction");
-  j.material.rolling_friction = c.real("granular.rolling_friction");
+  j.material = material_from(c, "granular.", "glass");
   j.meniscus = c.str("granular.meniscus");
   const std::string g = "granular_jet.";
   j.rolling = c.str(g + "rolling");

@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "common/error.hpp"
+#include "granular/module.hpp"
 #include "granular/protocol/observables.hpp"
 #include "granular/protocol/schedule_wall.hpp"
 #include "granular/protocol/util.hpp"
@@ -230,12 +231,7 @@ void run(RunContext& ctx) {
   C.n_particles = static_cast<int>(c.integer("granular.n_particles"));
   C.diameter_m = c.real("granular.particle_diameter_m");
   C.seed = static_cast<std::uint64_t>(c.integer("granular.seed"));
-  C.material.density_kg_per_m3 = c.real("granular.density_kg_per_m3");
-  C.material.youngs_modulus_Pa = c.real("granular.youngs_modulus_Pa");
-  C.material.poisson_ratio = c.real("granular.poisson_ratio");
-  C.material.restitution = c.real("granular.restitution");
-  C.material.friction = c.real("granular.friction");
-  C.material.rolling_friction = c.real("granular.rolling_friction");
+  C.material = material_from(c, "granular.", "glass");
   C.repeats = static_cast<int>(c.integer(g + "repeats"));
   C.youngs_modulus_Pa = c.real(g + "youngs_modulus_Pa");
   C.rolling = c.str(g + "rolling");
