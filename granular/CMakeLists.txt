@@ -1,4 +1,5 @@
-add_library(focusjet_granular STATIC module.cpp system.cpp forces.cpp pair_batch.cpp)
+add_library(focusjet_granular STATIC module.cpp system.cpp forces.cpp pair_batch.cpp
+                                     integrate_simd.cpp)
 target_link_libraries(focusjet_granular PUBLIC focusjet_common OpenMP::OpenMP_CXX)
 # focusjet converge runs granular/plot_converge.py from the source tree for its PNG
 target_compile_definitions(focusjet_granular PRIVATE FJ_GRANULAR_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
@@ -13,5 +14,6 @@ endif()
 # The vectorised pair kernel (pair_batch.cpp) must give bitwise the scalar kernel's numbers: no
 # FMA contraction; sqrt without errno and FP ops without traps so both sides of a branch can be
 # evaluated in a vector loop (none of the three changes a result; see pair_batch.cpp).
-set_source_files_properties(pair_batch.cpp PROPERTIES COMPILE_OPTIONS
+# integrate_simd.cpp (the velocity-Verlet grain loops) likewise gives bitwise the scalar loops.
+set_source_files_properties(pair_batch.cpp integrate_simd.cpp PROPERTIES COMPILE_OPTIONS
                             "-ffp-contract=off;-fno-math-errno;-fno-trapping-math")

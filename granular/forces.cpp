@@ -7,8 +7,10 @@
 // pair_batch.hpp covers go through its vectorised kernel (bitwise the scalar kernel).
 #include <omp.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cstring>
 #include <map>
 #include <memory>
 #include <type_traits>
@@ -16,6 +18,7 @@
 
 #include "common/error.hpp"
 
+#include "granular/integrate_simd.hpp"
 #include "granular/pair_batch.hpp"
 #include "granular/system.hpp"
 
@@ -73,8 +76,8 @@ void compute_forces_t(System& s, bool kick) {
   std::vector<Dissipation> dis(static_cast<std::size_t>(T)), wdis(static_cast<std::size_t>(T));
   std::vector<std::int64_t> lanes(static_cast<std::size_t>(T), 0);
   std::atomic<bool> overflow{false};
-  const auto ni = static_cast<std::ptrdiff_t>(n);
   const auto ngrains = static_cast<std::ptrdiff_t>(s.near_grains.size());
+  const bool use_cand = s.candidates_valid();
   using Clock = std::chrono::steady_clock;
   auto t_mark = Clock::now();  // (section times: thread 0 after each barrier)
   {
@@ -82,15 +85,18 @@ void compute_forces_t(System& s, bool kick) {
       s.pending.resize(static_cast<std::size_t>(T));
     const Vec3 g = s.prm.gravity_m_per_s2;
     // Row blocks of equal estimated work: the rows are cut into kGroups groups per thread, each
-    // weighed by its rows, list entries and active contacts (a contact costs ~20 far entries),
+    // weighed by its rows, list entries, active contacts (a contact costs ~20 far entries) and
+    // near-wall entries (a wall query of a few cached triangles, ~20 far entries too),
     // and the blocks are cut at the group boundaries nearest to equal shares. The weights are
     // integers computed from the state (list and active flags, both restored by a restart), so
     // the blocks, and with them the summation order, are the same for the same state.
-    constexpr std::size_t kGroups = 64, kRowWeight = 2, kContactWeight = 20;
+    constexpr std::size_t kGroups = 64, kRowWeight = 2, kContactWeight = 20, kWallWeight = 20;
     const std::size_t ng = T > 1 ? kGroups * static_cast<std::size_t>(T) : 1;
     std::vector<std::uint64_t> gw(ng, 0);
     const std::uint8_t* const on_c = s.nb_on.data();
     const std::size_t* const nbs = s.nb_start.data();
+    s.blocks.assign(static_cast<std::size_t>(T) + 1, 0);
+    s.n_blocks = 0;
 #pragma omp parallel num_threads(T)
     {
       // Each thread owns a block of rows [i0, i1) and writes the forces of its own grains
@@ -113,8 +119,9 @@ void compute_forces_t(System& s, bool kick) {
           const std::size_t r1 = n * static_cast<std::size_t>(gi + 1) / ng;
           std::uint64_t c = 0;
           for (std::size_t k = nbs[r0]; k < nbs[r1]; ++k) c += on_c[k];
-          gw[static_cast<std::size_t>(gi)] =
-              kRowWeight * (r1 - r0) + (nbs[r1] - nbs[r0]) + kContactWeight * c;
+          gw[static_cast<std::size_t>(gi)] = kRowWeight * (r1 - r0) + (nbs[r1] - nbs[r0]) +
+                                             kContactWeight * c +
+                                             kWallWeight * (s.near_start[r1] - s.near_start[r0]);
         }  // implicit barrier: every thread sees all weights
         std::uint64_t total = 0;
         for (std::uint64_t w : gw) total += w;
@@ -195,13 +202,71 @@ void compute_forces_t(System& s, bool kick) {
           visit(k, j, dx, d2, rj);
         }
       };
-      // the scalar kernel on every row of the block
-      const auto scalar_rows = [&]() {
+      // Every entry of the block's rows (not lost) that passes the distance filter, in list
+      // order: visit(i, k, j, dx, d2, rj). With a valid candidate list only its entries are
+      // tested (the others cannot pass the filter; System::build_candidates).
+      const auto block_entries = [&](auto&& visit) FJ_DEM_LAMBDA_INLINE {
+        if (use_cand) {
+          const std::uint32_t* const ck = s.cand_k.data();
+          const std::uint32_t* const ci = s.cand_i.data();
+          const std::uint32_t* const ce = ci + s.cand_i.size();
+          const std::size_t c0 = static_cast<std::size_t>(
+              std::lower_bound(ci, ce, static_cast<std::uint32_t>(i0)) - ci);
+          const std::size_t c1 = static_cast<std::size_t>(
+              std::lower_bound(ci, ce, static_cast<std::uint32_t>(i1)) - ci);
+          // in chunks: the distance test of every candidate without branches (its outcome is
+          // hard to predict), then the entries that pass it or are active, in order (a scan of
+          // the pass bytes by words)
+          constexpr std::size_t kChunk = 512;
+          alignas(8) std::uint8_t pass[kChunk + 8];
+          std::uint16_t sel[kChunk];
+          for (std::size_t cb = c0; cb < c1; cb += kChunk) {
+            const std::size_t m = std::min(kChunk, c1 - cb);
+            for (std::size_t q = 0; q < m; ++q) {
+              const std::size_t c = cb + q, i = ci[c], k = ck[c], j = s.nb_j[k];
+              const Vec3 dx = P.x_m[i] - P.x_m[j];
+              const double cut = P.r_m[i] + P.r_m[j] + ext;
+              pass[q] = static_cast<std::uint8_t>((norm2(dx) >= cut * cut ? 0 : 1) | on[k]);
+            }
+            for (std::size_t q = m; q < m + 8; ++q) pass[q] = 0;
+            std::size_t ns = 0;  // the chunk's passing entries, in order
+            for (std::size_t q0 = 0; q0 < m; q0 += 8) {
+              std::uint64_t w;
+              std::memcpy(&w, pass + q0, 8);
+              while (w) {
+                sel[ns++] = static_cast<std::uint16_t>(q0 + (__builtin_ctzll(w) >> 3));
+                w &= w - 1;
+              }
+            }
+            constexpr std::size_t kAhead = 6;  // (history prefetch distance, entries)
+            for (std::size_t q = 0; q < ns; ++q) {
+              if (q + kAhead < ns) {
+                const char* h =
+                    reinterpret_cast<const char*>(s.nb_hist.data() + ck[cb + sel[q + kAhead]]);
+                __builtin_prefetch(h);
+                __builtin_prefetch(h + sizeof(ContactState) - 1);
+              }
+              const std::size_t c = cb + sel[q];
+              const std::size_t i = ci[c], k = ck[c];
+              if (P.lost[i]) continue;
+              const std::size_t j = s.nb_j[k];
+              const Vec3 dx = P.x_m[i] - P.x_m[j];
+              const double rj = P.r_m[j];
+              visit(i, k, j, dx, norm2(dx), rj);
+            }
+          }
+          return;
+        }
         for (std::size_t i = i0; i < i1; ++i) {
           if (P.lost[i]) continue;
-          row_entries(i, [&](std::size_t k, std::size_t, const Vec3&, double, double)
-                             FJ_DEM_LAMBDA_INLINE { scalar_entry(i, k); });
+          row_entries(i, [&](std::size_t k, std::size_t j, const Vec3& dx, double d2, double rj)
+                             FJ_DEM_LAMBDA_INLINE { visit(i, k, j, dx, d2, rj); });
         }
+      };
+      // the scalar kernel on every entry of the block
+      const auto scalar_rows = [&]() {
+        block_entries([&](std::size_t i, std::size_t k, std::size_t, const Vec3&, double, double)
+                          FJ_DEM_LAMBDA_INLINE { scalar_entry(i, k); });
       };
       if constexpr (kBatched<M>) {
         if (s.prm.batched_pairs) {
@@ -263,13 +328,13 @@ void compute_forces_t(System& s, bool kick) {
             }
             b.n = 0;
           };
-          for (std::size_t i = i0; i < i1; ++i) {
-            if (P.lost[i]) continue;
-            const Vec3 vi = P.v_m_per_s[i], wi = P.w_rad_s[i];
-            const double ri = P.r_m[i], mi = P.m_kg[i];
-            const int mati = P.mat[i];
-            row_entries(i, [&](std::size_t k, std::size_t j, const Vec3& dx, double d2,
-                               double rj) FJ_DEM_LAMBDA_INLINE {
+          {
+            block_entries([&](std::size_t i, std::size_t k, std::size_t j, const Vec3& dx,
+                              double d2, double rj) FJ_DEM_LAMBDA_INLINE {
+              const Vec3& vi = P.v_m_per_s[i];
+              const Vec3& wi = P.w_rad_s[i];
+              const double ri = P.r_m[i], mi = P.m_kg[i];
+              const int mati = P.mat[i];
               const int l = b.n++;
               b.k[l] = static_cast<std::uint32_t>(k);
               b.i[l] = static_cast<std::uint32_t>(i);
@@ -329,19 +394,24 @@ void compute_forces_t(System& s, bool kick) {
             P.f_N[q.j] += q.f_N;
             P.t_Nm[q.j] += q.t_Nm;
           }
-#pragma omp barrier
+      // (no barrier: the pair forces on this block's grains are complete, and from here on the
+      // thread touches only its own grains, whose data stay in its core's cache)
       if (t == 0 && s.timers) {
         const auto now = Clock::now();
         s.timers->add("pair forces", std::chrono::duration<double>(now - t_mark).count());
         t_mark = now;
       }
-      // walls: only the grains of the near-wall list (per grain, deterministic)
+      // walls: the grains of the near-wall list in this block (per grain, deterministic)
       std::vector<WallHit> hits;
       std::vector<WallContact> old;
-      // chunks interleave the wall-side grains (sorted to the ends of the slot order) over threads
-#pragma omp for schedule(static, 16)
-      for (std::ptrdiff_t g_i = 0; g_i < ngrains; ++g_i) {
-        const std::size_t i = s.near_grains[static_cast<std::size_t>(g_i)];
+      const std::uint32_t* const ngr = s.near_grains.data();
+      const std::ptrdiff_t g0 =
+          std::lower_bound(ngr, ngr + ngrains, static_cast<std::uint32_t>(i0)) - ngr;
+      const std::ptrdiff_t g1 =
+          std::lower_bound(ngr, ngr + ngrains, static_cast<std::uint32_t>(i1)) - ngr;
+      for (std::ptrdiff_t g_i = g0; g_i < g1; ++g_i) {
+        if (g_i + 4 < g1) __builtin_prefetch(s.wall_hist.data() + ngr[g_i + 4]);
+        const std::size_t i = ngr[g_i];
         if (P.lost[i]) continue;
         Vec3 f = P.f_N[i], tq = P.t_Nm[i];
         const std::uint32_t q0 = s.near_start[i], q1 = s.near_start[i + 1];
@@ -404,24 +474,23 @@ void compute_forces_t(System& s, bool kick) {
         P.f_N[i] = f;
         P.t_Nm[i] = tq;
       }
-      wdis[static_cast<std::size_t>(t)] = d;  // (the loop's implicit barrier: walls done)
+      wdis[static_cast<std::size_t>(t)] = d;
       if (t == 0 && s.timers) {
         const auto now = Clock::now();
         s.timers->add("walls", std::chrono::duration<double>(now - t_mark).count());
         t_mark = now;
       }
-      // the second half kick of velocity Verlet (System::step)
+      // the second half kick of velocity Verlet (System::step), this block's grains
       if (kick) {
-        const double h = 0.5 * dt;
-#pragma omp for schedule(static)
-        for (std::ptrdiff_t i = 0; i < ni; ++i) {
-          if (P.lost[i]) continue;
-          P.v_m_per_s[i] += (h / P.m_kg[i]) * P.f_N[i];
-          P.w_rad_s[i] += (h / P.I_kg_m2[i]) * P.t_Nm[i];
-        }
+        half_kick(P.v_m_per_s.data(), P.w_rad_s.data(), P.f_N.data(), P.t_Nm.data(), P.m_kg.data(),
+                  P.I_kg_m2.data(), P.lost.data(), i0, i1, 0.5 * dt);
         if (t == 0 && s.timers)
           s.timers->add("integrate", std::chrono::duration<double>(Clock::now() - t_mark).count());
       }
+      // the blocks, for the next step's first loop (System::step: the same grains per thread)
+      s.blocks[static_cast<std::size_t>(t)] = i0;
+      if (t == TT - 1) s.blocks[static_cast<std::size_t>(TT)] = i1;
+      if (t == 0) s.n_blocks = TT;
     }
   }
   for (const auto& d : dis) s.dissipated += d;

@@ -10,9 +10,9 @@
 
 namespace fj::dem {
 
-#define FJ_DEM_BATCH_CLONE(NAME, R, C)                                                 \
-  __attribute__((target_clones("avx2", "default"))) void NAME(Batch& b, double dt_s) { \
-    batch_lanes_impl<R, C>(b, dt_s);                                                   \
+#define FJ_DEM_BATCH_CLONE(NAME, R, C)                                                            \
+  __attribute__((target_clones("avx512f", "avx2", "default"))) void NAME(Batch& b, double dt_s) { \
+    batch_lanes_impl<R, C>(b, dt_s);                                                              \
   }
 FJ_DEM_BATCH_CLONE(batch_lanes_nn, false, false)
 FJ_DEM_BATCH_CLONE(batch_lanes_ns, false, true)

@@ -10,6 +10,7 @@
 #include <type_traits>
 
 #include "common/error.hpp"
+#include "granular/integrate_simd.hpp"
 
 namespace fj::dem {
 
@@ -294,7 +295,29 @@ void System::rebuild() {
   near_valid = false;  // slots were re-sorted: rebuilt by the next compute_forces()
 }
 
+void System::build_candidates(double tau_m) {
+  const std::size_t n = p.size();
+  if (nb_on.size() != nb_hist.size() || wall_on.size() != wall_hist.size()) sync_active();
+  cand_k.clear();
+  cand_i.clear();
+  for (std::size_t i = 0; i + 1 < nb_start.size() && i < n; ++i) {
+    const Vec3 xi = x_ref[i];
+    const double ri = p.r_m[i] + range_ext_m;
+    for (std::size_t k = nb_start[i]; k < nb_start[i + 1]; ++k) {
+      const std::uint32_t j = nb_j[k];
+      const double gap = std::sqrt(norm2(xi - x_ref[j])) - (ri + p.r_m[j]);
+      if (gap <= tau_m || nb_on[k]) {
+        cand_k.push_back(static_cast<std::uint32_t>(k));
+        cand_i.push_back(static_cast<std::uint32_t>(i));
+      }
+    }
+  }
+  cand_tau_m = tau_m;
+  ++cand_builds;
+}
+
 void System::sync_active() {
+  cand_tau_m = -1;  // the active flags may have changed outside the pair loop
   grain_material = p.mat.empty() ? -1 : p.mat[0];
   for (int m : p.mat)
     if (m != grain_material) grain_material = -1;
@@ -418,6 +441,7 @@ void System::check_near_walls() {
 }
 
 void System::compute_forces() {
+  disp_bound_m = -1;  // (outside step(): every list entry is filtered)
   if (nb_on.size() != nb_hist.size() || wall_on.size() != wall_hist.size()) {
     sync_active();
     near_valid = false;  // near_grains includes the grains holding wall history
@@ -451,23 +475,29 @@ void System::step() {
     const Vec3 &a = prm.domain_min_m, &b = prm.domain_max_m;
 #pragma omp parallel num_threads(T) reduction(max : dmax2)
     {
-      std::vector<std::uint32_t>& out = leaving[static_cast<std::size_t>(omp_get_thread_num())];
-      // (static schedule: each thread a contiguous ascending range, so the lists in thread order
-      // are in slot order)
-#pragma omp for schedule(static)
-      for (std::ptrdiff_t i = 0; i < ni; ++i) {
-        if (p.lost[i]) continue;
-        p.v_m_per_s[i] += (h / p.m_kg[i]) * p.f_N[i];
-        p.w_rad_s[i] += (h / p.I_kg_m2[i]) * p.t_Nm[i];
-        p.x_m[i] += dt * p.v_m_per_s[i];
-        const Vec3& x = p.x_m[i];
-        if (dc &&
-            !(x.x >= a.x && x.y >= a.y && x.z >= a.z && x.x <= b.x && x.y <= b.y && x.z <= b.z)) {
-          out.push_back(static_cast<std::uint32_t>(i));
-          continue;
-        }
-        dmax2 = std::max(dmax2, norm2(x - x_ref[i]));
+      const int th = omp_get_thread_num(), TT = omp_get_num_threads();
+      std::vector<std::uint32_t>& out = leaving[static_cast<std::size_t>(th)];
+      // each thread a contiguous ascending range, so the lists in thread order are in slot
+      // order: the grains of its block of the last force evaluation (if the partition fits)
+      std::ptrdiff_t r0 = ni * th / TT, r1 = ni * (th + 1) / TT;
+      if (n_blocks == TT && blocks.size() == static_cast<std::size_t>(TT) + 1 &&
+          blocks[static_cast<std::size_t>(TT)] == n) {
+        r0 = static_cast<std::ptrdiff_t>(blocks[static_cast<std::size_t>(th)]);
+        r1 = static_cast<std::ptrdiff_t>(blocks[static_cast<std::size_t>(th) + 1]);
       }
+      const auto i0 = static_cast<std::size_t>(r0), i1 = static_cast<std::size_t>(r1);
+      kick_drift(p.x_m.data(), p.v_m_per_s.data(), p.w_rad_s.data(), p.f_N.data(), p.t_Nm.data(),
+                 p.m_kg.data(), p.I_kg_m2.data(), p.lost.data(), i0, i1, h, dt);
+      if (dc)
+        for (std::size_t i = i0; i < i1; ++i) {
+          const Vec3& x = p.x_m[i];
+          if (!p.lost[i] &&
+              !(x.x >= a.x && x.y >= a.y && x.z >= a.z && x.x <= b.x && x.y <= b.y && x.z <= b.z))
+            out.push_back(static_cast<std::uint32_t>(i));
+        }
+      // (a grain leaving now does not count: it is frozen below)
+      dmax2 = std::max(dmax2, max_displacement2(p.x_m.data(), x_ref.data(), p.lost.data(), i0, i1,
+                                                out.data(), out.size()));
     }
   }
   {
@@ -489,13 +519,27 @@ void System::step() {
   {
     ScopedTimerOpt t(timers, "neighbour");
     const double dmax = std::sqrt(dmax2), margin = prm.skin_m - range_ext_m;
+    double bound = dmax;
     if (2.0 * dmax > margin) {
       if (dmax > margin) ++dangerous_builds;
       rebuild();
+      bound = 0;  // (x_ref = x now)
     }
     check_near_walls();
+    // candidates for this and the next steps, retaken once 2 dmax has grown past the threshold:
+    // 2 dmax plus a margin of a sixteenth of the skin, or twice the growth of 2 dmax since the
+    // last take if that is more (grains that move fast retake less often, with more entries)
+    if (prm.candidate_list) {
+      if (cand_tau_m < 2.0 * bound + cand_eps_m()) {
+        const double grown = cand_tau_m < 0 || bound < cand_bound_m ? 0 : bound - cand_bound_m;
+        build_candidates(2.0 * bound + std::max(prm.skin_m / 16.0, 0.0 * grown) + cand_eps_m());
+        cand_bound_m = bound;
+      }
+      disp_bound_m = bound;
+    }
   }
   compute_forces_and_kick();
+  disp_bound_m = -1;
 }
 
 Energies System::energies() const {

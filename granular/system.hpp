@@ -77,6 +77,10 @@ struct SystemParams {
   /// Vectorised pair kernel (pair_batch.hpp) for the models it covers (rolling none/epsd2,
   /// cohesion none/sjkr); false: the scalar kernel everywhere. Bitwise the same forces either way.
   bool batched_pairs = true;
+  /// Candidate list (System::build_candidates): the pair loop skips the list entries that cannot
+  /// touch before the grains have moved by more than a sixteenth of the skin (false: it tests
+  /// every entry every step; the forces are the same bitwise either way).
+  bool candidate_list = true;
 };
 
 /// A ScopedTimer when timers are attached, nothing otherwise.
@@ -167,13 +171,38 @@ class System {
   // wall_hist[i] may hold a contact (conservative). Re-synced from the histories by
   // sync_active(), called on rebuilds, restarts and whenever the sizes disagree.
   std::vector<std::uint8_t> nb_on, wall_on;
+  /// Re-syncs nb_on / wall_on from the histories (and drops the candidate list below).
   void sync_active();
+  // Candidate entries of the pair loop: the list entries (k, in list order, with their rows i)
+  // whose gap at the list build, |x_ref_i - x_ref_j| - (r_i + r_j + range_ext), is at most
+  // cand_tau_m, plus the entries active when the candidates were taken. Since a gap shrinks by
+  // at most twice the largest displacement since the build (dmax), an entry left out cannot
+  // touch (nor become active) while 2 dmax + cand_eps_m() <= cand_tau_m: the pair loop then
+  // visits only the candidates and skips the rest without reading their positions. These are
+  // entries the distance filter rejects anyway, so the forces are bitwise those of the full list.
+  std::vector<std::uint32_t> cand_k, cand_i;
+  double cand_tau_m = -1;    ///< < 0: no candidate list (the pair loop filters every entry)
+  double disp_bound_m = -1;  ///< dmax [m] of the current force evaluation (step()); < 0: unknown
+  std::int64_t cand_builds = 0;
+  double cand_bound_m = 0;  ///< dmax when the candidates were taken
+  /// Safety margin of the candidate test [m], far above the roundoff of the gaps.
+  double cand_eps_m() const { return 1e-6 * prm.skin_m; }
+  /// Takes the candidates for threshold tau_m from x_ref and the active flags.
+  void build_candidates(double tau_m);
+  /// True if the current force evaluation may visit only the candidates.
+  bool candidates_valid() const {
+    return disp_bound_m >= 0 && cand_tau_m >= 2.0 * disp_bound_m + cand_eps_m();
+  }
   double range_ext_m = 0;  ///< how far beyond touch a contact may hold (JKR neck)
   double wall_skin_m = 0;
   // per-thread force buffers (unused since session 2: the pair loop writes forces directly and
   // queues cross-block reactions in `pending`; kept for source compatibility)
   std::vector<std::vector<Vec3>> buf_f, buf_t;
   std::vector<std::vector<PendingForce>> pending;  ///< per thread, reactions on later blocks
+  /// The row blocks of the last force evaluation, thread t: [blocks[t], blocks[t + 1]) for t <
+  /// n_blocks; System::step gives each thread the same grains (no cache line changes core).
+  std::vector<std::size_t> blocks;
+  int n_blocks = 0;
   ForceFn forces = nullptr;
   // near-wall list (CSR over slots: the walls, in increasing index, each grain queries); a
   // superset of the walls a grain can touch until the next refresh, so it never changes a force

@@ -678,3 +678,46 @@ TEST(GranularBatched, BitwiseTheScalarKernel) {
   }
   omp_set_num_threads(nmax);
 }
+
+// The candidate list (System::build_candidates) only drops list entries the distance filter
+// rejects: a fast, colliding, rebuilding box gives the same bits with and without it, for the
+// vectorised kernel and for the scalar one with a JKR neck range, on 1 and 2 threads; and the
+// list did leave entries out, and was retaken between list builds as the grains moved.
+TEST(GranularCandidates, BitwiseTheFullListFilter) {
+  const int nmax = omp_get_max_threads();
+  for (const char* model : {"hertz/mindlin/epsd2/sjkr", "hertz/mindlin/epsd/jkr"}) {
+    for (int threads : {1, 2}) {
+      double least_fraction = 1;  // fewest candidates / list entries seen (candidates on)
+      auto run = [&](bool cand) {
+        omp_set_num_threads(threads);
+        Material m = glass(630e6, 0.3, 0.4, 0.08);
+        m.cohesion_energy_density_J_per_m3 = 3e5;
+        m.work_of_adhesion_J_per_m2 = 1e-3;
+        auto s = box(threads == 1 ? 6 : 11, m, 22.5e-6, model, {0, 0, -9.81}, 5, 0.8);
+        s->prm.candidate_list = cand;
+        s->init();
+        for (int k = 0; k < 1500; ++k) {
+          s->step();
+          if (cand && s->cand_tau_m >= 0 && !s->nb_j.empty())
+            least_fraction = std::min(least_fraction, static_cast<double>(s->cand_k.size()) /
+                                                          static_cast<double>(s->nb_j.size()));
+        }
+        return s;
+      };
+      const auto a = run(true), b = run(false);
+      SCOPED_TRACE(std::string(model) + " threads " + std::to_string(threads));
+      EXPECT_TRUE(same_bits(a->p.x_m, b->p.x_m));
+      EXPECT_TRUE(same_bits(a->p.v_m_per_s, b->p.v_m_per_s));
+      EXPECT_TRUE(same_bits(a->p.w_rad_s, b->p.w_rad_s));
+      EXPECT_TRUE(same_bits(a->p.f_N, b->p.f_N));
+      EXPECT_TRUE(same_bits(a->p.t_Nm, b->p.t_Nm));
+      EXPECT_EQ(std::memcmp(&a->dissipated, &b->dissipated, sizeof(Dissipation)), 0);
+      EXPECT_GT(a->rebuilds, 2);
+      EXPECT_GT(a->cand_builds, a->rebuilds);  // retaken between list builds
+      EXPECT_EQ(b->cand_builds, 0);
+      EXPECT_LT(least_fraction, 0.8);  // entries were skipped
+      EXPECT_GT(a->n_contacts(), 0u);
+    }
+  }
+  omp_set_num_threads(nmax);
+}
