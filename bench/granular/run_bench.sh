@@ -5,8 +5,12 @@
 # tube.stl + bottom.stl; see ../shared/anchors/dem-baseline/README.md and in.bench.liggghts.
 #
 #   bash bench/granular/run_bench.sh [BUILD_DIR]          (BUILD_DIR default: ./build)
-# env: NLIST ("10000 20000 35000"), THREADS ("1 2"), NSTEPS (1000), WARMUP (100),
+# env: NLIST ("10000 20000 35000"), THREADS ("1 2"), NSTEPS (1000), WARMUP (100), REPS (3),
 #      SCRATCH (BUILD_DIR/bench-granular), ANCHOR (/work/shared/anchors/dem-baseline)
+# Each (N, threads) pair runs focusjet and LIGGGHTS back to back, REPS times over the whole list
+# (the rounds interleave, so a slow spell of the machine hits both codes); the table gives the
+# medians over the rounds and the ratio of the medians, the spread line the range of the per-round
+# ratios.
 # Needs: apt-get install -y liggghts (brings openmpi). Rates are wall-clock particle-steps per
 # second of the timed loop (LIGGGHTS: "Loop time" of its 2nd run; focusjet: the driver's loop);
 # the cpu columns divide by the loop's CPU seconds instead (LIGGGHTS 1 rank: process CPU of the
@@ -22,6 +26,7 @@ NLIST=${NLIST:-"10000 20000 35000"}
 THREADS=${THREADS:-"1 2"}
 NSTEPS=${NSTEPS:-1000}
 WARMUP=${WARMUP:-100}
+REPS=${REPS:-3}
 SCRATCH=${SCRATCH:-$BUILD/bench-granular}
 DRIVER=$BUILD/bench/granular/bench_dem_scene
 MPIRUN="mpirun --allow-run-as-root --oversubscribe"
@@ -48,48 +53,65 @@ liggghts_run() {
   else /usr/bin/time -f "%U %S" -o "logs/$tag.time" $MPIRUN -np "$np" "${cmd[@]}" < /dev/null > "logs/$tag.screen" 2>&1; fi
 }
 
-declare -A FJ FJC FJM LG LGC LGM
-for N in $NLIST; do
-  lig_setup_cpu=""
-  if [ $have_lig = 1 ]; then
+declare -A FJ FJC FJM LG LGC LGM RR setup_cpu
+if [ $have_lig = 1 ]; then
+  for N in $NLIST; do
     liggghts_run "$N" 1 0 "lig_N${N}_setup" || echo "LIGGGHTS set-up run failed (N=$N)"
-    lig_setup_cpu=$(cpu_of "logs/lig_N${N}_setup.time" 2>/dev/null || echo "")
-  fi
+    setup_cpu[$N]=$(cpu_of "logs/lig_N${N}_setup.time" 2>/dev/null || echo "")
+  done
+fi
+# per-round values are appended (space separated) and reduced to medians below
+for r in $(seq "$REPS"); do
+for N in $NLIST; do
+  lig_setup_cpu=${setup_cpu[$N]:-}
   for T in $THREADS; do
     load=$(cut -d' ' -f1-3 /proc/loadavg)
+    fj="" lg=""
     if [ $have_fj = 1 ]; then
       line=$(OMP_NUM_THREADS=$T OMP_PROC_BIND=false "$DRIVER" --data "data/settled_N$N.data" --meshes meshes \
              --steps "$NSTEPS" --warmup "$WARMUP" --threads "$T" 2> "logs/fj_N${N}_t$T.err" | grep '^FOCUSJET' || true)
-      echo "$line" > "logs/fj_N${N}_t$T.log"
+      echo "$line" > "logs/fj_N${N}_t${T}_r$r.log"
       if [ -n "$line" ]; then
-        FJ[$N,$T]=$(sed -n 's/.*psteps_per_s=\([^ ]*\).*/\1/p' <<< "$line")
-        FJC[$N,$T]=$(sed -n 's/.*psteps_per_cpu_s=\([^ ]*\).*/\1/p' <<< "$line")
-        FJM[$N,$T]=$(sed -n 's/.*bytes_per_particle=\([^ ]*\).*/\1/p' <<< "$line")
+        fj=$(sed -n 's/.*psteps_per_s=\([^ ]*\).*/\1/p' <<< "$line")
+        FJ[$N,$T]+=" $fj"
+        FJC[$N,$T]+=" $(sed -n 's/.*psteps_per_cpu_s=\([^ ]*\).*/\1/p' <<< "$line")"
+        FJM[$N,$T]+=" $(sed -n 's/.*bytes_per_particle=\([^ ]*\).*/\1/p' <<< "$line")"
       else
         echo "focusjet failed N=$N threads=$T: $(tail -1 logs/fj_N${N}_t$T.err)"
       fi
     fi
     if [ $have_lig = 1 ]; then
-      if liggghts_run "$N" "$T" "$NSTEPS" "lig_N${N}_np$T"; then
-        loop=$(grep '^Loop time' "logs/lig_N${N}_np$T.log" | tail -1 | awk '{print $4}')
-        mem=$(grep '^Memory usage per processor' "logs/lig_N${N}_np$T.log" | tail -1 | awk '{print $6}')
-        LG[$N,$T]=$(awk -v n="$N" -v s="$NSTEPS" -v l="$loop" 'BEGIN{printf "%.4e", n*s/l}')
-        LGM[$N,$T]=$(awk -v m="$mem" -v p="$T" -v n="$N" 'BEGIN{printf "%.1f", m*1048576*p/n}')
+      if liggghts_run "$N" "$T" "$NSTEPS" "lig_N${N}_np${T}_r$r"; then
+        log=logs/lig_N${N}_np${T}_r$r.log
+        loop=$(grep '^Loop time' "$log" | tail -1 | awk '{print $4}')
+        mem=$(grep '^Memory usage per processor' "$log" | tail -1 | awk '{print $6}')
+        lg=$(awk -v n="$N" -v s="$NSTEPS" -v l="$loop" 'BEGIN{printf "%.4e", n*s/l}')
+        LG[$N,$T]+=" $lg"
+        LGM[$N,$T]+=" $(awk -v m="$mem" -v p="$T" -v n="$N" 'BEGIN{printf "%.1f", m*1048576*p/n}')"
         if [ "$T" = 1 ] && [ -n "$lig_setup_cpu" ]; then
-          c=$(cpu_of "logs/lig_N${N}_np1.time")
-          LGC[$N,$T]=$(awk -v n="$N" -v s="$NSTEPS" -v c="$c" -v c0="$lig_setup_cpu" 'BEGIN{d=c-c0; if (d>0) printf "%.4e", n*s/d; else print "n/a"}')
+          c=$(cpu_of "logs/lig_N${N}_np1_r$r.time")
+          LGC[$N,$T]+=" $(awk -v n="$N" -v s="$NSTEPS" -v c="$c" -v c0="$lig_setup_cpu" 'BEGIN{d=c-c0; if (d>0) printf "%.4e", n*s/d}')"
         fi
       else
-        echo "LIGGGHTS failed N=$N np=$T (see $SCRATCH/logs/lig_N${N}_np$T.screen)"
+        echo "LIGGGHTS failed N=$N np=$T (see $SCRATCH/logs/lig_N${N}_np${T}_r$r.screen)"
       fi
     fi
-    echo "ran N=$N threads=$T (loadavg before: $load)"
+    if [ -n "$fj" ] && [ -n "$lg" ]; then RR[$N,$T]+=" $(awk -v a="$fj" -v b="$lg" 'BEGIN{printf "%.2f", a/b}')"; fi
+    echo "round $r: ran N=$N threads=$T (loadavg before: $load) focusjet ${fj:-n/a} LIGGGHTS ${lg:-n/a}"
   done
 done
+done
+median() { printf '%s\n' $1 | awk 'NF' | sort -g | awk '{a[NR]=$1} END{if (NR) print a[int((NR+1)/2)]}'; }
+for key in "${!FJ[@]}"; do FJ[$key]=$(median "${FJ[$key]}"); done
+for key in "${!FJC[@]}"; do FJC[$key]=$(median "${FJC[$key]}"); done
+for key in "${!FJM[@]}"; do FJM[$key]=$(median "${FJM[$key]}"); done
+for key in "${!LG[@]}"; do LG[$key]=$(median "${LG[$key]}"); done
+for key in "${!LGC[@]}"; do LGC[$key]=$(median "${LGC[$key]}"); done
+for key in "${!LGM[@]}"; do LGM[$key]=$(median "${LGM[$key]}"); done
 
 ratio() { awk -v a="${1:-}" -v b="${2:-}" 'BEGIN{if (a+0>0 && b+0>0) printf "%.2f", a/b; else print "n/a"}'; }
 echo
-echo "Tube scene, dense packing, $NSTEPS steps after $WARMUP warm-up; particle-steps per second"
+echo "Tube scene, dense packing, $NSTEPS steps after $WARMUP warm-up; particle-steps per second (medians of $REPS rounds)"
 printf "%-7s %-3s | %-11s %-11s %-6s | %-11s %-11s %-6s | %-9s %-9s\n" N thr focusjet liggghts ratio fj_cpu lig_cpu ratio fj_B/part lig_B/part
 for N in $NLIST; do
   for T in $THREADS; do
@@ -97,6 +119,11 @@ for N in $NLIST; do
       "${FJ[$N,$T]:-n/a}" "${LG[$N,$T]:-n/a}" "$(ratio "${FJ[$N,$T]:-}" "${LG[$N,$T]:-}")" \
       "${FJC[$N,$T]:-n/a}" "${LGC[$N,$T]:-n/a}" "$(ratio "${FJC[$N,$T]:-}" "${LGC[$N,$T]:-}")" \
       "${FJM[$N,$T]:-n/a}" "${LGM[$N,$T]:-n/a}"
+  done
+done
+for N in $NLIST; do
+  for T in $THREADS; do
+    echo "per-round ratios N=$N threads=$T:${RR[$N,$T]:- n/a}"
   done
 done
 for N in $NLIST; do

@@ -343,13 +343,20 @@ void TriangleMeshWall::build_grid() {
     const Vec3 g = (a + b + c) / 3.0;
     const double r2 =
         std::sqrt(std::max({norm2(a - g), norm2(b - g), norm2(c - g)})) * (1.0 + 1e-12);
-    rec_[t] = {a,
-               b - a,
-               c - a,
-               g,
-               r2,
-               tri_patch_[t],
-               {tri_cells_[t][0], tri_cells_[t][1], tri_cells_[t][2]}};
+    TriRec& r = rec_[t];
+    r.a = a;
+    r.ab = b - a;
+    r.ac = c - a;
+    r.b = r.a + r.ab;
+    r.c = r.a + r.ac;
+    r.n = cross(r.ab, r.ac);
+    r.nn = dot(r.n, r.n);
+    r.centre = g;
+    r.radius = r2;
+    r.patch = tri_patch_[t];
+    r.lo[0] = tri_cells_[t][0];
+    r.lo[1] = tri_cells_[t][1];
+    r.lo[2] = tri_cells_[t][2];
   }
   // Chebyshev distance transform (26-neighbour BFS) from the occupied cells, capped at 255.
   cell_clear_.assign(ncells, 255);
@@ -385,9 +392,9 @@ void TriangleMeshWall::build_grid() {
 int TriangleMeshWall::closest(std::uint32_t t, const Vec3& p, Vec3& q, double& d2) const {
   const TriRec& r = rec_[t];
   const Vec3 a = r.a, ab = r.ab, ac = r.ac, ap = p - a;
-  const Vec3 b = a + ab, c = a + ac;
-  const Vec3 n = cross(ab, ac);
-  const double nn = dot(n, n);
+  const Vec3 b = r.b, c = r.c;
+  const Vec3 n = r.n;
+  const double nn = r.nn;
   const double wc = dot(n, cross(ab, ap));  // barycentric weight of c, times nn
   const double wb = dot(n, cross(ap, ac));  // of b
   const double wa = nn - wb - wc;           // of a

@@ -124,8 +124,12 @@ class TriangleMeshWall final : public Wall {
   // Compact per-triangle record for the query loop (one or two cache lines, no indirection).
   struct TriRec {
     Vec3 a, ab, ac;  // corner 0 and the edges to corners 1, 2
-    Vec3 centre;     // centre of the bounding sphere (centroid)
-    double radius;   // radius of the bounding sphere about the centroid
+    // derived once (closest() used to form them per query; the same operations, the same bits):
+    // corners 1, 2 as a + ab, a + ac; the normal ab x ac and its squared length
+    Vec3 b, c, n;
+    double nn;
+    Vec3 centre;    // centre of the bounding sphere (centroid)
+    double radius;  // radius of the bounding sphere about the centroid
     std::uint32_t patch;
     std::int32_t lo[3];  // lowest grid cell of the triangle's box
   };

@@ -5,13 +5,18 @@
 
 #include "granular/module.hpp"
 
+#include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <functional>
 #include <iomanip>
 #include <sstream>
 
 #include "common/scene.hpp"
 #include "granular/protocol/jet.hpp"
 #include "granular/protocol/repose.hpp"
+#include "granular/protocol/util.hpp"
 
 namespace fj::dem::protocol {
 
@@ -207,6 +212,117 @@ void run(RunContext& ctx) {
                " to the arrival at the meniscus; phi = " + std::to_string(r.packing_fraction));
 }
 
+// ---------------------------------------------------------------- focusjet converge
+// dt sweep of the impact (issue 6, item 11): the preparation (settle, meniscus, relax, withdraw)
+// runs once at the case's dt, or is the case's from_checkpoint; the impact stage then runs from
+// that state at each granular_jet.converge_dt_fractions (as fractions of the Rayleigh time), and
+// V_jet/U0 and I_m/I_b are compared with the finest level (no closed form), with the run time of
+// each impact. Same bed, same start: the levels differ only by dt.
+struct JetConvergeRow {
+  double frac = 0, dt_s = 0, vjet = 0, imb = 0, residual = 0, dissipated = 0, run_s = 0;
+  double err_vjet = 0, err_imb = 0;
+};
+
+/// Thrown by the on_stage callback to end the preparation run after its last stage.
+struct PreparationDone {};
+
+void converge(RunContext& ctx) {
+  const Case& c = ctx.cfg;
+  const JetConfig base = jet_config_from(c);
+  std::vector<double> fr = c.reals("granular_jet.converge_dt_fractions");
+  std::sort(fr.begin(), fr.end(), std::greater<>());
+  if (fr.size() < 2)
+    throw c.error("granular_jet.converge_dt_fractions", "needs at least two dt fractions");
+  const double fmax = c.real("granular.dt_max_rayleigh_fraction");
+  if (fr.front() > fmax * (1 + 1e-12) && !c.boolean("granular.force_dt"))
+    throw c.error("granular_jet.converge_dt_fractions",
+                  fmt(fr.front()) +
+                      " T_R exceeds the stable limit granular.dt_max_rayleigh_"
+                      "fraction = " +
+                      fmt(fmax) + "; lower it or set granular.force_dt = true");
+  std::string start = base.from_checkpoint;
+  if (start.empty()) {
+    ScopedTimer t(ctx.timers, "preparation");
+    JetConfig pc = base;
+    pc.write_checkpoints = true;
+    const auto dir = ctx.path("preparation");
+    JetProtocol proto(pc, dir, &ctx.log, &ctx.timers);
+    proto.on_stage = [](const std::string& stage, const System&) {
+      if (stage == "withdraw") throw PreparationDone{};
+    };
+    try {
+      proto.run();
+      throw RunRefused("focusjet converge: the preparation run ended without its withdraw stage");
+    } catch (const PreparationDone&) {
+    }
+    start = (dir / "checkpoints" / "4_withdraw.restart").string();
+    ctx.log.info("preparation done at dt = " + fmt(base.dt_rayleigh_fraction) +
+                 " T_R; the impact levels start from " + start);
+  }
+  std::vector<JetConvergeRow> rows;
+  Progress prog(ctx.log, "converge", static_cast<double>(fr.size()),
+                static_cast<std::int64_t>(fr.size()));
+  for (std::size_t k = 0; k < fr.size(); ++k) {
+    ScopedTimer t(ctx.timers, "levels");
+    JetConfig lc = base;
+    lc.dt_rayleigh_fraction = fr[k];
+    lc.from_checkpoint = start;
+    lc.packing_file.clear();
+    lc.write_checkpoints = false;
+    lc.snapshot_interval_s = 0;
+    JetProtocol proto(lc, ctx.path("dt_" + fmt(fr[k])), &ctx.log, &ctx.timers);
+    const auto t0 = std::chrono::steady_clock::now();
+    const JetResults r = proto.run();
+    JetConvergeRow row;
+    row.run_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    row.frac = fr[k];
+    row.dt_s = fr[k] * rayleigh_time_s(base.material, 0.5 * base.diameter_m);
+    row.vjet = r.vjet_m_per_s / base.U0_m_per_s;
+    row.imb = r.impulse_ratio;
+    row.residual = r.energy_balance_residual;
+    row.dissipated = r.dissipated.back().total() / r.impact_kinetic_J;
+    rows.push_back(row);
+    prog.update(static_cast<std::int64_t>(k + 1), static_cast<double>(k + 1));
+  }
+  prog.finish(static_cast<std::int64_t>(fr.size()), static_cast<double>(fr.size()));
+  const JetConvergeRow& ref = rows.back();
+  for (std::size_t k = 0; k + 1 < rows.size(); ++k) {
+    rows[k].err_vjet = std::abs(rows[k].vjet - ref.vjet) / std::abs(ref.vjet);
+    rows[k].err_imb = std::abs(rows[k].imb - ref.imb) / std::abs(ref.imb);
+  }
+  std::ostringstream csv, tab;
+  csv << "dt_over_rayleigh_time,dt_s,vjet_over_U0,impulse_ratio_meniscus_over_bottom,"
+         "err_vjet_rel,err_impulse_ratio_rel,energy_balance_residual_fraction,"
+         "dissipated_energy_fraction,run_s\n";
+  tab << "dt/T_R     dt [s]       V_jet/U0      I_m/I_b       |dV|/V      |dI|/I      "
+         "residual    dissipated  run [s]\n";
+  for (const auto& r : rows) {
+    char buf[320];
+    std::snprintf(buf, sizeof buf, "%.6g,%.9e,%.9f,%.9f,%.6e,%.6e,%.6e,%.6e,%.6e\n", r.frac, r.dt_s,
+                  r.vjet, r.imb, r.err_vjet, r.err_imb, r.residual, r.dissipated, r.run_s);
+    csv << buf;
+    std::snprintf(buf, sizeof buf,
+                  "%-9.5g  %.4e   %-12.6f  %-12.6f  %.3e   %.3e   %+.3e  %.4f      %.2f\n", r.frac,
+                  r.dt_s, r.vjet, r.imb, r.err_vjet, r.err_imb, r.residual, r.dissipated, r.run_s);
+    tab << buf;
+  }
+  ctx.log.info("dt sweep of the impact against the finest dt (" + fmt(ref.frac) +
+               " T_R): V_jet/U0 = " + fmt(ref.vjet, 8) + ", I_m/I_b = " + fmt(ref.imb, 8));
+  ctx.log.info(tab.str());
+  atomic_write(ctx.path("converge.csv"), csv.str());
+  auto& S = ctx.summary;
+  S.set("converge_table", "converge.csv");
+  S.set("converge_reference", "the finest dt (" + fmt(ref.frac) + " T_R; no closed form)");
+  S.set("reference_vjet_over_U0", ref.vjet);
+  S.set("reference_impulse_ratio_meniscus_over_bottom", ref.imb);
+  S.set("converge_start", start);
+  if (plot_converge(ctx.path("converge.csv"), ctx.path("converge.png"), "jet"))
+    S.set("converge_plot", "converge.png");
+  else
+    ctx.log.warn(
+        "converge.png not written (python3 with matplotlib unavailable?); converge.csv is");
+}
+
 }  // namespace
 
 JetConfig jet_config_from(const Case& c) {
@@ -299,6 +415,9 @@ void register_jet(Registry& r) {
   s.string(g + "from_checkpoint", std::string(""), {},
            "start from a stage checkpoint <run>/checkpoints/<k>_<stage>.restart (with its .json)");
   s.boolean(g + "write_checkpoints", true, "write a checkpoint after every stage");
+  s.reals(g + "converge_dt_fractions", std::vector<double>{0.2, 0.1, 0.05}, Range::positive(), 0,
+          "focusjet converge: the impact's dt as fractions of the Rayleigh time, one impact run "
+          "each from the same prepared bed [-]");
   s.real(g + "lattice_spacing_d", 1.05, Range::closed(1.0, 3.0),
          "fill: lattice spacing [grain diameters]");
   s.real(g + "lattice_jitter_d", 0.02, Range::closed(0.0, 0.2),
@@ -369,10 +488,7 @@ void register_jet(Registry& r) {
   r.add(Runner{"granular.jet",
                "impact-induced granular jet in a tube (DEM): settle, meniscus, relax, withdraw, "
                "impulsive stop; V_jet, |F|(z,t), I_m/I_b, dissipation",
-               validate,
-               physics,
-               run,
-               {}});
+               validate, physics, run, converge});
 }
 
 void register_module(Registry& r) {

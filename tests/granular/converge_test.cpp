@@ -73,3 +73,49 @@ TEST(GranularConverge, ImpactDtSweepErrorsDecreaseAtSecondOrder) {
     }
   std::filesystem::remove_all(dir);
 }
+
+// focusjet converge on the granular jet (a CI-size bed, 0.1 ms after impact): one preparation at
+// the case's dt, then the impact from that state at 0.2 / 0.1 / 0.05 T_R against the finest. On
+// this bed V_jet/U0 and I_m/I_b converge (the coarser error is the larger), and the energy-balance
+// residual falls with dt within the engine's first-order bound |r| < 0.5 dt / T_R.
+TEST(GranularConverge, JetDtSweepTableAgainstRunTime) {
+  const auto dir = scratch_dir("converge_jet");
+  const auto r = run_focusjet(
+      "-q --threads 1 converge " + source_path("cases/granular/jet_ci.toml") + " -o " +
+      dir.string() +
+      " --set granular.n_particles=800 --set granular_jet.measurement_time_s=1e-4"
+      " --set granular_jet.vjet_window_s=1e-4 --set granular_jet.settle_max_time_s=2e-3"
+      " --set granular_jet.slice_times_s=[5e-5]");
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::ifstream in(dir / "converge.csv");
+  std::string line;
+  std::getline(in, line);
+  EXPECT_EQ(line.rfind("dt_over_rayleigh_time,dt_s,vjet_over_U0,", 0), 0u) << line;
+  std::vector<std::vector<double>> rows;
+  while (std::getline(in, line)) {
+    std::vector<double> v;
+    std::stringstream ss(line);
+    std::string cell;
+    while (std::getline(ss, cell, ',')) v.push_back(std::stod(cell));
+    ASSERT_EQ(v.size(), 9u) << line;
+    rows.push_back(v);
+  }
+  ASSERT_EQ(rows.size(), 3u);
+  const double fr[] = {0.2, 0.1, 0.05};
+  for (std::size_t k = 0; k < 3; ++k) {
+    EXPECT_DOUBLE_EQ(rows[k][0], fr[k]);
+    for (double x : rows[k]) EXPECT_TRUE(std::isfinite(x));
+    EXPECT_LT(std::abs(rows[k][6]), 0.5 * fr[k]) << "energy residual at " << fr[k];
+  }
+  EXPECT_EQ(rows[2][4], 0.0);  // the reference level
+  EXPECT_EQ(rows[2][5], 0.0);
+  EXPECT_GT(rows[0][4], rows[1][4]);  // V_jet/U0: 0.2 T_R further from the finest than 0.1 T_R
+  EXPECT_GT(rows[1][4], 0.0);
+  EXPECT_GT(rows[0][5], rows[1][5]);                      // I_m/I_b likewise
+  EXPECT_GT(std::abs(rows[0][6]), std::abs(rows[1][6]));  // residual falls with dt
+  EXPECT_GT(std::abs(rows[1][6]), std::abs(rows[2][6]));
+  std::ifstream js(dir / "summary.json");
+  const nlohmann::json j = nlohmann::json::parse(js);
+  EXPECT_NEAR(j.at("reference_vjet_over_U0").get<double>(), rows[2][2], 1e-9);  // (CSV: 9 digits)
+  EXPECT_NE(j.at("converge_reference").get<std::string>().find("finest"), std::string::npos);
+}
