@@ -40,7 +40,7 @@ namespace fj::dem {
 #define FJ_DEM_KERNEL [[gnu::always_inline]] inline
 
 /// History of one contact (pair or wall), carried across steps, rebuilds and restarts.
-struct ContactState {
+struct alignas(64) ContactState {
   Vec3 shear_m;         ///< tangential spring displacement
   Vec3 roll_torque_Nm;  ///< rolling spring torque (on i)
   double u_coh_J = 0;   ///< energy stored by the non-Hertz part of the normal force
@@ -52,11 +52,19 @@ struct ContactState {
   /// Contact radius at the last evaluation [m]: the stiffnesses k_t(a), k_r(a) of the springs'
   /// last step, for the stiffness-change work (restart format 2 on; see kRadiusUnknown).
   double a_m = 0;
+  /// Tangential damping force of the last evaluation on i, -gamma_t v_t (0 while sliding) [N]:
+  /// it owes the work of its second half step, counted at the next evaluation (see Dissipation;
+  /// restart format 3 on). (The normal one, -gamma_n v_n, is fn_N minus the elastic force of
+  /// the last radius a_m: ContactModel::last_normal_damping. With this field the state is 128 B,
+  /// two cache lines.)
+  Vec3 fdt_prev_N;
   static constexpr std::uint32_t kActive = 1u;  ///< in contact (incl. a JKR neck at d < 0)
   /// a_m not stored (restored from a format-1 restart): recomputed from delta_m, exactly the
   /// radius the old code evaluated at that overlap.
   static constexpr std::uint32_t kRadiusUnknown = 2u;
 };
+
+static_assert(sizeof(ContactState) == 128, "ContactState: two cache lines (see fdt_prev_N)");
 
 /// Geometry and kinematics of one contact, computed by the caller (pair loop or wall loop).
 struct ContactInput {
@@ -69,6 +77,27 @@ struct ContactInput {
 };
 
 /// Energy dissipated in contacts, by mechanism [J].
+///
+/// The viscous buckets normal_damping and tangential_damping hold the exact work of the
+/// dashpots under the velocity Verlet scheme of System::step. Evaluation n
+/// uses the half-step velocities v^{n-1/2}; the kicks around it give v^{n+1/2} - v^{n-1/2} =
+/// dt F^n / m, so the half-step kinetic energy changes by K^{n+1/2} - K^{n-1/2} =
+/// sum F^n . (v^{n-1/2} + v^{n+1/2}) dt / 2 (rotation alike), and for a contact force with its
+/// torques (lever arms -l n) F . (v_i - v_j) + T_i . w_i + T_j . w_j = F . v_c, v_c the contact
+/// point velocity of ContactInput. A dashpot force F_d^n therefore dissipates
+/// -F_d^n . (v_c^n + v_c^{n+1}) dt / 2, counted half at evaluation n and half at n + 1:
+///   dissipated += -(F_d^{n-1} + F_d^n) . v_c^n dt / 2
+/// (F_d^{n-1}: ContactState::fdt_prev_N and ContactModel::last_normal_damping along the current
+/// normal, 0 for a fresh contact or a sliding step). It is exact when the contact geometry
+/// (normal, lever arms) is the same at n and n + 1 (head-on pairs, a grain on a flat wall) and
+/// O(dt) otherwise (v_c^{n+1} evaluated with the new geometry); the old count gamma |v^n|^2 dt
+/// over-counts a pure dashpot (x = gamma dt / m) by 2 / (2 - x), near the explicit limit where v
+/// alternates in sign. A contact that ends at evaluation n + 1 pays F_d^n . v_c^{n+1} there
+/// (ContactModel::compute has v_c^{n+1}); one that ends without it (a lost grain, a wall feature
+/// that left the hit list) pays the velocity of its last evaluation, -F_d . v_c^n dt / 2 =
+/// |F_d|^2 / gamma dt / 2 (ContactModel::end). Not done: the viscous torque of epsd rolling
+/// (no case uses epsd) keeps the count C_r |w_r|^2 dt (its exact form would need one more Vec3
+/// in ContactState).
 ///
 /// stiffness_change is the work of the overlap-dependent spring stiffnesses: the tangential
 /// spring stores 0.5 k_t(a) |s|^2 with k_t = 8 G* a and the rolling spring 0.5 |M_r|^2 / k_r(a);
@@ -233,6 +262,10 @@ struct JkrCohesion {
 struct MindlinTangential {
   static constexpr const char* kName = "mindlin";
   static double stiffness(double a, const ContactProps& p) { return 8.0 * p.G_Pa * a; }
+  /// Viscous coefficient gamma_t at contact radius a [kg/s].
+  static double damping(double a, const ContactProps& p) {
+    return damping_coefficient(stiffness(a, p), p);
+  }
   /// Energy stored in the spring at contact radius a [J].
   static double energy(double a, const ContactProps& p, const ContactState& s) {
     return 0.5 * stiffness(a, p) * norm2(s.shear_m);
@@ -256,6 +289,7 @@ struct MindlinTangential {
     const Vec3 fs = -kt * s.shear_m;
     const double fmax = p.mu * fn_ref;
     const double fs2 = norm2(fs);
+    Vec3 fdt;  // the damping force of this evaluation (0 while sliding; see Dissipation)
     if (fs2 > fmax * fmax) {
       // Coulomb truncation. Dissipated: the work put into the spring over the increment
       // ds = s_trial - s_old (trapezoid rule, 0.5 k_t (s_old + s_lim) . ds, the rule under
@@ -271,8 +305,10 @@ struct MindlinTangential {
     } else {
       const double gt = damping_coefficient(kt, p);
       force += fs - gt * vt;
-      e.tangential_damping += gt * norm2(vt) * in.dt_s;
+      fdt = -(gt * vt);
     }
+    e.tangential_damping += -0.5 * in.dt_s * dot(s.fdt_prev_N + fdt, in.vc_m_per_s);
+    s.fdt_prev_N = fdt;
     s.e_el_J += 0.5 * kt * norm2(s.shear_m);
   }
 };
@@ -340,7 +376,7 @@ struct EpsdRolling {
       if constexpr (!kEpsd2) {
         const double cr = p.eta_r * 2.0 * std::sqrt(p.I_roll_kg_m2 * kr);
         torque += -cr * wr;
-        e.rolling += cr * norm2(wr) * in.dt_s;
+        e.rolling += cr * norm2(wr) * in.dt_s;  // (not the exact form: see Dissipation)
       }
     }
     s.e_el_J += 0.5 * norm2(s.roll_torque_Nm) / kr;
@@ -364,7 +400,44 @@ struct ContactModel {
 
   /// Ends a contact: its remaining stored non-Hertz energy is lost (JKR hysteresis), and so is
   /// the energy of the tangential and rolling springs (stiffness-change work). Resets s.
-  static void end(ContactState& s, const ContactProps& p, Dissipation& e) {
+  /// Used where the contact ends without a next evaluation (a lost grain, a wall feature that
+  /// left the hit list): the viscous forces' last half step is closed with the velocity of their
+  /// own evaluation, v_c = -F_d / gamma, i.e. |F_d|^2 / gamma dt / 2 (see Dissipation). dt_s:
+  /// time step.
+  static void end(ContactState& s, const ContactProps& p, Dissipation& e, double dt_s) {
+    if (s.flags & ContactState::kActive) {
+      const double a = last_radius(s, p);
+      const double gn = Normal::damping(a, p), gt = Tangential::damping(a, p);
+      const double fdn = last_normal_damping(s, p, a);
+      if (gn > 0) e.normal_damping += 0.5 * dt_s * fdn * fdn / gn;
+      if (gt > 0) e.tangential_damping += 0.5 * dt_s * norm2(s.fdt_prev_N) / gt;
+    }
+    end_springs(s, p, e);
+  }
+  /// Ends a contact found separated at an evaluation with input in: the viscous forces of the
+  /// last evaluation pay their second half step with this evaluation's velocities, exactly.
+  static void end(ContactState& s, const ContactProps& p, Dissipation& e, const ContactInput& in) {
+    const double fdn = last_normal_damping(s, p, last_radius(s, p));
+    e.normal_damping += -0.5 * in.dt_s * fdn * dot(in.n, in.vc_m_per_s);
+    e.tangential_damping += -0.5 * in.dt_s * dot(s.fdt_prev_N, in.vc_m_per_s);
+    end_springs(s, p, e);
+  }
+  /// The normal damping force -gamma_n v_n of the last evaluation of an active contact s at its
+  /// radius a = last_radius(s, p): the stored total fn_N minus the elastic force of that radius
+  /// (with cohesion: its stored non-Hertz part f_coh_prev_N) [N, > 0 repulsive]. Exact up to the
+  /// rounding of fn_N (eps |fn_N|).
+  static double last_normal_damping(const ContactState& s, const ContactProps& p, double a) {
+    double f_el;
+    if constexpr (!kCohesive)
+      f_el = Normal::elastic(a, p);
+    else if constexpr (Cohesion::kHertzRadius)
+      f_el = Normal::elastic(a, p) + s.f_coh_prev_N;
+    else
+      f_el = hertz_force_of_overlap(s.delta_m, p) + s.f_coh_prev_N;
+    return s.fn_N - f_el;
+  }
+  /// The non-viscous part of ending a contact (cohesion, springs); resets s.
+  static void end_springs(ContactState& s, const ContactProps& p, Dissipation& e) {
     if constexpr (kCohesive) e.cohesion += s.u_coh_J;
     if (s.flags & ContactState::kActive) {
       const double a = last_radius(s, p);
@@ -377,11 +450,12 @@ struct ContactModel {
   FJ_DEM_KERNEL static bool compute(const ContactInput& in, const ContactProps& p, ContactState& s,
                                     ContactOutput& out, Dissipation& e) {
     if (!Cohesion::in_contact(in.delta_m, p, s)) {
-      if (s.flags & ContactState::kActive) end(s, p, e);
+      if (s.flags & ContactState::kActive) end(s, p, e, in);
       return false;
     }
     const bool fresh = !(s.flags & ContactState::kActive);
     const double a_old = fresh ? 0.0 : last_radius(s, p);
+    const double fdn_old = fresh ? 0.0 : last_normal_damping(s, p, a_old);
     s.flags = (s.flags | ContactState::kActive) & ~ContactState::kRadiusUnknown;
     const double a = Cohesion::radius(in.delta_m, p);
     s.a_m = a;
@@ -409,7 +483,8 @@ struct ContactModel {
     const double vn = dot(in.vc_m_per_s, in.n);
     const double gn = Normal::damping(a, p);
     const double fn = f_el - gn * vn;
-    e.normal_damping += gn * vn * vn * in.dt_s;
+    // the damping part of fn, and its work with the last one's (see Dissipation)
+    e.normal_damping += -0.5 * in.dt_s * ((fdn_old + -(gn * vn)) * vn);
     out.fn_N = fn;
     s.fn_N = fn;
     out.force_N = fn * in.n;

@@ -152,7 +152,7 @@ void compute_forces_t(System& s, bool kick) {
         const double rj = P.r_m[j];
         const double d2 = norm2(dx);
         if (P.lost[j]) {
-          if (st.flags & ContactState::kActive) M::end(st, s.props(i, j), d);
+          if (st.flags & ContactState::kActive) M::end(st, s.props(i, j), d, dt);
           on[k] = 0;
           return;
         }
@@ -308,6 +308,7 @@ void compute_forces_t(System& s, bool kick) {
               st.fn_N = b.fn[l];
               st.flags |= ContactState::kActive;
               st.a_m = b.a[l];
+              st.fdt_prev_N = {b.ptx[l], b.pty[l], b.ptz[l]};
               on[k] = 1;
               ++n_lanes;
               d.normal_damping += b.dn[l];
@@ -372,6 +373,10 @@ void compute_forces_t(System& s, bool kick) {
               b.ucoh[l] = st.u_coh_J;
               b.fprev[l] = st.f_coh_prev_N;
               b.delta[l] = st.delta_m;
+              b.fn[l] = st.fn_N;
+              b.ptx[l] = st.fdt_prev_N.x;
+              b.pty[l] = st.fdt_prev_N.y;
+              b.ptz[l] = st.fdt_prev_N.z;
               if (b.n == Batch::kC) flush();
             });
           }
@@ -465,7 +470,7 @@ void compute_forces_t(System& s, bool kick) {
         for (std::size_t k = 0; k < old.size(); ++k)
           if (!used[k] && (old[k].s.flags & ContactState::kActive)) {
             ContactState st = old[k].s;
-            M::end(st, s.wall_props(i, s.walls[old[k].wall]->material()), d);
+            M::end(st, s.wall_props(i, s.walls[old[k].wall]->material()), d, dt);
           }
         // clear the slots that were freed (a restart file and readers see zeros past n, as before)
         for (int k = n_now; k < slots.n; ++k) slots.c[k] = WallContact{};

@@ -62,7 +62,11 @@ struct Batch {
   // force, last overlap. Overwritten by the new history.
   alignas(64) double act[kC], a[kC], sx[kC], sy[kC], sz[kC], rx[kC], ry[kC], rz[kC];
   alignas(64) double ucoh[kC], fprev[kC], delta[kC];
-  // outputs: force on i, torques on i and j, elastic energy, normal force, lane valid (1/0), and
+  // the tangential damping force of the last evaluation, overwritten by this evaluation's
+  // (ContactState::fdt_prev_N); fn below holds the last normal force on input (fn_N)
+  alignas(64) double ptx[kC], pty[kC], ptz[kC];
+  // outputs: force on i, torques on i and j, elastic energy, normal force (in: the last one),
+  // lane valid (1/0), and
   // the dissipation increments (normal damping, stiffness change tangential, sliding,
   // tangential damping, stiffness change rolling, rolling), in the scalar kernel's order
   alignas(64) double fx[kC], fy[kC], fz[kC], tix[kC], tiy[kC], tiz[kC], tjx[kC], tjy[kC], tjz[kC];
@@ -113,10 +117,15 @@ template <bool kRoll, bool kCoh>
       ucoh = fresh ? u_fresh : u_cont;
       eel += ucoh;
     }
+    // ContactModel::last_normal_damping: the last normal force minus the elastic one of a_old
+    double fel_old = 4.0 * Y * a_old * a_old * a_old / (3.0 * R);
+    if constexpr (kCoh) fel_old = fel_old + b.fprev[l];
+    const double fdn_old = fresh ? 0.0 : b.fn[l] - fel_old;
     const double vn = vcx * nx + vcy * ny + vcz * nz;
     const double gn = -2.0 * kSqrt56 * beta * std::sqrt(2.0 * Y * a * m);
     const double fn = f_el - gn * vn;
-    b.dn[l] = gn * vn * vn * dt_s;
+    // exact dashpot work of the last and this damping force (Dissipation in contact.hpp)
+    b.dn[l] = -0.5 * dt_s * ((fdn_old + -(gn * vn)) * vn);
     double Fx = fn * nx, Fy = fn * ny, Fz = fn * nz;
     const double fref = std::abs(fn);
     // MindlinTangential::apply
@@ -146,9 +155,15 @@ template <bool kRoll, bool kCoh>
     Fx = slide ? Fsx : Fdx;
     Fy = slide ? Fsy : Fdy;
     Fz = slide ? Fsz : Fdz;
-    const double dtdamp = gt * (vtx * vtx + vty * vty + vtz * vtz) * dt_s;
+    // tangential damping force -(gamma_t v_t), 0 while sliding
+    const double gvx = gt * vtx, gvy = gt * vty, gvz = gt * vtz;
+    const double ctx = slide ? 0.0 : -gvx, cty = slide ? 0.0 : -gvy, ctz = slide ? 0.0 : -gvz;
     b.dsl[l] = slide ? dslide : 0.0;
-    b.dtd[l] = slide ? 0.0 : dtdamp;
+    b.dtd[l] =
+        -0.5 * dt_s * ((b.ptx[l] + ctx) * vcx + (b.pty[l] + cty) * vcy + (b.ptz[l] + ctz) * vcz);
+    b.ptx[l] = ctx;
+    b.pty[l] = cty;
+    b.ptz[l] = ctz;
     eel += 0.5 * kt * (sfx * sfx + sfy * sfy + sfz * sfz);
     b.sx[l] = sfx;
     b.sy[l] = sfy;

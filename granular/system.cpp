@@ -589,8 +589,13 @@ const ContactState* System::wall_state(std::uint64_t id) const {
 // ------------------------------------------------------------------ restart
 namespace {
 // Format 2 (session 3): ContactState gained a_m (stiffness-change work) and Dissipation gained
-// stiffness_change. Format 1 files are still read (converted on load).
-constexpr char kMagic[8] = {'F', 'J', 'D', 'E', 'M', '0', '0', '2'};
+// stiffness_change. Format 3 (session 5): ContactState gained the tangential damping force of
+// the last evaluation (fdt_prev_N: exact dashpot work, see Dissipation). Formats 1 and 2 are still
+// read (converted on load). Their contacts restart with fdt_prev_N = 0: the second half step of
+// each sticking contact's last tangential damping work, -F_dt . v_c dt / 2, is not counted (the
+// normal one is recovered from the stored fn_N; trajectories are not affected).
+constexpr char kMagic[8] = {'F', 'J', 'D', 'E', 'M', '0', '0', '3'};
+constexpr char kMagicV2[8] = {'F', 'J', 'D', 'E', 'M', '0', '0', '2'};
 constexpr char kMagicV1[8] = {'F', 'J', 'D', 'E', 'M', '0', '0', '1'};
 // the format-1 records, byte for byte as the session-1/2 code wrote them
 struct ContactStateV1 {
@@ -612,6 +617,36 @@ struct DissipationV1 {
 };
 static_assert(sizeof(ContactStateV1) == 96 && sizeof(WallSlotsV1) == 680 &&
               sizeof(DissipationV1) == 40);
+// the format-2 records, byte for byte as the session-3/4 code wrote them
+struct ContactStateV2 {
+  Vec3 shear_m, roll_torque_Nm;
+  double u_coh_J, f_coh_prev_N, delta_m, e_el_J, fn_N;
+  std::uint32_t flags;
+  double a_m;
+};
+struct WallContactV2 {
+  std::uint32_t wall;
+  std::uint64_t feature;
+  ContactStateV2 s;
+};
+struct WallSlotsV2 {
+  int n;
+  std::array<WallContactV2, WallSlots::kCapacity> c;
+};
+static_assert(sizeof(ContactStateV2) == 104 && sizeof(WallSlotsV2) == 728);
+ContactState from_v2(const ContactStateV2& o) {
+  ContactState c;
+  c.shear_m = o.shear_m;
+  c.roll_torque_Nm = o.roll_torque_Nm;
+  c.u_coh_J = o.u_coh_J;
+  c.f_coh_prev_N = o.f_coh_prev_N;
+  c.delta_m = o.delta_m;
+  c.e_el_J = o.e_el_J;
+  c.fn_N = o.fn_N;
+  c.flags = o.flags;
+  c.a_m = o.a_m;
+  return c;
+}
 ContactState from_v1(const ContactStateV1& o) {
   ContactState c;
   c.shear_m = o.shear_m;
@@ -692,7 +727,8 @@ void System::load(const std::filesystem::path& file) {
   char magic[8];
   is.read(magic, 8);
   const bool v1 = is && std::memcmp(magic, kMagicV1, 8) == 0;
-  if (!is || (!v1 && std::memcmp(magic, kMagic, 8) != 0))
+  const bool v2 = is && std::memcmp(magic, kMagicV2, 8) == 0;
+  if (!is || (!v1 && !v2 && std::memcmp(magic, kMagic, 8) != 0))
     throw std::runtime_error(file.string() + ": not a focusjet DEM restart file");
   double dt = 0;
   std::uint64_t nm = 0, nw = 0;
@@ -738,6 +774,11 @@ void System::load(const std::filesystem::path& file) {
     get_vec(is, h1);
     nb_hist.resize(h1.size());
     for (std::size_t k = 0; k < h1.size(); ++k) nb_hist[k] = from_v1(h1[k]);
+  } else if (v2) {
+    std::vector<ContactStateV2> h2;
+    get_vec(is, h2);
+    nb_hist.resize(h2.size());
+    for (std::size_t k = 0; k < h2.size(); ++k) nb_hist[k] = from_v2(h2[k]);
   } else {
     get_vec(is, nb_hist);
   }
@@ -750,6 +791,15 @@ void System::load(const std::filesystem::path& file) {
       wall_hist[i].n = w1[i].n;
       for (int k = 0; k < WallSlots::kCapacity; ++k)
         wall_hist[i].c[k] = WallContact{w1[i].c[k].wall, w1[i].c[k].feature, from_v1(w1[i].c[k].s)};
+    }
+  } else if (v2) {
+    std::vector<WallSlotsV2> w2;
+    get_vec(is, w2);
+    wall_hist.assign(w2.size(), WallSlots{});
+    for (std::size_t i = 0; i < w2.size(); ++i) {
+      wall_hist[i].n = w2[i].n;
+      for (int k = 0; k < WallSlots::kCapacity; ++k)
+        wall_hist[i].c[k] = WallContact{w2[i].c[k].wall, w2[i].c[k].feature, from_v2(w2[i].c[k].s)};
     }
   } else {
     get_vec(is, wall_hist);

@@ -151,20 +151,22 @@ int main(int argc, char** argv) {
     };
     for (const auto* v : {&sys.p.x_m, &sys.p.v_m_per_s, &sys.p.w_rad_s, &sys.p.f_N, &sys.p.t_Nm})
       mix_in(v->data(), v->size() * sizeof(Vec3));
+    const std::uint64_t traj_hash = hash;  // (trajectories only: x, v, w, f, t)
     mix_in(&sys.dissipated, sizeof(sys.dissipated));
     std::printf(
         "FOCUSJET N=%zu threads=%d steps=%ld dt=%.6e model=%s walls=%s loop_s=%.4f cpu_s=%.4f "
         "psteps_per_s=%.4e psteps_per_cpu_s=%.4e bytes_per_particle=%.1f rebuilds=%ld "
         "contacts=%zu near_wall_entries=%zu neighbour_entries=%zu wall_candidates=%zu "
         "contacts_per_particle=%.3f kernel=%s batched_lanes=%ld candidates=%zu cand_builds=%ld "
-        "state_hash=%016llx\n",
+        "traj_hash=%016llx state_hash=%016llx\n",
         pk.size(), sys.threads, steps, prm.dt_s, model.c_str(), prim ? "prim" : "mesh", wall_s, cpu,
         n * static_cast<double>(steps) / wall_s, n * static_cast<double>(steps) / cpu,
         (rss1 - rss0) / n, static_cast<long>(sys.rebuilds) - rebuilds0, sys.n_contacts(),
         sys.near_w.size(), sys.nb_j.size(), sys.near_cand.size(),
         static_cast<double>(sys.n_contacts()) / n, scalar ? "scalar" : "batched",
         static_cast<long>(sys.batched_lanes), sys.cand_tau_m >= 0 ? sys.cand_k.size() : 0,
-        static_cast<long>(sys.cand_builds), static_cast<unsigned long long>(hash));
+        static_cast<long>(sys.cand_builds), static_cast<unsigned long long>(traj_hash),
+        static_cast<unsigned long long>(hash));
     if (timers) std::fprintf(stderr, "%s\n", tm.table().c_str());
   } catch (const std::exception& e) {
     std::fprintf(stderr, "bench_dem_scene: %s\n", e.what());

@@ -136,9 +136,9 @@ void run(RunContext& ctx) {
   if (std::isfinite(r.energy_balance_residual)) {
     S.set("energy_balance_residual_fraction", r.energy_balance_residual);
     S.set("energy_balance_checked_until_s", r.energy_balance_until_s);
-    // the per-mechanism split is a rate estimate (damping: gamma |v|^2 dt); it overcounts when
-    // a dashpot is near its explicit stability limit although the trajectories are converged
-    // (docs/granular_jet.md, "Energy balance")
+    // the dashpot buckets are exact for the scheme (contact.hpp, Dissipation); a residual left
+    // is the first-order stiffness-change, Coulomb and geometry terms (docs/granular_jet.md,
+    // "Energy balance")
     if (std::abs(r.energy_balance_residual) > 0.05)
       ctx.log.warn(
           "energy balance: the dissipation buckets differ from the loss of mechanical "

@@ -162,15 +162,17 @@ TEST(GranularEnergy, NormalDampingBookkeepingClosesTheBalance) {
   const double lost = e0 - e.mechanical();
   std::printf("normal damping only: dissipated %.4e J, lost %.4e J\n", e.dissipated.total(), lost);
   EXPECT_GT(lost, 0.1 * e0);
-  // the damping power is evaluated at the half-step velocity: first order in dt, bounded by
-  // dt / t_contact (~1/40 at dt = 0.05 T_R for these impacts); measured 1.3 %
-  EXPECT_NEAR(e.dissipated.normal_damping, lost, 0.025 * lost);
+  // the bucket is the dashpots' exact discrete work (contact.hpp, Dissipation); what is left is
+  // the Hertz spring's integration error and the closing of the wall contacts with their own
+  // velocity: measured 1.7e-4 (the session-4 count gamma_n v_n^2 dt was 1.3 % off here)
+  EXPECT_NEAR(e.dissipated.normal_damping, lost, 1e-3 * lost);
 }
 
 // Every dissipation bucket together, with friction: the loss of mechanical energy of 125 grains
 // (e = 0.5) against the sum of the buckets, incl. the stiffness-change work of k_t(a) and k_r(a).
-// The gap is the integrator's error: it must shrink with dt (first order: the damping power is
-// evaluated at the half-step velocity), for ordinary (mu = 0.5) and sticking (mu = 100) friction,
+// The gap is the integrator's error: it must shrink with dt (first order: the stiffness-change
+// and Coulomb terms, the contact geometry changing between the evaluations; the dashpots' own
+// work is exact, see GranularDashpot), for ordinary (mu = 0.5) and sticking (mu = 100) friction,
 // with and without rolling friction. Without the stiffness-change bucket the gap stayed at 4 %
 // (mu = 0.5) and 10-12 % (mu = 100) whatever dt (session 2).
 TEST(GranularEnergy, AllBucketsSumToTheLossWithAGapThatShrinksWithDt) {
@@ -201,9 +203,9 @@ TEST(GranularEnergy, AllBucketsSumToTheLossWithAGapThatShrinksWithDt) {
           c.mu, c.mur, frac, lost, d.total(), d.normal_damping, d.tangential_damping, d.sliding,
           d.rolling, d.stiffness_change, gap, gap_old);
       EXPECT_GT(lost, 0.1 * e0);
-      // first order in dt: |gap| <= 0.5 dt / T_R (measured 0.21 dt/T_R at mu = 0.5, 0.33 dt/T_R
-      // at mu = 100, equal within 2 % at dt/2 and dt/4 down to 0.00625 T_R)
-      EXPECT_LT(std::abs(gap), 0.5 * frac) << "mu " << c.mu << " mu_r " << c.mur << " dt " << frac;
+      // first order in dt: |gap| <= 0.15 dt / T_R (measured 0.089 dt/T_R at mu = 0.5, 0.078
+      // dt/T_R at mu = 100; with the session-4 damping count 0.21 and 0.33 dt/T_R)
+      EXPECT_LT(std::abs(gap), 0.15 * frac) << "mu " << c.mu << " mu_r " << c.mur << " dt " << frac;
       // the bucket is not negligible: without it the gap stays at 4-12 %
       EXPECT_GT(std::abs(gap_old), 3.0 * std::abs(gap));
       gaps.push_back(gap);
@@ -236,13 +238,41 @@ TEST(GranularRestart, TwoNStepsEqualNPlusRestartPlusNBitwise) {
   EXPECT_EQ(a->steps, b->steps);
   EXPECT_GT(a->n_contacts(), 0u);
   EXPECT_EQ(a->energies().dissipated.total(), b->energies().dissipated.total());
+  // every bucket, and the pair and wall histories incl. the viscous forces of the last
+  // evaluation (format 3), bitwise
+  EXPECT_EQ(std::memcmp(&a->dissipated, &b->dissipated, sizeof(Dissipation)), 0);
+  const auto same_state = [](const ContactState& x, const ContactState& y) {
+    const Vec3 vx[] = {x.shear_m, x.roll_torque_Nm, x.fdt_prev_N};
+    const Vec3 vy[] = {y.shear_m, y.roll_torque_Nm, y.fdt_prev_N};
+    const double sx[] = {x.u_coh_J, x.f_coh_prev_N, x.delta_m, x.e_el_J, x.fn_N, x.a_m};
+    const double sy[] = {y.u_coh_J, y.f_coh_prev_N, y.delta_m, y.e_el_J, y.fn_N, y.a_m};
+    return std::memcmp(vx, vy, sizeof(vx)) == 0 && std::memcmp(sx, sy, sizeof(sx)) == 0 &&
+           x.flags == y.flags;
+  };
+  ASSERT_EQ(a->nb_hist.size(), b->nb_hist.size());
+  std::size_t differ = 0, viscous = 0;
+  for (std::size_t k = 0; k < a->nb_hist.size(); ++k) {
+    differ += same_state(a->nb_hist[k], b->nb_hist[k]) ? 0 : 1;
+    viscous += norm2(a->nb_hist[k].fdt_prev_N) > 0 ? 1 : 0;
+  }
+  ASSERT_EQ(a->wall_hist.size(), b->wall_hist.size());
+  for (std::size_t i = 0; i < a->wall_hist.size(); ++i) {
+    ASSERT_EQ(a->wall_hist[i].n, b->wall_hist[i].n);
+    for (int k = 0; k < a->wall_hist[i].n; ++k)
+      differ += same_state(a->wall_hist[i].c[k].s, b->wall_hist[i].c[k].s) ? 0 : 1;
+  }
+  EXPECT_EQ(differ, 0u);
+  EXPECT_GT(viscous, 0u);  // (the new fields are live)
 }
 
 // Restart format 1 (session 1/2: no contact radius in the history, five dissipation buckets) still
 // loads: a file written by that code at step 600 (data/restart_format1_box3.bin, see
 // data/make_restart_format1.cpp), continued 600 steps, matches this code's own 1200-step run: the
-// state to roundoff, the five old buckets, and the stiffness-change work of steps 600-1200 (it
-// needs the contact radii of step 600, recomputed from the stored overlaps).
+// state to roundoff, the increments of the five old buckets (against this code's state of step
+// 600 restarted without the tangential damping forces of step 600, which format 1 does not
+// hold), and the
+// stiffness-change work of steps 600-1200 (it needs the contact radii of step 600, recomputed
+// from the stored overlaps).
 TEST(GranularRestart, FormatOneFilesStillLoadAndContinue) {
   omp_set_num_threads(1);
   const Material m = glass(630e6, 0.2, 0.5, 0.05);
@@ -257,7 +287,19 @@ TEST(GranularRestart, FormatOneFilesStillLoadAndContinue) {
   EXPECT_EQ(a->p.x_m[0].x, 2.2399274942927078e-05);  // the old code's value at step 600
   const Dissipation d600 = a->dissipated;
   const std::size_t contacts600 = a->n_contacts();
+  // this state as a format-1 file restores it: the tangential damping forces of step 600 set to 0
+  const auto file_a = fj::test::scratch_dir("restart_v1") / "a600.bin";
+  a->save(file_a);
   a->run(600);
+  auto a2 = make();
+  a2->p = Particles{};
+  a2->wall_hist.clear();
+  a2->load(file_a);
+  for (auto& h : a2->nb_hist) h.fdt_prev_N = Vec3{};
+  for (auto& w : a2->wall_hist)
+    for (auto& c : w.c) c.s.fdt_prev_N = Vec3{};
+  a2->init();
+  a2->run(600);
   auto b = make();
   b->p = Particles{};
   b->wall_hist.clear();
@@ -268,7 +310,10 @@ TEST(GranularRestart, FormatOneFilesStillLoadAndContinue) {
   EXPECT_EQ(b->dissipated.stiffness_change, 0.0);  // format 1 did not count it
   // (its sliding and rolling buckets used the Coulomb-work form of session 2: compare increments)
   const Dissipation b600 = b->dissipated;
-  EXPECT_NEAR(b600.normal_damping, d600.normal_damping, 1e-12 * d600.normal_damping);
+  // the file holds the old count gamma_n v_n^2 dt, read back bitwise; this code's exact count of
+  // the same 600 steps is 1.4 % lower (dt = 0.05 T_R)
+  EXPECT_EQ(b600.normal_damping, 8.9012691821088189e-11);
+  EXPECT_GT(b600.normal_damping, d600.normal_damping);
   b->init();
   b->run(600);
   ASSERT_EQ(b->steps, 1200);
@@ -280,8 +325,17 @@ TEST(GranularRestart, FormatOneFilesStillLoadAndContinue) {
       "(continuous run %.6e J)\n",
       dx, b->dissipated.stiffness_change, (a->dissipated - d600).stiffness_change);
   EXPECT_LT(dx, 1e-15);
-  const Dissipation da = a->dissipated - d600;
+  // (the continuous run also counts the second half step of the tangential damping work of step
+  // 600, which a format-1 state does not hold: compare with the continuous state restarted
+  // without it)
+  const Dissipation da = a2->dissipated - d600;
   const Dissipation db = b->dissipated - b600;
+  const Dissipation dc = a->dissipated - d600;
+  std::printf(
+      "format-1 restart misses half a step of damping per contact: normal %.3e J, tangential "
+      "%.3e J of %.3e J, %.3e J\n",
+      dc.normal_damping - db.normal_damping, dc.tangential_damping - db.tangential_damping,
+      dc.normal_damping, dc.tangential_damping);
   for (auto [x, y] :
        {std::pair{da.normal_damping, db.normal_damping},
         std::pair{da.tangential_damping, db.tangential_damping}, std::pair{da.sliding, db.sliding},
@@ -290,7 +344,7 @@ TEST(GranularRestart, FormatOneFilesStillLoadAndContinue) {
   const double k_ref = da.stiffness_change;
   EXPECT_NE(k_ref, 0.0);
   EXPECT_NEAR(db.stiffness_change, k_ref, 1e-9 * std::abs(k_ref));
-  // written again it is format 2 and continues bitwise
+  // written again it is format 3 and continues bitwise
   const auto file = fj::test::scratch_dir("restart_v1") / "ck2.bin";
   auto c = make();
   c->p = Particles{};
@@ -311,7 +365,131 @@ TEST(GranularRestart, FormatOneFilesStillLoadAndContinue) {
   std::ifstream f(file, std::ios::binary);
   char magic[8] = {};
   f.read(magic, 8);
-  EXPECT_EQ(std::string(magic, 8), "FJDEM002");
+  EXPECT_EQ(std::string(magic, 8), "FJDEM003");
+}
+
+// Restart format 2 (sessions 3-4: no tangential damping force in the history) still loads. The
+// file is made here from this code's own format-3 file of step 600 (the session-4 layout
+// written field by field) and continued 600 steps: bitwise the continuous run restarted with
+// fdt_prev_N = 0 (what format 2 restores), and the same positions as the continuous run.
+TEST(GranularRestart, FormatTwoFilesStillLoadAndContinue) {
+  omp_set_num_threads(1);
+  const Material m = glass(630e6, 0.2, 0.5, 0.05);
+  auto make = [&] {
+    return box(4, m, 22.5e-6, "hertz/mindlin/epsd2/sjkr", {0, 0, -9.81}, 13, 0.3);
+  };
+  auto a = make();
+  a->init();
+  a->run(600);
+  const auto dir = fj::test::scratch_dir("restart_v2");
+  a->save(dir / "v3.bin");
+  // transcode: header (magic, dt, 2 counts, t, steps, rebuilds, dangerous builds, lost count,
+  // dissipation), then the arrays in System::save order; the contact records lose fdt_prev_N
+  std::ifstream in(dir / "v3.bin", std::ios::binary);
+  const std::string b3((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::string b2 = "FJDEM002" + b3.substr(8, 72 + sizeof(Dissipation) - 8);
+  std::size_t off = 72 + sizeof(Dissipation);
+  struct StateV2 {  // (the session-4 ContactState, 104 B)
+    Vec3 shear_m, roll_torque_Nm;
+    double u_coh_J, f_coh_prev_N, delta_m, e_el_J, fn_N;
+    std::uint32_t flags;
+    double a_m;
+  };
+  struct WallContactV2 {
+    std::uint32_t wall;
+    std::uint64_t feature;
+    StateV2 s;
+  };
+  struct WallSlotsV2 {
+    int n;
+    std::array<WallContactV2, WallSlots::kCapacity> c;
+  };
+  static_assert(sizeof(StateV2) == 104 && sizeof(WallSlotsV2) == 728);
+  const auto v2_of = [](const ContactState& c) {
+    StateV2 o{};
+    o.shear_m = c.shear_m;
+    o.roll_torque_Nm = c.roll_torque_Nm;
+    o.u_coh_J = c.u_coh_J;
+    o.f_coh_prev_N = c.f_coh_prev_N;
+    o.delta_m = c.delta_m;
+    o.e_el_J = c.e_el_J;
+    o.fn_N = c.fn_N;
+    o.flags = c.flags;
+    o.a_m = c.a_m;
+    return o;
+  };
+  const auto raw = [&](std::size_t elem) {  // copy one array as is
+    std::uint64_t n = 0;
+    std::memcpy(&n, b3.data() + off, 8);
+    b2 += b3.substr(off, 8 + n * elem);
+    off += 8 + n * elem;
+  };
+  const auto count = [&] {
+    std::uint64_t n = 0;
+    std::memcpy(&n, b3.data() + off, 8);
+    b2 += b3.substr(off, 8);
+    off += 8;
+    return n;
+  };
+  raw(8);                                           // id
+  for (int q = 0; q < 5; ++q) raw(sizeof(Vec3));    // x, v, w, f, t
+  for (int q = 0; q < 3; ++q) raw(sizeof(double));  // r, m, I
+  raw(sizeof(int));                                 // mat
+  raw(1);                                           // lost
+  raw(sizeof(std::size_t));                         // nb_start
+  raw(sizeof(std::uint32_t));                       // nb_j
+  for (std::uint64_t k = 0, n = count(); k < n; ++k) {
+    ContactState c;
+    std::memcpy(static_cast<void*>(&c), b3.data() + off, sizeof(c));
+    off += sizeof(c);
+    const StateV2 o = v2_of(c);
+    b2.append(reinterpret_cast<const char*>(&o), sizeof(o));
+  }
+  raw(sizeof(Vec3));  // x_ref
+  for (std::uint64_t k = 0, n = count(); k < n; ++k) {
+    WallSlots w;
+    std::memcpy(static_cast<void*>(&w), b3.data() + off, sizeof(w));
+    off += sizeof(w);
+    WallSlotsV2 o{};
+    o.n = w.n;
+    for (int q = 0; q < WallSlots::kCapacity; ++q)
+      o.c[static_cast<std::size_t>(q)] = {w.c[q].wall, w.c[q].feature, v2_of(w.c[q].s)};
+    b2.append(reinterpret_cast<const char*>(&o), sizeof(o));
+  }
+  raw(8);  // lost ids
+  ASSERT_EQ(off, b3.size());
+  {
+    std::ofstream out(dir / "v2.bin", std::ios::binary);
+    out.write(b2.data(), static_cast<std::streamsize>(b2.size()));
+  }
+  const auto restore = [&](const std::filesystem::path& f, bool zero_fdt) {
+    auto s = make();
+    s->p = Particles{};
+    s->wall_hist.clear();
+    s->load(f);
+    if (zero_fdt) {
+      for (auto& h : s->nb_hist) h.fdt_prev_N = Vec3{};
+      for (auto& w : s->wall_hist)
+        for (auto& c : w.c) c.s.fdt_prev_N = Vec3{};
+    }
+    s->init();
+    s->run(600);
+    return s;
+  };
+  const auto b = restore(dir / "v2.bin", false), c = restore(dir / "v3.bin", true);
+  a->run(600);
+  EXPECT_TRUE(same_bits(b->p.x_m, c->p.x_m));
+  EXPECT_TRUE(same_bits(b->p.v_m_per_s, c->p.v_m_per_s));
+  EXPECT_TRUE(same_bits(b->p.w_rad_s, c->p.w_rad_s));
+  EXPECT_EQ(std::memcmp(&b->dissipated, &c->dissipated, sizeof(Dissipation)), 0);
+  EXPECT_TRUE(same_bits(a->p.x_m, b->p.x_m));  // (the history's new field is bookkeeping only)
+  // the tangential damping work not counted: half a step of the contacts sticking at step 600
+  const double missed = a->dissipated.tangential_damping - b->dissipated.tangential_damping;
+  std::printf("format-2 restart: tangential damping %.6e J, continuous %.6e J\n",
+              b->dissipated.tangential_damping, a->dissipated.tangential_damping);
+  EXPECT_NE(missed, 0.0);
+  EXPECT_LT(std::abs(missed), 0.01 * a->dissipated.tangential_damping);
+  EXPECT_EQ(a->dissipated.normal_damping, b->dissipated.normal_damping);  // (from fn_N)
 }
 
 // With threads the pair loop's row blocks are cut by the work (active contacts) of the state: a
@@ -651,13 +829,15 @@ TEST(GranularBatched, BitwiseTheScalarKernel) {
       for (std::size_t k = 0; k < a->nb_hist.size(); ++k) {
         const ContactState &x = a->nb_hist[k], &y = b->nb_hist[k];
         const double fx[] = {
-            x.shear_m.x,        x.shear_m.y,        x.shear_m.z, x.roll_torque_Nm.x,
-            x.roll_torque_Nm.y, x.roll_torque_Nm.z, x.u_coh_J,   x.f_coh_prev_N,
-            x.delta_m,          x.e_el_J,           x.fn_N,      x.a_m};
+            x.shear_m.x,        x.shear_m.y,        x.shear_m.z,   x.roll_torque_Nm.x,
+            x.roll_torque_Nm.y, x.roll_torque_Nm.z, x.u_coh_J,     x.f_coh_prev_N,
+            x.delta_m,          x.e_el_J,           x.fn_N,        x.a_m,
+            x.fdt_prev_N.x,     x.fdt_prev_N.y,     x.fdt_prev_N.z};
         const double fy[] = {
-            y.shear_m.x,        y.shear_m.y,        y.shear_m.z, y.roll_torque_Nm.x,
-            y.roll_torque_Nm.y, y.roll_torque_Nm.z, y.u_coh_J,   y.f_coh_prev_N,
-            y.delta_m,          y.e_el_J,           y.fn_N,      y.a_m};
+            y.shear_m.x,        y.shear_m.y,        y.shear_m.z,   y.roll_torque_Nm.x,
+            y.roll_torque_Nm.y, y.roll_torque_Nm.z, y.u_coh_J,     y.f_coh_prev_N,
+            y.delta_m,          y.e_el_J,           y.fn_N,        y.a_m,
+            y.fdt_prev_N.x,     y.fdt_prev_N.y,     y.fdt_prev_N.z};
         if (std::memcmp(fx, fy, sizeof(fx)) != 0 || x.flags != y.flags) ++differ;
       }
       EXPECT_EQ(differ, 0u);
@@ -720,4 +900,198 @@ TEST(GranularCandidates, BitwiseTheFullListFilter) {
     }
   }
   omp_set_num_threads(nmax);
+}
+
+// ---------------------------------------------------------------- exact dashpot bookkeeping
+namespace {
+
+// The work identity of the scheme (System::step, Dissipation in contact.hpp): with the
+// half-step kinetic energy K^{n+1/2} (v^{n+1/2} = v^n + dt F^n / 2m, spins alike),
+// K^{n+1/2} - K^{n-1/2} = sum of F^n . v^n dt + T^n . w^n dt over the forces of evaluation n
+// (v^n = (v^{n-1/2} + v^{n+1/2}) / 2). The test adds up, from the trajectory alone, the work of
+// every non-viscous force (Hertz normal spring from the overlap, the Mindlin spring from its own
+// integration of the contact-point velocity, gravity); what the dashpots took is then
+// W_cons - (K_end - K_start), independently of the engine's buckets.
+struct WorkLedger {
+  double w_cons = 0;     ///< work of the conservative forces [J]
+  double old_count = 0;  ///< the session-4 count gamma |v^{n-1/2}|^2 dt of all dashpots [J]
+  double x_max = 0;      ///< max gamma dt / m_eff seen (normal, or tangential with spin)
+};
+
+double half_step_kinetic(const System& s, double sign) {
+  double k = 0;
+  const double h = 0.5 * s.prm.dt_s;
+  for (std::size_t i = 0; i < s.p.size(); ++i) {
+    const Vec3 v = s.p.v_m_per_s[i] + (sign * h / s.p.m_kg[i]) * s.p.f_N[i];
+    const Vec3 w = s.p.w_rad_s[i] + (sign * h / s.p.I_kg_m2[i]) * s.p.t_Nm[i];
+    k += 0.5 * s.p.m_kg[i] * norm2(v) + 0.5 * s.p.I_kg_m2[i] * norm2(w);
+  }
+  return k;
+}
+
+double beta_of(double e) {  // ln e / sqrt(ln^2 e + pi^2)
+  return std::log(e) / std::sqrt(std::log(e) * std::log(e) + kPi * kPi);
+}
+
+}  // namespace
+
+// Normal damping alone (mu = 0, head-on, no spin): two spheres, and a sphere on a plane, from a
+// gap through one strongly damped impact (e = 0.05) at dt = 0.6 T_R, where gamma_n dt / m*
+// reaches 0.94 (pair) at the deepest overlap, until well after separation. The normal-damping
+// bucket must equal the discrete loss to roundoff; the old count gamma_n v_n^2 dt overshoots it
+// (printed, asserted).
+TEST(GranularDashpot, NormalBucketIsTheExactDiscreteLossPairAndWall) {
+  for (bool wall : {false, true}) {
+    const double r = 22.5e-6, v0 = 2.0, e = 0.05, frac = 0.6;
+    const Material m = glass(630e6, e, 0.0, 0.0);
+    SystemParams prm;
+    prm.gravity_m_per_s2 = {0, 0, 0};
+    prm.model = "hertz/mindlin/none/none";
+    prm.dt_s = frac * trayleigh(m, r);
+    System s(prm);
+    s.add_material(m);
+    s.add_particle(0, {0, 0, r * 1.002}, {0, 0, -v0}, {}, r, 0);
+    if (wall)
+      s.add_wall(std::make_unique<PlaneWall>(Vec3{0, 0, 0}, Vec3{0, 0, 1}));
+    else
+      s.add_particle(1, {0, 0, -r * 1.002}, {0, 0, v0}, {}, r, 0);
+    s.init();
+    ASSERT_EQ(s.n_contacts(), 0u);
+    const double Y = mix(m, m).Y_Pa, R = wall ? r : 0.5 * r;
+    const double mstar = wall ? s.p.m_kg[0] : 0.5 * s.p.m_kg[0];
+    const double dt = prm.dt_s, h = 0.5 * dt;
+    const double k0 = half_step_kinetic(s, +1);
+    WorkLedger L;
+    bool touched = false;
+    int after = 0;
+    for (int step = 0; step < 100000 && after < 20; ++step) {
+      s.step();
+      const Vec3 xi = s.p.x_m[0], xj = wall ? Vec3{0, 0, 0} : s.p.x_m[1];
+      const double dist = wall ? xi.z : norm(xi - xj);
+      const double d = (wall ? r : 2 * r) - dist;
+      const Vec3 n = wall ? Vec3{0, 0, 1} : (xi - xj) / dist;
+      const Vec3 vrel = wall ? s.p.v_m_per_s[0] : s.p.v_m_per_s[0] - s.p.v_m_per_s[1];
+      if (d > 0) {
+        touched = true;
+        const double a = std::sqrt(R * d);
+        L.w_cons += 4.0 / 3.0 * Y * a * d / R * R * dot(n, vrel) * dt;  // 4/3 Y* sqrt(R) d^1.5
+        // the old count, with the velocity this evaluation used (v^{n-1/2})
+        const Vec3 fi = s.p.f_N[0];
+        const Vec3 vh = wall ? s.p.v_m_per_s[0] - (h / s.p.m_kg[0]) * fi
+                             : s.p.v_m_per_s[0] - (h / s.p.m_kg[0]) * fi -
+                                   (s.p.v_m_per_s[1] - (h / s.p.m_kg[1]) * s.p.f_N[1]);
+        const double gn = -2.0 * std::sqrt(5.0 / 6.0) * beta_of(e) * std::sqrt(2 * Y * a * mstar);
+        L.old_count += gn * dot(n, vh) * dot(n, vh) * dt;
+        L.x_max = std::max(L.x_max, gn * dt / mstar);
+      } else if (touched) {
+        ++after;
+      }
+    }
+    ASSERT_TRUE(touched);
+    ASSERT_EQ(s.n_contacts(), 0u);
+    const double loss = L.w_cons - (half_step_kinetic(s, +1) - k0);
+    const Dissipation& D = s.dissipated;
+    std::printf(
+        "%s, normal damping at gamma_n dt/m* up to %.3f: loss %.12e J, bucket %.12e J "
+        "(rel diff %.2e), old count %.6e J (%.4f x the loss)\n",
+        wall ? "wall" : "pair", L.x_max, loss, D.normal_damping, (D.normal_damping - loss) / loss,
+        L.old_count, L.old_count / loss);
+    EXPECT_GT(loss, 0.9 * k0);  // (e = 0.05: nearly all of it)
+    EXPECT_GT(L.x_max, 0.6);    // (the old count overshoots by ~2 / (2 - x))
+    if (wall) {
+      // a contact with a plane ends without an evaluation of the separated grain (the hit list
+      // of a non-cohesive model holds touching grains only): its last damping force is closed
+      // with the velocity of its own evaluation (ContactModel::end), off by its last half-step
+      // velocity change (measured 5.2e-5 of the loss)
+      EXPECT_NEAR(D.normal_damping, loss, 2e-4 * loss);
+    } else {
+      // the pair ends at an evaluation (batched -> scalar kernel with this step's velocity):
+      // exact (measured 1e-16)
+      EXPECT_NEAR(D.normal_damping, loss, 1e-12 * loss);
+    }
+    EXPECT_EQ(D.tangential_damping, 0.0);
+    EXPECT_EQ(D.sliding, 0.0);
+    // the old count fails the same balance by far more than its roundoff
+    EXPECT_GT(std::abs(L.old_count - loss), 1e-2 * loss);
+  }
+}
+
+// A grain held on a plane by a strong body force (1e4 g, so the contact is stiff enough for
+// gamma dt / m_eff to near its limit at dt = 0.6 T_R), started at rest at 1.5 times its
+// equilibrium overlap (normal oscillation) or at the equilibrium overlap with a tangential
+// velocity (mu = 1e3: it sticks; with the spin the tangential effective mass is 2/7 m), until it
+// rests. The contact persists (no closing term) and its geometry is fixed (plane normal; the
+// lever r - d changes only with the tiny normal motion), so the buckets are the discrete loss to
+// roundoff; the old count misses it by the factor ~2 / (2 - x).
+TEST(GranularDashpot, BucketsAreTheExactDiscreteLossOnAPlaneNormalAndTangential) {
+  for (bool tangential : {false, true}) {
+    const double r = 22.5e-6, e = 0.05, gacc = 1e5, vt0 = 2e-3;
+    const Material m = glass(630e6, e, 1e3, 0.0);
+    SystemParams prm;
+    prm.gravity_m_per_s2 = {0, 0, -gacc};
+    prm.model = "hertz/mindlin/none/none";
+    prm.dt_s = 0.6 * trayleigh(m, r);
+    const MaterialPair mp = mix(m, m);
+    const double Y = mp.Y_Pa, G = mp.G_Pa, R = r;
+    const double mass = m.density_kg_per_m3 * 4.0 / 3.0 * kPi * r * r * r;
+    // m g = 4/3 Y* sqrt(R) d^(3/2)
+    const double d_eq = std::pow(3.0 * mass * gacc / (4.0 * Y * std::sqrt(R)), 2.0 / 3.0);
+    const double d0 = tangential ? d_eq : 1.5 * d_eq;
+    System s(prm);
+    s.add_material(m);
+    s.add_particle(0, {0, 0, r - d0}, {}, {}, r, 0);
+    s.add_wall(std::make_unique<PlaneWall>(Vec3{0, 0, 0}, Vec3{0, 0, 1}));
+    s.init();  // (evaluation 0 at rest: no damping force yet)
+    ASSERT_EQ(s.n_contacts(), 1u);
+    ASSERT_EQ(s.dissipated.total(), 0.0);
+    if (tangential) s.p.v_m_per_s[0] = {vt0, 0, 0};
+    const double dt = prm.dt_s, h = 0.5 * dt, I = s.p.I_kg_m2[0];
+    const double k0 = half_step_kinetic(s, +1);
+    const Vec3 n{0, 0, 1}, gv{0, 0, -gacc};
+    WorkLedger L;
+    Vec3 shear{};  // the Mindlin spring displacement, integrated here from the trajectory
+    for (int step = 0; step < 3000; ++step) {
+      s.step();
+      const Vec3 x = s.p.x_m[0], v = s.p.v_m_per_s[0], w = s.p.w_rad_s[0];
+      const Vec3 f = s.p.f_N[0], tq = s.p.t_Nm[0];
+      const double d = r - x.z, a = std::sqrt(R * d), l = r - d;
+      ASSERT_GT(d, 0.0);
+      // the velocities of this evaluation (v^{n-1/2}) and the full-step ones (v^n)
+      const Vec3 vh = v - (h / mass) * f, wh = w - (h / I) * tq;
+      const Vec3 vc_h = vh - l * cross(wh, n), vc = v - l * cross(w, n);
+      const Vec3 vt_h = vc_h - dot(vc_h, n) * n;
+      shear += vt_h * dt;
+      const double kt = 8.0 * G * a;
+      L.w_cons += (4.0 / 3.0 * Y * a * d) * dot(n, v) * dt;  // Hertz spring
+      L.w_cons += dot(-kt * shear, vc) * dt;                 // Mindlin spring (lever -l n)
+      L.w_cons += mass * dot(gv, v) * dt;                    // gravity
+      const double gn = -2.0 * std::sqrt(5.0 / 6.0) * beta_of(e) * std::sqrt(2 * Y * a * mass);
+      const double gt = -2.0 * std::sqrt(5.0 / 6.0) * beta_of(e) * std::sqrt(kt * mass);
+      L.old_count += (gn * dot(n, vc_h) * dot(n, vc_h) + gt * norm2(vt_h)) * dt;
+      L.x_max = std::max(L.x_max,
+                         tangential ? gt * dt / (mass / (1.0 + mass * l * l / I)) : gn * dt / mass);
+    }
+    // at the end the contact point rests (the grain rests, or rolls without slip): the damping
+    // work still owed by the last evaluation is ~0
+    const double lend = r - (r - s.p.x_m[0].z);
+    const Vec3 vc_end = s.p.v_m_per_s[0] + (h / mass) * s.p.f_N[0] -
+                        lend * cross(s.p.w_rad_s[0] + (h / I) * s.p.t_Nm[0], n);
+    ASSERT_LT(norm(vc_end), 1e-11);
+    const double loss = L.w_cons - (half_step_kinetic(s, +1) - k0);
+    const Dissipation& D = s.dissipated;
+    const double buckets = D.normal_damping + D.tangential_damping;
+    std::printf(
+        "plane, %s: gamma dt/m_eff up to %.3f: loss %.12e J, buckets %.12e J (n %.6e t %.6e, rel "
+        "diff %.2e), old count %.6e J (%.4f x the loss)\n",
+        tangential ? "tangential" : "normal", L.x_max, loss, buckets, D.normal_damping,
+        D.tangential_damping, (buckets - loss) / loss, L.old_count, L.old_count / loss);
+    EXPECT_GT(loss, 0.0);
+    EXPECT_NEAR(buckets, loss, 1e-12 * loss);  // (measured 3e-16 normal, 5e-15 tangential)
+    EXPECT_EQ(D.sliding, 0.0);
+    EXPECT_GT(std::abs(L.old_count - loss), 1e-2 * loss);
+    if (tangential) {
+      EXPECT_GT(L.x_max, 1.2);  // (measured 1.29; the old count is then 3.6 x the loss)
+      EXPECT_GT(D.tangential_damping, 0.9 * loss);
+    }
+  }
 }

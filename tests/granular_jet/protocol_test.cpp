@@ -137,14 +137,14 @@ TEST(JetProtocol, LabFrameAgreesWithTubeFrame) {
   EXPECT_EQ(rl.lost, rt.lost);
   // energy balance (tube frame only): the dissipation buckets against the loss of mechanical
   // energy computed from the state (kinetic, rotational, elastic, gravitational), independently
-  // of the buckets. The buckets are first-order rate estimates: the engine's bound is |gap| <
-  // 0.5 dt/T_R of the loss (GranularEnergy.AllBucketsSumToTheLossWithAGapThatShrinksWithDt);
-  // measured here 0.044 at dt = 0.2 T_R, and 0.037 / 0.017 / 0.008 / 0.004 at 0.2 / 0.1 / 0.05 /
-  // 0.025 T_R on the jet_ci bed. A 35k bed at H = 110 mm breaks it (0.55 at 0.2 T_R, 0.006 at
-  // 0.1 T_R): docs/granular_jet.md, "Energy balance".
+  // of the buckets. The dashpot buckets are exact for the scheme (session 5); what is left is
+  // first order: the engine's bound is |gap| < 0.15 dt/T_R of the loss
+  // (GranularEnergy.AllBucketsSumToTheLossWithAGapThatShrinksWithDt). The jet_ci bed gives
+  // 0.0038 / 0.0022 / 0.0013 at 0.2 / 0.1 / 0.05 T_R (the old gamma |v|^2 dt count: 0.042 /
+  // 0.020 / 0.010), and the 35k bed at H = 110 mm 0.0019 at 0.2 T_R (old count: +0.51).
   EXPECT_TRUE(std::isnan(rl.energy_balance_residual));
   ASSERT_TRUE(std::isfinite(rt.energy_balance_residual));
-  EXPECT_LT(std::abs(rt.energy_balance_residual), 0.5 * c.dt_rayleigh_fraction);
+  EXPECT_LT(std::abs(rt.energy_balance_residual), 0.15 * c.dt_rayleigh_fraction);
   EXPECT_GT(rt.energy_balance_until_s, 0.5 * T);
 }
 
