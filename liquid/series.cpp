@@ -44,7 +44,7 @@ double sinh_ratio(double k, double z, double zw) {
 }  // namespace
 
 FlatSeries::FlatSeries(double R, double h, const std::function<double(double)>& g, int modes)
-    : R_(R), h_(h) {
+    : h_(h) {
   g0_ = 2.0 / (R * R) * quad(g, 0.0, R);
   for (int n = 1; n <= modes; ++n) {
     const double k = j1_zero(n) / R;

@@ -37,7 +37,7 @@ class FlatSeries {
   double g0() const { return g0_; }
 
  private:
-  double R_, h_, g0_ = 0;
+  double h_, g0_ = 0;
   std::vector<double> k_, gn_;
 };
 

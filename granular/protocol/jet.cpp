@@ -23,7 +23,7 @@ namespace {
 
 using json = nlohmann::json;
 
-constexpr int kWallTube = 0, kWallBottom = 1, kWallCap = 2;
+constexpr int kWallCap = 2;  // (the walls: 0 tube, 1 bottom plane, 2 cap)
 
 json to_json(const MotionSchedule& s) {
   json a = json::array();
