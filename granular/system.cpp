@@ -634,7 +634,9 @@ struct WallSlotsV2 {
   std::array<WallContactV2, WallSlots::kCapacity> c;
 };
 static_assert(sizeof(ContactStateV2) == 104 && sizeof(WallSlotsV2) == 728);
-ContactState from_v2(const ContactStateV2& o) {
+// the fields formats 1 and 2 share with format 3
+template <class Old>
+ContactState from_old(const Old& o) {
   ContactState c;
   c.shear_m = o.shear_m;
   c.roll_torque_Nm = o.roll_torque_Nm;
@@ -644,19 +646,15 @@ ContactState from_v2(const ContactStateV2& o) {
   c.e_el_J = o.e_el_J;
   c.fn_N = o.fn_N;
   c.flags = o.flags;
+  return c;
+}
+ContactState from_v2(const ContactStateV2& o) {
+  ContactState c = from_old(o);
   c.a_m = o.a_m;
   return c;
 }
 ContactState from_v1(const ContactStateV1& o) {
-  ContactState c;
-  c.shear_m = o.shear_m;
-  c.roll_torque_Nm = o.roll_torque_Nm;
-  c.u_coh_J = o.u_coh_J;
-  c.f_coh_prev_N = o.f_coh_prev_N;
-  c.delta_m = o.delta_m;
-  c.e_el_J = o.e_el_J;
-  c.fn_N = o.fn_N;
-  c.flags = o.flags;
+  ContactState c = from_old(o);
   if (c.flags & ContactState::kActive) c.flags |= ContactState::kRadiusUnknown;
   return c;
 }
