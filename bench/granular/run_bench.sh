@@ -53,7 +53,7 @@ liggghts_run() {
   else /usr/bin/time -f "%U %S" -o "logs/$tag.time" $MPIRUN -np "$np" "${cmd[@]}" < /dev/null > "logs/$tag.screen" 2>&1; fi
 }
 
-declare -A FJ FJC FJM LG LGC LGM RR setup_cpu
+declare -A FJ FJC FJM LG LGC LGM RR FJR LGR setup_cpu
 if [ $have_lig = 1 ]; then
   for N in $NLIST; do
     liggghts_run "$N" 1 0 "lig_N${N}_setup" || echo "LIGGGHTS set-up run failed (N=$N)"
@@ -97,6 +97,7 @@ for N in $NLIST; do
       fi
     fi
     if [ -n "$fj" ] && [ -n "$lg" ]; then RR[$N,$T]+=" $(awk -v a="$fj" -v b="$lg" 'BEGIN{printf "%.2f", a/b}')"; fi
+    FJR[$N,$T,$r]=$fj LGR[$N,$T,$r]=$lg
     echo "round $r: ran N=$N threads=$T (loadavg before: $load) focusjet ${fj:-n/a} LIGGGHTS ${lg:-n/a}"
   done
 done
@@ -126,8 +127,18 @@ for N in $NLIST; do
     echo "per-round ratios N=$N threads=$T:${RR[$N,$T]:- n/a}"
   done
 done
+# thread scaling within each round (the 1- and 2-thread runs of a round are minutes apart at
+# most, so a slow spell of the machine between rounds does not enter), and its median
 for N in $NLIST; do
-  echo "thread scaling N=$N: focusjet 1->2: $(ratio "${FJ[$N,2]:-}" "${FJ[$N,1]:-}")x, LIGGGHTS 1->2 ranks: $(ratio "${LG[$N,2]:-}" "${LG[$N,1]:-}")x"
+  fs="" ls=""
+  for r in $(seq "$REPS"); do
+    fs+=" $(awk -v a="${FJR[$N,2,$r]:-}" -v b="${FJR[$N,1,$r]:-}" 'BEGIN{if (a+0>0 && b+0>0) printf "%.2f", a/b}')"
+    ls+=" $(awk -v a="${LGR[$N,2,$r]:-}" -v b="${LGR[$N,1,$r]:-}" 'BEGIN{if (a+0>0 && b+0>0) printf "%.2f", a/b}')"
+  done
+  echo "thread scaling per round N=$N: focusjet${fs} (median $(median "$fs")), LIGGGHTS${ls} (median $(median "$ls"))"
+done
+for N in $NLIST; do
+  echo "thread scaling N=$N (ratio of the medians): focusjet 1->2: $(ratio "${FJ[$N,2]:-}" "${FJ[$N,1]:-}")x, LIGGGHTS 1->2 ranks: $(ratio "${LG[$N,2]:-}" "${LG[$N,1]:-}")x"
 done
 echo "loadavg now: $(cut -d' ' -f1-3 /proc/loadavg) (timing is only meaningful on idle cores)"
 echo "speedup_vs_liggghts N=20000 threads=1: $(ratio "${FJ[20000,1]:-}" "${LG[20000,1]:-}")"
