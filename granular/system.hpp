@@ -124,6 +124,8 @@ class System {
   /// restart file and replays the walls' prescribed motion (restart).
   void set_dt(double dt_s);
   bool restored() const { return restored_; }
+  /// The time step the restart file was written with [s] (0 if none was loaded).
+  double loaded_dt_s() const { return loaded_dt_s_; }
 
   // --- run
   void step();

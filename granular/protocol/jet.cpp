@@ -277,6 +277,14 @@ JetResults JetProtocol::run() {
     // a settle checkpoint of a hemisphere case and vice versa
     sys_ = M.make_system(0);
     sys_->load(C.from_checkpoint);
+    if (sys_->prm.dt_s != sys_->loaded_dt_s()) {
+      // another step than the checkpoint's (focusjet converge): the clock t = steps dt must not
+      // run backwards, or the walls' schedules (the cap's removal at the stop, the tube's motion
+      // in the lab frame) would replay; restart it at a step count whose time is not earlier
+      // than the checkpoint's, as transfer() does
+      sys_->steps = static_cast<std::int64_t>(std::ceil(sys_->t_s / sys_->prm.dt_s));
+      sys_->t_s = static_cast<double>(sys_->steps) * sys_->prm.dt_s;
+    }
     M.sync_wall_time(*sys_);
     sys_->init();
     M.info("restarted from " + C.from_checkpoint + " after stage " +

@@ -185,3 +185,35 @@ TEST(JetProtocol, RefusedRunKeepsItsTipTrajectory) {
     if (!line.empty() && line[0] != '#' && line.rfind("t_s", 0) != 0) ++rows;
   EXPECT_GE(rows, 2);
 }
+
+// A checkpoint restarted at another dt (focusjet converge) keeps its clock running forwards (the
+// walls' schedules, e.g. the cap's removal at the stop, follow it): the impact stage ends a
+// measurement time after the checkpoint's time. (Before the fix the clock restarted at
+// steps x dt_new: 0.00082 s against 0.00159 s here.)
+TEST(JetProtocol, CheckpointRestartedAtAnotherDtKeepsTheClock) {
+  JetConfig c = tiny();
+  const auto dir = scratch("other_dt");
+  c.write_checkpoints = true;
+  {
+    JetProtocol full(c, dir / "full");
+    full.run();
+  }
+  const fs::path ck = dir / "full" / "checkpoints" / "3_relax.restart";
+  ASSERT_TRUE(fs::exists(ck));
+  for (double frac : {0.1, 0.05}) {
+    JetConfig r = c;
+    r.from_checkpoint = ck.string();
+    r.dt_rayleigh_fraction = frac;
+    r.write_checkpoints = false;
+    double t_restored = -1, t_end = -1;
+    JetProtocol again(r, dir / ("dt" + std::to_string(frac)));
+    again.on_stage = [&](const std::string& stage, const System& s) {
+      if (stage == "withdraw") t_restored = s.t_s;  // (skipped: the state of the checkpoint)
+      if (stage == "impact") t_end = s.t_s;  // (the impact stage ends after measurement_time_s)
+    };
+    again.run();
+    SCOPED_TRACE(frac);
+    EXPECT_GT(t_restored, 0.0);
+    EXPECT_GE(t_end, t_restored + c.measurement_time_s * (1 - 1e-9));
+  }
+}
