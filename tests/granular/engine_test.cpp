@@ -104,6 +104,14 @@ std::unique_ptr<System> box(int nside, const Material& m, double r, const std::s
 bool same_bits(const std::vector<Vec3>& a, const std::vector<Vec3>& b) {
   return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(Vec3)) == 0;
 }
+/// Positions, velocities, spins, forces and torques of two systems bitwise equal (slot order).
+void expect_same_motion(const System& a, const System& b) {
+  EXPECT_TRUE(same_bits(a.p.x_m, b.p.x_m));
+  EXPECT_TRUE(same_bits(a.p.v_m_per_s, b.p.v_m_per_s));
+  EXPECT_TRUE(same_bits(a.p.w_rad_s, b.p.w_rad_s));
+  EXPECT_TRUE(same_bits(a.p.f_N, b.p.f_N));
+  EXPECT_TRUE(same_bits(a.p.t_Nm, b.p.t_Nm));
+}
 std::vector<Vec3> by_id(const System& s, const std::vector<Vec3>& v) {
   std::vector<Vec3> out(v.size());
   for (std::size_t i = 0; i < v.size(); ++i) out[s.p.id[i]] = v[i];
@@ -819,11 +827,7 @@ TEST(GranularBatched, BitwiseTheScalarKernel) {
       };
       const auto a = run(true), b = run(false);
       SCOPED_TRACE(std::string(model) + " threads " + std::to_string(threads));
-      EXPECT_TRUE(same_bits(a->p.x_m, b->p.x_m));
-      EXPECT_TRUE(same_bits(a->p.v_m_per_s, b->p.v_m_per_s));
-      EXPECT_TRUE(same_bits(a->p.w_rad_s, b->p.w_rad_s));
-      EXPECT_TRUE(same_bits(a->p.f_N, b->p.f_N));
-      EXPECT_TRUE(same_bits(a->p.t_Nm, b->p.t_Nm));
+      expect_same_motion(*a, *b);
       ASSERT_EQ(a->nb_hist.size(), b->nb_hist.size());
       std::size_t differ = 0;  // field by field (the padding after flags is not state)
       for (std::size_t k = 0; k < a->nb_hist.size(); ++k) {
@@ -886,11 +890,7 @@ TEST(GranularCandidates, BitwiseTheFullListFilter) {
       };
       const auto a = run(true), b = run(false);
       SCOPED_TRACE(std::string(model) + " threads " + std::to_string(threads));
-      EXPECT_TRUE(same_bits(a->p.x_m, b->p.x_m));
-      EXPECT_TRUE(same_bits(a->p.v_m_per_s, b->p.v_m_per_s));
-      EXPECT_TRUE(same_bits(a->p.w_rad_s, b->p.w_rad_s));
-      EXPECT_TRUE(same_bits(a->p.f_N, b->p.f_N));
-      EXPECT_TRUE(same_bits(a->p.t_Nm, b->p.t_Nm));
+      expect_same_motion(*a, *b);
       EXPECT_EQ(std::memcmp(&a->dissipated, &b->dissipated, sizeof(Dissipation)), 0);
       EXPECT_GT(a->rebuilds, 2);
       EXPECT_GT(a->cand_builds, a->rebuilds);  // retaken between list builds
