@@ -11,8 +11,10 @@
 #include <atomic>
 #include <chrono>
 #include <cstring>
+#include <limits>
 #include <map>
 #include <memory>
+#include <optional>
 #include <type_traits>
 #include <vector>
 
@@ -78,6 +80,16 @@ void compute_forces_t(System& s, bool kick) {
   std::atomic<bool> overflow{false};
   const auto ngrains = static_cast<std::ptrdiff_t>(s.near_grains.size());
   const bool use_cand = s.candidates_valid();
+  // the wall-gap skip: how far each wall has translated since the near-wall build (inf: unknown)
+  const bool gap_skip = s.prm.wall_gap_skip && s.near_gap_m.size() == s.near_w.size() &&
+                        s.x_gap.size() == n && s.wall_ref_m.size() == s.walls.size();
+  std::vector<double> wall_move(s.walls.size(), std::numeric_limits<double>::infinity());
+  if (gap_skip)
+    for (std::size_t w = 0; w < s.walls.size(); ++w)
+      if (s.wall_ref_m[w])
+        if (const std::optional<Vec3> tr = s.walls[w]->translation_m())
+          wall_move[w] = norm(*tr - *s.wall_ref_m[w]);
+  std::vector<std::int64_t> skips(static_cast<std::size_t>(T), 0);
   using Clock = std::chrono::steady_clock;
   auto t_mark = Clock::now();  // (section times: thread 0 after each barrier)
   {
@@ -418,8 +430,20 @@ void compute_forces_t(System& s, bool kick) {
         if (g_i + 4 < g1) __builtin_prefetch(s.wall_hist.data() + ngr[g_i + 4]);
         const std::size_t i = ngr[g_i];
         if (P.lost[i]) continue;
-        Vec3 f = P.f_N[i], tq = P.t_Nm[i];
         const std::uint32_t q0 = s.near_start[i], q1 = s.near_start[i + 1];
+        if (gap_skip && !s.wall_on[i]) {
+          // no wall history, and no listed wall's candidate can reach the grain (near_gap_m): the
+          // queries would find no overlapping hit, so forces and (empty) slots stay as they are
+          const double disp = norm(P.x_m[i] - s.x_gap[i]), lim = P.r_m[i] + s.cand_eps_m();
+          bool far = true;
+          for (std::uint32_t q = q0; q < q1 && far; ++q)
+            far = s.near_gap_m[q] - wall_move[s.near_w[q]] - disp >= lim;
+          if (far) {
+            ++skips[static_cast<std::size_t>(t)];
+            continue;
+          }
+        }
+        Vec3 f = P.f_N[i], tq = P.t_Nm[i];
         // the old contacts (usually none or one) are copied out; the new ones are written in place
         WallSlots& slots = s.wall_hist[i];
         old.assign(slots.c.begin(), slots.c.begin() + slots.n);
@@ -472,6 +496,16 @@ void compute_forces_t(System& s, bool kick) {
             ContactState st = old[k].s;
             M::end(st, s.wall_props(i, s.walls[old[k].wall]->material()), d, dt);
           }
+        if (gap_skip && n_now == 0) {
+          // no contact now: the distance bounds from here, for the skip of the next steps
+          for (std::uint32_t q = q0; q < q1; ++q)
+            if (s.near_cached[q])
+              s.near_gap_m[q] = s.walls[s.near_w[q]]->candidates_distance_bound(
+                                    xi, s.near_cand.data() + s.near_cand_start[q],
+                                    s.near_cand_start[q + 1] - s.near_cand_start[q]) -
+                                wall_move[s.near_w[q]];
+          s.x_gap[i] = xi;
+        }
         // clear the slots that were freed (a restart file and readers see zeros past n, as before)
         for (int k = n_now; k < slots.n; ++k) slots.c[k] = WallContact{};
         slots.n = n_now;
@@ -501,6 +535,7 @@ void compute_forces_t(System& s, bool kick) {
   for (const auto& d : dis) s.dissipated += d;
   for (const auto& d : wdis) s.dissipated += d;
   for (std::int64_t c : lanes) s.batched_lanes += c;
+  for (std::int64_t c : skips) s.wall_skips += c;
   if (overflow)
     throw RunRefused("a grain touches more than " + std::to_string(WallSlots::kCapacity) +
                      " wall features at once (WallSlots::kCapacity); the wall mesh is too fine "

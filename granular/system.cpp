@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cstring>
 #include <fstream>
+#include <limits>
 #include <stdexcept>
 #include <type_traits>
 
@@ -344,6 +345,7 @@ void System::build_near_walls() {
     std::vector<std::uint32_t> n_listed;  // per row of the chunk
     std::vector<std::uint32_t> w, cand_len, cand;
     std::vector<std::uint8_t> cached;
+    std::vector<double> gap;  // the entries' distance bounds (near_gap_m)
   };
   const int T = force_threads();
   std::vector<Part> parts(static_cast<std::size_t>(T));
@@ -372,6 +374,9 @@ void System::build_near_walls() {
           }
           if (!mark) continue;
           ++listed;
+          pt.gap.push_back(cached ? walls[w]->candidates_distance_bound(
+                                        p.x_m[i], pt.cand.data() + c0, pt.cand.size() - c0)
+                                  : -std::numeric_limits<double>::infinity());
           pt.w.push_back(static_cast<std::uint32_t>(w));
           pt.cached.push_back(cached ? 1 : 0);
           pt.cand_len.push_back(static_cast<std::uint32_t>(pt.cand.size() - c0));
@@ -385,6 +390,7 @@ void System::build_near_walls() {
   near_cached.clear();
   near_cand_start.assign(1, 0);
   near_cand.clear();
+  near_gap_m.clear();
   std::size_t i = 0;
   for (const Part& pt : parts) {
     std::size_t q = 0;
@@ -392,6 +398,7 @@ void System::build_near_walls() {
       near_start[i] = static_cast<std::uint32_t>(near_w.size());
       for (std::uint32_t e = 0; e < listed; ++e, ++q) {
         near_w.push_back(pt.w[q]);
+        near_gap_m.push_back(pt.gap[q]);
         near_cached.push_back(pt.cached[q]);
         near_cand_start.push_back(near_cand_start.back() + pt.cand_len[q]);
       }
@@ -404,6 +411,7 @@ void System::build_near_walls() {
   }
   near_start[n] = static_cast<std::uint32_t>(near_w.size());
   x_near = p.x_m;
+  x_gap = p.x_m;
   near_valid = true;
   ++near_builds;
 }

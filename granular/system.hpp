@@ -16,7 +16,10 @@
 // is a superset of the walls a grain can touch, so the forces are bitwise those of querying every
 // wall (SystemParams::near_wall_list = false). With it, a wall that has a candidate cache (mesh
 // walls: the triangles within reach) stores each listed grain's candidates, and the per-step
-// query tests only those (no grid search).
+// query tests only those (no grid search). A grain without wall history whose cached candidates
+// were all farther than its radius plus its displacement since that build (and the wall's
+// translation) is skipped: the query could return no overlapping hit (Wall::
+// candidates_distance_bound; SystemParams::wall_gap_skip), so the forces stay bitwise the same.
 #pragma once
 
 #include <array>
@@ -81,6 +84,10 @@ struct SystemParams {
   /// touch before the grains have moved by more than a sixteenth of the skin (false: it tests
   /// every entry every step; the forces are the same bitwise either way).
   bool candidate_list = true;
+  /// Wall-gap skip (System::near_gap_m): a grain without wall history skips the wall queries while
+  /// its listed walls' candidates are provably out of reach (false: it queries them every step;
+  /// the forces are the same bitwise either way).
+  bool wall_gap_skip = true;
 };
 
 /// A ScopedTimer when timers are attached, nothing otherwise.
@@ -217,6 +224,15 @@ class System {
   // near_cand_start[q + 1]); queried by Wall::contacts_cached (the same hits as contacts())
   std::vector<std::uint8_t> near_cached;
   std::vector<std::uint32_t> near_cand_start, near_cand;
+  /// per near-wall entry q of grain i: Wall::candidates_distance_bound of its candidates at
+  /// x_gap[i], less the wall's translation since the near-wall build (wall_ref_m) then [m] (-inf:
+  /// no bound). Every hit of the entry's wall with those candidates lies at least near_gap_m[q] -
+  /// |x - x_gap[i]| - |wall translation since the build| from the centre x, so while that exceeds
+  /// the radius (by cand_eps_m()) none overlaps. Taken at the build and again after each query of
+  /// a grain that found no contact (the grains the skip can apply to).
+  std::vector<double> near_gap_m;
+  std::vector<Vec3> x_gap;      ///< positions where near_gap_m was taken [m]
+  std::int64_t wall_skips = 0;  ///< grain wall queries skipped by the wall-gap bound
   bool near_valid = false;
   std::int64_t near_builds = 0;    ///< near-wall list builds (with rebuilds and on wall motion)
   std::int64_t batched_lanes = 0;  ///< pair contacts evaluated by the vectorised kernel

@@ -18,6 +18,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -79,6 +80,19 @@ class Wall {
     (void)cand;
     (void)n_cand;
     contacts(centre_m, radius_m, skin_m, out);
+  }
+  /// Distance bound of a candidate cache (session 6; optional): B [m] such that, for the wall in
+  /// its current position and any centre c, every hit of contacts_cached(c, ...) with these
+  /// candidates lies at distance radius - overlap >= B - |c - centre_m - dT| from c, dT the
+  /// wall's translation from now until then (B is a lower bound of a 1-Lipschitz distance). The
+  /// engine skips the query of a grain without wall history while B - (its displacement) exceeds
+  /// its radius (no hit can then overlap). Default: -infinity (no bound, never skipped).
+  virtual double candidates_distance_bound(const Vec3& centre_m, const std::uint32_t* cand,
+                                           std::size_t n_cand) const {
+    (void)centre_m;
+    (void)cand;
+    (void)n_cand;
+    return -std::numeric_limits<double>::infinity();
   }
 };
 

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "granular/contact.hpp"
+#include "granular/pair_batch.hpp"
 
 namespace {
 
@@ -106,10 +107,67 @@ void BM_hertz_mindlin_epsd2_sjkr(benchmark::State& s) {
 void BM_hertz_mindlin_epsd2_jkr(benchmark::State& s) {
   BM_PairKernel<HM<EpsdRolling<true>, JkrCohesion>>(s, 1e-3, 0.0);
 }
+// The vectorised kernel of the engine's pair loop (pair_batch.hpp): one batch of Batch::kC lanes
+// (the pairs above, the histories carried from call to call) evaluated in place, as the pair loop
+// does with its one batch per thread (in L1). time_per_pair: CPU time per lane.
+template <void (*Kernel)(Batch&, double)>
+void BM_BatchKernel(benchmark::State& state, double k_coh) {
+  PairData d = make_pairs(Batch::kC, 0.0, k_coh);
+  const double dt = 4.8e-8, r = 22.5e-6;
+  const ContactProps& cp = d.props[0];
+  Batch b;
+  b.n = Batch::kC;
+  for (int l = 0; l < Batch::kC; ++l) {
+    const auto k = static_cast<std::size_t>(l);
+    const Vec3 dx = d.xi[k] - d.xj[k], v = d.vi[k] - d.vj[k];
+    b.dx[l] = dx.x;
+    b.dy[l] = dx.y;
+    b.dz[l] = dx.z;
+    b.d2[l] = norm2(dx);
+    b.ri[l] = b.rj[l] = r;
+    b.mi[l] = b.mj[l] = 2.0 * cp.m_kg;
+    b.vx[l] = v.x;
+    b.vy[l] = v.y;
+    b.vz[l] = v.z;
+    b.wix[l] = d.wi[k].x;
+    b.wiy[l] = d.wi[k].y;
+    b.wiz[l] = d.wi[k].z;
+    b.wjx[l] = d.wj[k].x;
+    b.wjy[l] = d.wj[k].y;
+    b.wjz[l] = d.wj[k].z;
+    b.Y[l] = cp.Y_Pa;
+    b.G[l] = cp.G_Pa;
+    b.beta[l] = cp.beta;
+    b.mu[l] = cp.mu;
+    b.mur[l] = cp.mu_r;
+    b.kc[l] = cp.k_coh_J_per_m3;
+    b.act[l] = b.a[l] = b.sx[l] = b.sy[l] = b.sz[l] = b.rx[l] = b.ry[l] = b.rz[l] = 0.0;
+    b.ucoh[l] = b.fprev[l] = b.delta[l] = b.fn[l] = b.ptx[l] = b.pty[l] = b.ptz[l] = 0.0;
+  }
+  for (auto _ : state) {
+    Kernel(b, dt);
+    for (int l = 0; l < Batch::kC; ++l) b.act[l] = b.ok[l];  // (the commit's active flag)
+    benchmark::DoNotOptimize(b);
+    benchmark::ClobberMemory();
+  }
+  state.counters["time_per_pair"] = benchmark::Counter(
+      static_cast<double>(Batch::kC),
+      benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) * Batch::kC);
+}
+void BM_batched_hertz_mindlin(benchmark::State& s) {
+  BM_BatchKernel<&batch_lanes_nn>(s, 0.0);
+}
+void BM_batched_hertz_mindlin_epsd2_sjkr(benchmark::State& s) {
+  BM_BatchKernel<&batch_lanes_rs>(s, 1e-3);
+}
+
 BENCHMARK(BM_hertz_mindlin);
 BENCHMARK(BM_hertz_mindlin_epsd2);
 BENCHMARK(BM_hertz_mindlin_epsd2_sjkr);
 BENCHMARK(BM_hertz_mindlin_epsd2_jkr);
+BENCHMARK(BM_batched_hertz_mindlin);
+BENCHMARK(BM_batched_hertz_mindlin_epsd2_sjkr);
 
 }  // namespace
 

@@ -233,7 +233,11 @@ void TriangleMeshWall::build_topology(const TriangleList& tris) {
       osum += tri_area[t] * dev / 3.0;
       asum += tri_area[t];
     }
-    patches_.push_back({pn, o0 + osum / asum});
+    const double off = o0 + osum / asum;
+    double dev = 0.0;
+    for (std::uint32_t t : members)
+      for (std::uint32_t v : tri_v_[t]) dev = std::max(dev, std::abs(dot(pn, verts_[v]) - off));
+    patches_.push_back({pn, off, dev});
   }
 
   // 4. Active flags and owner patches.
@@ -633,6 +637,18 @@ void TriangleMeshWall::contacts_cached(const Vec3& centre_m, double radius_m, do
   cands.clear();
   for (std::size_t k = 0; k < n_cand; ++k) visit(cand[k], p, radius_m, reach, cands);
   reduce(cands, out);
+}
+
+double TriangleMeshWall::candidates_distance_bound(const Vec3& centre_m, const std::uint32_t* cand,
+                                                   std::size_t n_cand) const {
+  const Vec3 p = centre_m - offset_;
+  if (!finite(p)) return -std::numeric_limits<double>::infinity();
+  double b = std::numeric_limits<double>::infinity();
+  for (std::size_t k = 0; k < n_cand; ++k) {
+    const Patch& pa = patches_[rec_[cand[k]].patch];
+    b = std::min(b, std::abs(dot(pa.normal, p) - pa.offset) - pa.dev);
+  }
+  return b;
 }
 
 void TriangleMeshWall::advance(double t_s, double dt_s) {

@@ -94,6 +94,13 @@ class TriangleMeshWall final : public Wall {
   void contacts_cached(const Vec3& centre_m, double radius_m, double skin_m,
                        const std::uint32_t* cand, std::size_t n_cand,
                        std::vector<WallHit>& out) const override;
+  /// The smallest distance from the centre to the planes of the candidates' patches, less each
+  /// patch's largest corner deviation from its plane: every face hit is measured to that plane,
+  /// every edge or vertex hit to a point of a candidate triangle (within the deviation of the
+  /// plane), and a plane distance is 1-Lipschitz. Tight for a convex container seen from inside
+  /// (the tube, its hemispherical bottom), where the planes' distances are the wall's.
+  double candidates_distance_bound(const Vec3& centre_m, const std::uint32_t* cand,
+                                   std::size_t n_cand) const override;
   void advance(double t_s, double dt_s) override;
   int material() const override { return opt_.material; }
   std::string name() const override { return "mesh:" + opt_.name; }
@@ -117,8 +124,9 @@ class TriangleMeshWall final : public Wall {
     bool active;
   };
   struct Patch {
-    Vec3 normal;    // unit
-    double offset;  // normal . x = offset on the plane
+    Vec3 normal;     // unit
+    double offset;   // normal . x = offset on the plane
+    double dev = 0;  // largest |normal . x - offset| of the corners of the patch's triangles [m]
   };
 
   // Compact per-triangle record for the query loop (one or two cache lines, no indirection).
