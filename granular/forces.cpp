@@ -90,6 +90,7 @@ void compute_forces_t(System& s, bool kick) {
         if (const std::optional<Vec3> tr = s.walls[w]->translation_m())
           wall_move[w] = norm(*tr - *s.wall_ref_m[w]);
   std::vector<std::int64_t> skips(static_cast<std::size_t>(T), 0);
+  std::vector<double> busy(static_cast<std::size_t>(T), 0.0);
   using Clock = std::chrono::steady_clock;
   auto t_mark = Clock::now();  // (section times: thread 0 after each barrier)
   {
@@ -116,6 +117,7 @@ void compute_forces_t(System& s, bool kick) {
       // added after the loop by the thread owning j, in thread order (deterministic for a fixed
       // thread count, and the order of the serial sum of session 3).
       const int t = omp_get_thread_num();
+      const auto t_enter = s.timers ? Clock::now() : Clock::time_point{};
       std::vector<PendingForce>& pend = s.pending[static_cast<std::size_t>(t)];
       pend.clear();
       Dissipation d;
@@ -530,7 +532,14 @@ void compute_forces_t(System& s, bool kick) {
       s.blocks[static_cast<std::size_t>(t)] = i0;
       if (t == TT - 1) s.blocks[static_cast<std::size_t>(TT)] = i1;
       if (t == 0) s.n_blocks = TT;
+      if (s.timers)  // this thread's busy time (without the wait at the region's end)
+        busy[static_cast<std::size_t>(t)] =
+            std::chrono::duration<double>(Clock::now() - t_enter).count();
     }
+  }
+  if (s.timers) {
+    if (s.thread_busy_s.size() < busy.size()) s.thread_busy_s.resize(busy.size(), 0.0);
+    for (std::size_t t = 0; t < busy.size(); ++t) s.thread_busy_s[t] += busy[t];
   }
   for (const auto& d : dis) s.dissipated += d;
   for (const auto& d : wdis) s.dissipated += d;

@@ -167,7 +167,10 @@ class System {
   std::vector<std::uint64_t> lost_ids;  ///< ids of the grains that left the domain
   Dissipation dissipated;
   Timers* timers = nullptr;  ///< optional section timers
-  int threads = 1;           ///< OpenMP threads used (fixed at init)
+  /// with timers: per thread, the time spent in the force regions up to its end barrier [s] (the
+  /// load balance of the row blocks: max / mean)
+  std::vector<double> thread_busy_s;
+  int threads = 1;  ///< OpenMP threads used (fixed at init)
 
   // neighbour list (half list, CSR over rows i, j > i in slot order) and aligned pair history
   std::vector<std::size_t> nb_start;

@@ -9,6 +9,7 @@
 #include <sys/resource.h>
 #include <time.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -170,7 +171,20 @@ int main(int argc, char** argv) {
         static_cast<long>(sys.batched_lanes), sys.cand_tau_m >= 0 ? sys.cand_k.size() : 0,
         static_cast<long>(sys.cand_builds), static_cast<long>(sys.wall_skips),
         static_cast<unsigned long long>(traj_hash), static_cast<unsigned long long>(hash));
-    if (timers) std::fprintf(stderr, "%s\n", tm.table().c_str());
+    if (timers) {
+      std::fprintf(stderr, "%s\n", tm.table().c_str());
+      // load balance of the force regions: busy time per thread (up to the end barrier)
+      double mx = 0, sum = 0;
+      for (double b : sys.thread_busy_s) {
+        mx = std::max(mx, b);
+        sum += b;
+      }
+      std::fprintf(stderr, "force-region busy time per thread [s]:");
+      for (double b : sys.thread_busy_s) std::fprintf(stderr, " %.4f", b);
+      if (sum > 0)
+        std::fprintf(stderr, "  imbalance max/mean %.3f\n",
+                     mx * static_cast<double>(sys.thread_busy_s.size()) / sum);
+    }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "bench_dem_scene: %s\n", e.what());
     return 1;
