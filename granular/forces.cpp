@@ -2,9 +2,10 @@
 // registry mapping model names to them (the only place combinations are instantiated).
 //
 // One parallel region per force evaluation: row-block weights, pair loop (each thread its block
-// of rows), the reactions queued for later blocks (added by the owner of the grain, in thread
-// order), the wall loop, and in System::step the second half kick. Pair contacts of the models
-// pair_batch.hpp covers go through its vectorised kernel (bitwise the scalar kernel).
+// of rows), the wall loop (the block's grains), one barrier, the reactions queued for later blocks
+// (added by the owner of the grain, in thread order), and in System::step the second half kick.
+// Pair contacts of the models pair_batch.hpp covers go through its vectorised kernel (bitwise the
+// scalar kernel).
 #include <omp.h>
 
 #include <algorithm>
@@ -404,23 +405,13 @@ void compute_forces_t(System& s, bool kick) {
       dis[static_cast<std::size_t>(t)] = d;
       d = Dissipation{};
       lanes[static_cast<std::size_t>(t)] = n_lanes;
-#pragma omp barrier
-      // the reactions queued by earlier blocks on grains of this block, in thread order (for each
-      // grain the order of the serial sum over threads)
-      for (int u = 0; u < t; ++u)
-        for (const PendingForce& q : s.pending[static_cast<std::size_t>(u)])
-          if (q.j >= i0 && q.j < i1) {
-            P.f_N[q.j] += q.f_N;
-            P.t_Nm[q.j] += q.t_Nm;
-          }
-      // (no barrier: the pair forces on this block's grains are complete, and from here on the
-      // thread touches only its own grains, whose data stay in its core's cache)
       if (t == 0 && s.timers) {
         const auto now = Clock::now();
         s.timers->add("pair forces", std::chrono::duration<double>(now - t_mark).count());
         t_mark = now;
       }
-      // walls: the grains of the near-wall list in this block (per grain, deterministic)
+      // walls: the grains of the near-wall list in this block (per grain, deterministic; the
+      // thread touches only its own grains from here on, whose data stay in its core's cache)
       std::vector<WallHit> hits;
       std::vector<WallContact> old;
       const std::uint32_t* const ngr = s.near_grains.data();
@@ -521,6 +512,25 @@ void compute_forces_t(System& s, bool kick) {
         s.timers->add("walls", std::chrono::duration<double>(now - t_mark).count());
         t_mark = now;
       }
+      // the one barrier: the reactions queued by earlier blocks are complete. (The walls come
+      // before it, so that one cut of the rows balances the pairs and the walls together: with
+      // the barrier between them, each phase waited for its slower thread.)
+      const auto t_work = s.timers ? Clock::now() : Clock::time_point{};
+#pragma omp barrier
+      const auto t_resume = s.timers ? Clock::now() : Clock::time_point{};
+      // the reactions queued by earlier blocks on grains of this block, in thread order (for each
+      // grain the order of the serial sum over threads), added to the pair and wall forces
+      for (int u = 0; u < t; ++u)
+        for (const PendingForce& q : s.pending[static_cast<std::size_t>(u)])
+          if (q.j >= i0 && q.j < i1) {
+            P.f_N[q.j] += q.f_N;
+            P.t_Nm[q.j] += q.t_Nm;
+          }
+      if (t == 0 && s.timers) {
+        const auto now = Clock::now();
+        s.timers->add("pair reactions", std::chrono::duration<double>(now - t_mark).count());
+        t_mark = now;
+      }
       // the second half kick of velocity Verlet (System::step), this block's grains
       if (kick) {
         half_kick(P.v_m_per_s.data(), P.w_rad_s.data(), P.f_N.data(), P.t_Nm.data(), P.m_kg.data(),
@@ -532,9 +542,10 @@ void compute_forces_t(System& s, bool kick) {
       s.blocks[static_cast<std::size_t>(t)] = i0;
       if (t == TT - 1) s.blocks[static_cast<std::size_t>(TT)] = i1;
       if (t == 0) s.n_blocks = TT;
-      if (s.timers)  // this thread's busy time (without the wait at the region's end)
+      if (s.timers)  // this thread's busy time (without the waits at the barrier and the end)
         busy[static_cast<std::size_t>(t)] =
-            std::chrono::duration<double>(Clock::now() - t_enter).count();
+            std::chrono::duration<double>(t_work - t_enter).count() +
+            std::chrono::duration<double>(Clock::now() - t_resume).count();
     }
   }
   if (s.timers) {
