@@ -4,6 +4,7 @@
 #  bench_dem_rebuild  CPU time of a list rebuild and a near-wall build against a step
 #  bench_granular_kernels  Google Benchmark: ns per pair interaction of the contact kernels
 # Scripts: run_bench.sh (the table), ab_compare.sh (two drivers alternated side by side),
+#  vcpu_check.sh (what two cores give: two 1-thread runs at once against one 2-thread run),
 #  callgrind_step.sh (instruction counts of the step, per function or per thread).
 if(TARGET focusjet_granular_mesh)
   add_executable(bench_mesh_query bench_mesh_query.cpp)
