@@ -289,20 +289,12 @@ void compute_forces_t(System& s, bool kick) {
           // kernel (pair_batch.hpp) and committed in list order (bitwise the scalar loop)
           static thread_local Batch b;  // (a few kB per thread, kept)
           b.n = 0;
-          const auto set_material = [&](int l, const MaterialPair& mp) {
-            b.Y[l] = mp.Y_Pa;
-            b.G[l] = mp.G_Pa;
-            b.beta[l] = mp.beta;
-            b.mu[l] = mp.mu;
-            b.mur[l] = mp.mu_r;
-            b.kc[l] = mp.k_coh_J_per_m3;
-          };
           // one grain material: every lane's material pair set once here
           const bool single_mat = s.grain_material >= 0 &&
                                   static_cast<std::size_t>(s.grain_material) < s.materials.size();
           if (single_mat)
             for (int l = 0; l < Batch::kC; ++l)
-              set_material(l, s.material_pair(s.grain_material, s.grain_material));
+              b.set_material(l, s.material_pair(s.grain_material, s.grain_material));
           const auto flush = [&]() FJ_DEM_PHASE {
             batch_lanes<kRoll<M>, kCoh<M>>(b, dt);
             for (int l = 0; l < b.n; ++l) {
@@ -376,7 +368,7 @@ void compute_forces_t(System& s, bool kick) {
               b.wjx[l] = wj.x;
               b.wjy[l] = wj.y;
               b.wjz[l] = wj.z;
-              if (!single_mat) set_material(l, s.material_pair(mati, P.mat[j]));
+              if (!single_mat) b.set_material(l, s.material_pair(mati, P.mat[j]));
               b.act[l] = (st.flags & ContactState::kActive) ? 1.0 : 0.0;
               b.a[l] = st.a_m;
               b.sx[l] = st.shear_m.x;

@@ -72,6 +72,15 @@ struct Batch {
   alignas(64) double fx[kC], fy[kC], fz[kC], tix[kC], tiy[kC], tiz[kC], tjx[kC], tjy[kC], tjz[kC];
   alignas(64) double eel[kC], fn[kC], ok[kC];
   alignas(64) double dn[kC], dsc1[kC], dsl[kC], dtd[kC], dsc2[kC], drl[kC];
+  /// Lane l's material pair (the part of mix() the kernel reads).
+  void set_material(int l, const MaterialPair& mp) {
+    Y[l] = mp.Y_Pa;
+    G[l] = mp.G_Pa;
+    beta[l] = mp.beta;
+    mu[l] = mp.mu;
+    mur[l] = mp.mu_r;
+    kc[l] = mp.k_coh_J_per_m3;
+  }
 };
 
 /// Evaluates lanes [0, b.n) of the batch (see the file comment). kRoll: epsd2 rolling; kCoh:

@@ -115,6 +115,9 @@ void BM_BatchKernel(benchmark::State& state, double k_coh) {
   PairData d = make_pairs(Batch::kC, 0.0, k_coh);
   const double dt = 4.8e-8, r = 22.5e-6;
   const ContactProps& cp = d.props[0];
+  Material m;  // (the material of make_pairs)
+  m.cohesion_energy_density_J_per_m3 = k_coh;
+  const MaterialPair mp = mix(m, m);
   Batch b;
   b.n = Batch::kC;
   for (int l = 0; l < Batch::kC; ++l) {
@@ -135,12 +138,7 @@ void BM_BatchKernel(benchmark::State& state, double k_coh) {
     b.wjx[l] = d.wj[k].x;
     b.wjy[l] = d.wj[k].y;
     b.wjz[l] = d.wj[k].z;
-    b.Y[l] = cp.Y_Pa;
-    b.G[l] = cp.G_Pa;
-    b.beta[l] = cp.beta;
-    b.mu[l] = cp.mu;
-    b.mur[l] = cp.mu_r;
-    b.kc[l] = cp.k_coh_J_per_m3;
+    b.set_material(l, mp);
     b.act[l] = b.a[l] = b.sx[l] = b.sy[l] = b.sz[l] = b.rx[l] = b.ry[l] = b.rz[l] = 0.0;
     b.ucoh[l] = b.fprev[l] = b.delta[l] = b.fn[l] = b.ptx[l] = b.pty[l] = b.ptz[l] = 0.0;
   }
