@@ -20,6 +20,10 @@ struct StepReport {
 
 /// Builds the system of a granular.particles case (not yet initialised: call init()).
 std::unique_ptr<System> build_system(const Record& cfg);
+/// The impact probe reads each contact's stored normal force and overlap, bookkeeping kept only
+/// with granular.energy_tracking: throws a CaseError naming that key when it is false (what: the
+/// setting that needs it).
+void require_energy_tracking(const Record& cfg, const std::string& what);
 /// The contact-model name of a case ("hertz/mindlin/<rolling>/<cohesion>").
 std::string model_name(const Record& cfg);
 /// Chooses dt and checks it against the Rayleigh and Hertz limits (throws RunRefused naming the

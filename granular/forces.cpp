@@ -58,16 +58,16 @@ inline constexpr bool kRoll = BatchTraits<M>::kRoll;
 template <class M>
 inline constexpr bool kCoh = BatchTraits<M>::kCoh;
 
-template <bool kR, bool kC>
+template <bool kR, bool kC, bool kE>
 void batch_lanes(Batch& b, double dt_s) {
   if constexpr (kR && kC)
-    batch_lanes_rs(b, dt_s);
+    kE ? batch_lanes_rs(b, dt_s) : batch_lanes_rs_untracked(b, dt_s);
   else if constexpr (kR)
-    batch_lanes_rn(b, dt_s);
+    kE ? batch_lanes_rn(b, dt_s) : batch_lanes_rn_untracked(b, dt_s);
   else if constexpr (kC)
-    batch_lanes_ns(b, dt_s);
+    kE ? batch_lanes_ns(b, dt_s) : batch_lanes_ns_untracked(b, dt_s);
   else
-    batch_lanes_nn(b, dt_s);
+    kE ? batch_lanes_nn(b, dt_s) : batch_lanes_nn_untracked(b, dt_s);
 }
 
 template <class M>
@@ -76,6 +76,11 @@ void compute_forces_t(System& s, bool kick) {
   const int T = s.force_threads();
   Particles& P = s.p;
   const double dt = s.prm.dt_s, ext = s.range_ext_m;
+  // the energy bookkeeping (SystemParams::energy_tracking; the evaluations of init() and set_dt()
+  // always keep it, so the initial elastic energy is known): without it the vectorised pair
+  // path reads and writes only the springs and the dissipation is not summed (the scalar paths
+  // still compute it; nothing the forces use depends on it)
+  const bool track = s.prm.energy_tracking || !kick;
   std::vector<Dissipation> dis(static_cast<std::size_t>(T)), wdis(static_cast<std::size_t>(T));
   std::vector<std::int64_t> lanes(static_cast<std::size_t>(T), 0);
   std::atomic<bool> overflow{false};
@@ -258,8 +263,8 @@ void compute_forces_t(System& s, bool kick) {
               if (q + kAhead < ns) {
                 const char* h =
                     reinterpret_cast<const char*>(s.nb_hist.data() + ck[cb + sel[q + kAhead]]);
-                __builtin_prefetch(h);
-                __builtin_prefetch(h + sizeof(ContactState) - 1);
+                __builtin_prefetch(h);  // (the springs: the first cache line)
+                if (track) __builtin_prefetch(h + sizeof(ContactState) - 1);
               }
               const std::size_t c = cb + sel[q];
               const std::size_t i = ci[c], k = ck[c];
@@ -284,9 +289,12 @@ void compute_forces_t(System& s, bool kick) {
                           FJ_DEM_LAMBDA_INLINE { scalar_entry(i, k); });
       };
       if constexpr (kBatched<M>) {
-        if (s.prm.batched_pairs) {
-          // batched: the filter fills a structure-of-arrays batch, evaluated by the vectorised
-          // kernel (pair_batch.hpp) and committed in list order (bitwise the scalar loop)
+        // batched: the filter fills a structure-of-arrays batch, evaluated by the vectorised
+        // kernel (pair_batch.hpp) and committed in list order (bitwise the scalar loop). kE: with
+        // the energy bookkeeping; without it only the springs and the active flag are read and
+        // written (the first cache line of the history and nb_on), the forces bitwise the same.
+        const auto batched = [&](auto track_c) {
+          constexpr bool kE = decltype(track_c)::value;
           static thread_local Batch b;  // (a few kB per thread, kept)
           b.n = 0;
           // one grain material: every lane's material pair set once here
@@ -296,7 +304,7 @@ void compute_forces_t(System& s, bool kick) {
             for (int l = 0; l < Batch::kC; ++l)
               b.set_material(l, s.material_pair(s.grain_material, s.grain_material));
           const auto flush = [&]() FJ_DEM_PHASE {
-            batch_lanes<kRoll<M>, kCoh<M>>(b, dt);
+            batch_lanes<kRoll<M>, kCoh<M>, kE>(b, dt);
             for (int l = 0; l < b.n; ++l) {
               const std::size_t k = b.k[l], i = b.i[l], j = b.j[l];
               if (b.special[l] || b.ok[l] == 0.0) {
@@ -306,24 +314,28 @@ void compute_forces_t(System& s, bool kick) {
               ContactState& st = s.nb_hist[k];
               st.shear_m = {b.sx[l], b.sy[l], b.sz[l]};
               if constexpr (kRoll<M>) st.roll_torque_Nm = {b.rx[l], b.ry[l], b.rz[l]};
-              if constexpr (kCoh<M>) {
-                st.u_coh_J = b.ucoh[l];
-                st.f_coh_prev_N = b.fprev[l];
+              if constexpr (kE) {
+                if constexpr (kCoh<M>) {
+                  st.u_coh_J = b.ucoh[l];
+                  st.f_coh_prev_N = b.fprev[l];
+                }
+                st.delta_m = b.delta[l];
+                st.e_el_J = b.eel[l];
+                st.fn_N = b.fn[l];
+                st.flags |= ContactState::kActive;
+                st.a_m = b.a[l];
+                st.fdt_prev_N = {b.ptx[l], b.pty[l], b.ptz[l]};
+                d.normal_damping += b.dn[l];
+                d.stiffness_change += b.dsc1[l];
+                d.sliding += b.dsl[l];
+                d.tangential_damping += b.dtd[l];
+                d.stiffness_change += b.dsc2[l];
+                d.rolling += b.drl[l];
+              } else if (b.act[l] == 0.0) {
+                st.flags |= ContactState::kActive;  // (the second line only for a new contact)
               }
-              st.delta_m = b.delta[l];
-              st.e_el_J = b.eel[l];
-              st.fn_N = b.fn[l];
-              st.flags |= ContactState::kActive;
-              st.a_m = b.a[l];
-              st.fdt_prev_N = {b.ptx[l], b.pty[l], b.ptz[l]};
               on[k] = 1;
               ++n_lanes;
-              d.normal_damping += b.dn[l];
-              d.stiffness_change += b.dsc1[l];
-              d.sliding += b.dsl[l];
-              d.tangential_damping += b.dtd[l];
-              d.stiffness_change += b.dsc2[l];
-              d.rolling += b.drl[l];
               const Vec3 f{b.fx[l], b.fy[l], b.fz[l]}, tj{b.tjx[l], b.tjy[l], b.tjz[l]};
               P.f_N[i] += f;
               P.t_Nm[i] += Vec3{b.tix[l], b.tiy[l], b.tiz[l]};
@@ -348,7 +360,11 @@ void compute_forces_t(System& s, bool kick) {
               b.i[l] = static_cast<std::uint32_t>(i);
               b.j[l] = static_cast<std::uint32_t>(j);
               const ContactState& st = s.nb_hist[k];
-              b.special[l] = (P.lost[j] || (st.flags & ContactState::kRadiusUnknown)) ? 1 : 0;
+              // (a radius unknown since a format-1 restart matters only to the bookkeeping)
+              if constexpr (kE)
+                b.special[l] = (P.lost[j] || (st.flags & ContactState::kRadiusUnknown)) ? 1 : 0;
+              else
+                b.special[l] = P.lost[j] ? 1 : 0;
               b.dx[l] = dx.x;
               b.dy[l] = dx.y;
               b.dz[l] = dx.z;
@@ -369,28 +385,38 @@ void compute_forces_t(System& s, bool kick) {
               b.wjy[l] = wj.y;
               b.wjz[l] = wj.z;
               if (!single_mat) b.set_material(l, s.material_pair(mati, P.mat[j]));
-              b.act[l] = (st.flags & ContactState::kActive) ? 1.0 : 0.0;
-              b.a[l] = st.a_m;
+              // (nb_on[k] is the active flag: System::sync_active)
+              if constexpr (kE)
+                b.act[l] = (st.flags & ContactState::kActive) ? 1.0 : 0.0;
+              else
+                b.act[l] = on[k] ? 1.0 : 0.0;
               b.sx[l] = st.shear_m.x;
               b.sy[l] = st.shear_m.y;
               b.sz[l] = st.shear_m.z;
               b.rx[l] = st.roll_torque_Nm.x;
               b.ry[l] = st.roll_torque_Nm.y;
               b.rz[l] = st.roll_torque_Nm.z;
-              b.ucoh[l] = st.u_coh_J;
-              b.fprev[l] = st.f_coh_prev_N;
-              b.delta[l] = st.delta_m;
-              b.fn[l] = st.fn_N;
-              b.ptx[l] = st.fdt_prev_N.x;
-              b.pty[l] = st.fdt_prev_N.y;
-              b.ptz[l] = st.fdt_prev_N.z;
+              if constexpr (kE) {
+                b.a[l] = st.a_m;
+                b.ucoh[l] = st.u_coh_J;
+                b.fprev[l] = st.f_coh_prev_N;
+                b.delta[l] = st.delta_m;
+                b.fn[l] = st.fn_N;
+                b.ptx[l] = st.fdt_prev_N.x;
+                b.pty[l] = st.fdt_prev_N.y;
+                b.ptz[l] = st.fdt_prev_N.z;
+              }
               if (b.n == Batch::kC) flush();
             });
           }
           flush();
-        } else {
+        };
+        if (!s.prm.batched_pairs)
           scalar_rows();
-        }
+        else if (track)
+          batched(std::true_type{});
+        else
+          batched(std::false_type{});
       } else {
         scalar_rows();
       }
@@ -544,8 +570,12 @@ void compute_forces_t(System& s, bool kick) {
     if (s.thread_busy_s.size() < busy.size()) s.thread_busy_s.resize(busy.size(), 0.0);
     for (std::size_t t = 0; t < busy.size(); ++t) s.thread_busy_s[t] += busy[t];
   }
-  for (const auto& d : dis) s.dissipated += d;
-  for (const auto& d : wdis) s.dissipated += d;
+  if (track) {
+    for (const auto& d : dis) s.dissipated += d;
+    for (const auto& d : wdis) s.dissipated += d;
+  } else {
+    s.energy_exact = false;
+  }
   for (std::int64_t c : lanes) s.batched_lanes += c;
   for (std::int64_t c : skips) s.wall_skips += c;
   if (overflow)

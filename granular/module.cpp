@@ -114,6 +114,7 @@ void run_particles(RunContext& ctx) {
   const auto n_total = static_cast<std::int64_t>(std::ceil(t_end / sr.dt_s - 1e-9));
   const std::int64_t ckpt = cfg.integer("granular.checkpoint_every_steps");
   const bool probe_on = cfg.boolean("granular.impact_probe");
+  if (probe_on) require_energy_tracking(cfg, "granular.impact_probe = true");
   ImpactProbe probe;
   const Energies e0 = s.energies();
   Progress prog(ctx.log, "granular", t_end, n_total);
@@ -161,18 +162,21 @@ void run_particles(RunContext& ctx) {
     S.set("neighbour_rebuilds", s.rebuilds);
     S.set("dangerous_builds", s.dangerous_builds);
     S.set("lost_particles", s.lost_count);
+    S.set("energy_tracking", s.prm.energy_tracking);
     S.set("kinetic_energy_J", e.kinetic);
     S.set("rotational_energy_J", e.rotational);
-    S.set("elastic_energy_J", e.elastic);
     S.set("gravitational_energy_J", e.gravitational);
-    S.set("dissipated_normal_damping_J", e.dissipated.normal_damping);
-    S.set("dissipated_tangential_damping_J", e.dissipated.tangential_damping);
-    S.set("dissipated_sliding_J", e.dissipated.sliding);
-    S.set("dissipated_rolling_J", e.dissipated.rolling);
-    S.set("dissipated_cohesion_J", e.dissipated.cohesion);
-    S.set("dissipated_stiffness_change_J", e.dissipated.stiffness_change);
-    S.set("energy_balance_error_J",
-          e.mechanical() + e.dissipated.total() - e0.mechanical() - e0.dissipated.total());
+    if (e.exact && e0.exact) {  // (else not known: granular.energy_tracking = false)
+      S.set("elastic_energy_J", e.elastic);
+      S.set("dissipated_normal_damping_J", e.dissipated.normal_damping);
+      S.set("dissipated_tangential_damping_J", e.dissipated.tangential_damping);
+      S.set("dissipated_sliding_J", e.dissipated.sliding);
+      S.set("dissipated_rolling_J", e.dissipated.rolling);
+      S.set("dissipated_cohesion_J", e.dissipated.cohesion);
+      S.set("dissipated_stiffness_change_J", e.dissipated.stiffness_change);
+      S.set("energy_balance_error_J",
+            e.mechanical() + e.dissipated.total() - e0.mechanical() - e0.dissipated.total());
+    }
     S.set("contacts_at_end", s.n_contacts());
     const double ps = static_cast<double>(s.p.size()) * static_cast<double>(s.steps - start_step);
     if (wall_s > 0) S.set("particle_steps_per_s", ps / wall_s);
@@ -257,6 +261,7 @@ struct ConvergeRow {
 };
 
 ConvergeRow converge_level(const Case& cfg, double frac) {
+  require_energy_tracking(cfg, "focusjet converge (its impact probe)");
   auto sys = build_system(cfg);
   System& s = *sys;
   const bool pair = s.walls.empty();
@@ -487,6 +492,16 @@ std::string model_name(const Record& cfg) {
          cfg.str("granular.cohesion_model");
 }
 
+void require_energy_tracking(const Record& cfg, const std::string& what) {
+  if (!cfg.boolean("granular.energy_tracking"))
+    throw cfg.error(
+        "granular.energy_tracking",
+        "false is not allowed with " + what +
+            ": the impact probe reads the contact's stored normal force and overlap, "
+            "which only the energy bookkeeping keeps (set granular.impact_probe = false, "
+            "or energy_tracking = true)");
+}
+
 std::unique_ptr<System> build_system(const Record& cfg) {
   SystemParams prm;
   prm.gravity_m_per_s2 = v3(cfg.reals("granular.gravity_m_per_s2"));
@@ -495,6 +510,7 @@ std::unique_ptr<System> build_system(const Record& cfg) {
   prm.domain_min_m = v3(cfg.reals("granular.domain_min_m"));
   prm.domain_max_m = v3(cfg.reals("granular.domain_max_m"));
   prm.model = model_name(cfg);
+  prm.energy_tracking = cfg.boolean("granular.energy_tracking");
   auto sys = std::make_unique<System>(prm);
   System& s = *sys;
   const auto& mats = cfg.records("granular.materials");
@@ -666,6 +682,11 @@ void register_module(Registry& r) {
           "leak detector box, upper corner [m]");
   s.real("granular.max_initial_overlap_fraction", 0.02, Range::nonnegative(),
          "largest initial overlap accepted, as a fraction of R* (walls: of R) [-]");
+  s.boolean("granular.energy_tracking", true,
+            "energy bookkeeping: elastic energy and the dissipation by normal damping, sliding, "
+            "rolling, cohesion and stiffness change; false: the pair kernel keeps only the "
+            "springs (faster, bitwise the same trajectories), and summary.json has no elastic, "
+            "dissipated or balance entries");
   s.boolean("granular.impact_probe", true,
             "measure the first contact (peak force, overlap, duration, restitution, rebound)");
   s.boolean("granular.write_particles", true, "write particles.h5/.xdmf at the end");

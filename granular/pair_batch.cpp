@@ -10,14 +10,18 @@
 
 namespace fj::dem {
 
-#define FJ_DEM_BATCH_CLONE(NAME, R, C)                                                            \
+#define FJ_DEM_BATCH_CLONE(NAME, R, C, E)                                                         \
   __attribute__((target_clones("avx512f", "avx2", "default"))) void NAME(Batch& b, double dt_s) { \
-    batch_lanes_impl<R, C>(b, dt_s);                                                              \
+    batch_lanes_impl<R, C, E>(b, dt_s);                                                           \
   }
-FJ_DEM_BATCH_CLONE(batch_lanes_nn, false, false)
-FJ_DEM_BATCH_CLONE(batch_lanes_ns, false, true)
-FJ_DEM_BATCH_CLONE(batch_lanes_rn, true, false)
-FJ_DEM_BATCH_CLONE(batch_lanes_rs, true, true)
+FJ_DEM_BATCH_CLONE(batch_lanes_nn, false, false, true)
+FJ_DEM_BATCH_CLONE(batch_lanes_ns, false, true, true)
+FJ_DEM_BATCH_CLONE(batch_lanes_rn, true, false, true)
+FJ_DEM_BATCH_CLONE(batch_lanes_rs, true, true, true)
+FJ_DEM_BATCH_CLONE(batch_lanes_nn_untracked, false, false, false)
+FJ_DEM_BATCH_CLONE(batch_lanes_ns_untracked, false, true, false)
+FJ_DEM_BATCH_CLONE(batch_lanes_rn_untracked, true, false, false)
+FJ_DEM_BATCH_CLONE(batch_lanes_rs_untracked, true, true, false)
 #undef FJ_DEM_BATCH_CLONE
 
 }  // namespace fj::dem

@@ -84,8 +84,10 @@ struct Batch {
 };
 
 /// Evaluates lanes [0, b.n) of the batch (see the file comment). kRoll: epsd2 rolling; kCoh:
-/// sjkr cohesion. dt_s: time step.
-template <bool kRoll, bool kCoh>
+/// sjkr cohesion; kE: with the energy bookkeeping (elastic energy, the dissipation increments
+/// and the history they need; false: only what the forces and springs need, which are bitwise
+/// the same either way, since no force depends on the bookkeeping). dt_s: time step.
+template <bool kRoll, bool kCoh, bool kE = true>
 [[gnu::always_inline]] inline void batch_lanes_impl(Batch& b, double dt_s) {
   const int n = b.n;
 #pragma omp simd
@@ -120,21 +122,24 @@ template <bool kRoll, bool kCoh>
     const double f_el = 4.0 * Y * a * a * a / (3.0 * R) + f_coh;
     double eel = 8.0 / 15.0 * Y * (delta * delta) * a;
     double ucoh = b.ucoh[l];
-    if constexpr (kCoh) {
+    if constexpr (kCoh && kE) {
       const double u_fresh = f_coh * (delta < 0.0 ? 0.0 : delta);
       const double u_cont = ucoh + 0.5 * (f_coh + b.fprev[l]) * (delta - b.delta[l]);
       ucoh = fresh ? u_fresh : u_cont;
       eel += ucoh;
     }
     // ContactModel::last_normal_damping: the last normal force minus the elastic one of a_old
-    double fel_old = 4.0 * Y * a_old * a_old * a_old / (3.0 * R);
-    if constexpr (kCoh) fel_old = fel_old + b.fprev[l];
-    const double fdn_old = fresh ? 0.0 : b.fn[l] - fel_old;
+    double fel_old = 0, fdn_old = 0;
+    if constexpr (kE) {
+      fel_old = 4.0 * Y * a_old * a_old * a_old / (3.0 * R);
+      if constexpr (kCoh) fel_old = fel_old + b.fprev[l];
+      fdn_old = fresh ? 0.0 : b.fn[l] - fel_old;
+    }
     const double vn = vcx * nx + vcy * ny + vcz * nz;
     const double gn = -2.0 * kSqrt56 * beta * std::sqrt(2.0 * Y * a * m);
     const double fn = f_el - gn * vn;
     // exact dashpot work of the last and this damping force (Dissipation in contact.hpp)
-    b.dn[l] = -0.5 * dt_s * ((fdn_old + -(gn * vn)) * vn);
+    if constexpr (kE) b.dn[l] = -0.5 * dt_s * ((fdn_old + -(gn * vn)) * vn);
     double Fx = fn * nx, Fy = fn * ny, Fz = fn * nz;
     const double fref = std::abs(fn);
     // MindlinTangential::apply
@@ -144,8 +149,10 @@ template <bool kRoll, bool kCoh>
     double s1x, s1y, s1z;
     const double s2old = rotate_into_plane(s0x, s0y, s0z, nx, ny, nz, s1x, s1y, s1z);
     const bool rot = s2old > 0;
-    const double dsc1 = 0.5 * (8.0 * G * a_old - kt) * s2old;
-    b.dsc1[l] = rot ? dsc1 : 0.0;
+    if constexpr (kE) {
+      const double dsc1 = 0.5 * (8.0 * G * a_old - kt) * s2old;
+      b.dsc1[l] = rot ? dsc1 : 0.0;
+    }
     const double shx = s1x + vtx * dt_s, shy = s1y + vty * dt_s, shz = s1z + vtz * dt_s;
     const double fsx = -kt * shx, fsy = -kt * shy, fsz = -kt * shz;
     const double fmax = b.mu[l] * fref;
@@ -167,21 +174,25 @@ template <bool kRoll, bool kCoh>
     // tangential damping force -(gamma_t v_t), 0 while sliding
     const double gvx = gt * vtx, gvy = gt * vty, gvz = gt * vtz;
     const double ctx = slide ? 0.0 : -gvx, cty = slide ? 0.0 : -gvy, ctz = slide ? 0.0 : -gvz;
-    b.dsl[l] = slide ? dslide : 0.0;
-    b.dtd[l] =
-        -0.5 * dt_s * ((b.ptx[l] + ctx) * vcx + (b.pty[l] + cty) * vcy + (b.ptz[l] + ctz) * vcz);
-    b.ptx[l] = ctx;
-    b.pty[l] = cty;
-    b.ptz[l] = ctz;
-    eel += 0.5 * kt * (sfx * sfx + sfy * sfy + sfz * sfz);
+    if constexpr (kE) {
+      b.dsl[l] = slide ? dslide : 0.0;
+      b.dtd[l] =
+          -0.5 * dt_s * ((b.ptx[l] + ctx) * vcx + (b.pty[l] + cty) * vcy + (b.ptz[l] + ctz) * vcz);
+      b.ptx[l] = ctx;
+      b.pty[l] = cty;
+      b.ptz[l] = ctz;
+      eel += 0.5 * kt * (sfx * sfx + sfy * sfy + sfz * sfz);
+    }
     b.sx[l] = sfx;
     b.sy[l] = sfy;
     b.sz[l] = sfz;
     // EpsdRolling<true>::apply (roll torque starts at +0, as ContactOutput's)
     double rtx = 0.0, rty = 0.0, rtz = 0.0;
     bool kr_ok = true;
-    b.dsc2[l] = 0.0;
-    b.drl[l] = 0.0;
+    if constexpr (kE) {
+      b.dsc2[l] = 0.0;
+      b.drl[l] = 0.0;
+    }
     if constexpr (kRoll) {
       const double wrelx = b.wix[l] - b.wjx[l], wrely = b.wiy[l] - b.wjy[l],
                    wrelz = b.wiz[l] - b.wjz[l];
@@ -194,11 +205,13 @@ template <bool kRoll, bool kCoh>
       const double R2 = R * R;
       const double kr = 8.0 * G * a * R2;
       const double kr_old = 8.0 * G * a_old * R2;
-      const double dsc2_both = 0.5 * m2old * (kr - kr_old) / (kr_old * kr);
-      const double dsc2_old = 0.5 * m2old / kr_old;
       kr_ok = kr > 0;
-      const bool old_ok = kr_old > 0;
-      b.dsc2[l] = (mrot & old_ok) ? (kr_ok ? dsc2_both : dsc2_old) : 0.0;
+      if constexpr (kE) {
+        const double dsc2_both = 0.5 * m2old * (kr - kr_old) / (kr_old * kr);
+        const double dsc2_old = 0.5 * m2old / kr_old;
+        const bool old_ok = kr_old > 0;
+        b.dsc2[l] = (mrot & old_ok) ? (kr_ok ? dsc2_both : dsc2_old) : 0.0;
+      }
       const double krdt = kr * dt_s;
       const double m2x = m1x - wrx * krdt, m2y = m1y - wry * krdt, m2z = m1z - wrz * krdt;
       const double mmax = b.mur[l] * R * fref;
@@ -207,14 +220,17 @@ template <bool kRoll, bool kCoh>
       const double rsc2 = mmax / std::sqrt(m2);
       const double m2xs = m2x * rsc2, m2ys = m2y * rsc2, m2zs = m2z * rsc2;
       const double m3x = lim ? m2xs : m2x, m3y = lim ? m2ys : m2y, m3z = lim ? m2zs : m2z;
-      const double droll =
-          0.5 *
-          ((m2x - m3x) * (m1x + m3x) + (m2y - m3y) * (m1y + m3y) + (m2z - m3z) * (m1z + m3z)) / kr;
-      b.drl[l] = lim ? droll : 0.0;
+      if constexpr (kE) {
+        const double droll =
+            0.5 *
+            ((m2x - m3x) * (m1x + m3x) + (m2y - m3y) * (m1y + m3y) + (m2z - m3z) * (m1z + m3z)) /
+            kr;
+        b.drl[l] = lim ? droll : 0.0;
+      }
       rtx = 0.0 + m3x;
       rty = 0.0 + m3y;
       rtz = 0.0 + m3z;
-      eel += 0.5 * (m3x * m3x + m3y * m3y + m3z * m3z) / kr;
+      if constexpr (kE) eel += 0.5 * (m3x * m3x + m3y * m3y + m3z * m3z) / kr;
       b.rx[l] = m3x;
       b.ry[l] = m3y;
       b.rz[l] = m3z;
@@ -230,12 +246,14 @@ template <bool kRoll, bool kCoh>
     b.tjx[l] = -lj * tqx - rtx;
     b.tjy[l] = -lj * tqy - rty;
     b.tjz[l] = -lj * tqz - rtz;
-    b.eel[l] = eel;
-    b.fn[l] = fn;
-    b.ucoh[l] = ucoh;
-    b.fprev[l] = f_coh;
-    b.delta[l] = delta;
-    b.a[l] = a;
+    if constexpr (kE) {
+      b.eel[l] = eel;
+      b.fn[l] = fn;
+      b.ucoh[l] = ucoh;
+      b.fprev[l] = f_coh;
+      b.delta[l] = delta;
+      b.a[l] = a;
+    }
     b.ok[l] = (touch & kr_ok) ? 1.0 : 0.0;
   }
 }
@@ -247,5 +265,12 @@ void batch_lanes_nn(Batch& b, double dt_s);
 void batch_lanes_ns(Batch& b, double dt_s);
 void batch_lanes_rn(Batch& b, double dt_s);
 void batch_lanes_rs(Batch& b, double dt_s);
+// The same without the energy bookkeeping (SystemParams::energy_tracking = false): forces,
+// torques, the springs (sx.., rx..) and ok bitwise as above; the energy outputs (eel, the
+// dissipation increments, ptx.., ucoh) are not written and a, fn, delta, fprev are not read.
+void batch_lanes_nn_untracked(Batch& b, double dt_s);
+void batch_lanes_ns_untracked(Batch& b, double dt_s);
+void batch_lanes_rn_untracked(Batch& b, double dt_s);
+void batch_lanes_rs_untracked(Batch& b, double dt_s);
 
 }  // namespace fj::dem

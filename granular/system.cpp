@@ -135,6 +135,7 @@ void System::set_dt(double dt_s) {
   for (auto& w : wall_hist) w = WallSlots{};
   sync_active();
   dissipated = Dissipation{};
+  energy_exact = true;
   compute_forces();
 }
 
@@ -558,6 +559,8 @@ Energies System::energies() const {
     e.rotational += 0.5 * p.I_kg_m2[i] * norm2(p.w_rad_s[i]);
     e.gravitational -= p.m_kg[i] * dot(prm.gravity_m_per_s2, p.x_m[i]);
   }
+  e.exact = energy_exact;
+  if (!energy_exact) return e;
   for (const auto& s : nb_hist)
     if (s.flags & ContactState::kActive) e.elastic += s.e_el_J;
   for (const auto& w : wall_hist)
@@ -601,8 +604,11 @@ namespace {
 // the last evaluation (fdt_prev_N: exact dashpot work, see Dissipation). Formats 1 and 2 are still
 // read (converted on load). Their contacts restart with fdt_prev_N = 0: the second half step of
 // each sticking contact's last tangential damping work, -F_dt . v_c dt / 2, is not counted (the
-// normal one is recovered from the stored fn_N; trajectories are not affected).
-constexpr char kMagic[8] = {'F', 'J', 'D', 'E', 'M', '0', '0', '3'};
+// normal one is recovered from the stored fn_N; trajectories are not affected). Format 4
+// (session 7): a byte after the dissipation, 1 if the energy bookkeeping ran at every step
+// (SystemParams::energy_tracking); format 3 files are read as 1.
+constexpr char kMagic[8] = {'F', 'J', 'D', 'E', 'M', '0', '0', '4'};
+constexpr char kMagicV3[8] = {'F', 'J', 'D', 'E', 'M', '0', '0', '3'};
 constexpr char kMagicV2[8] = {'F', 'J', 'D', 'E', 'M', '0', '0', '2'};
 constexpr char kMagicV1[8] = {'F', 'J', 'D', 'E', 'M', '0', '0', '1'};
 // the format-1 records, byte for byte as the session-1/2 code wrote them
@@ -707,6 +713,7 @@ void System::save(const std::filesystem::path& file) const {
     put(os, dangerous_builds);
     put(os, lost_count);
     put(os, dissipated);
+    put(os, static_cast<std::uint8_t>(energy_exact ? 1 : 0));
     put_vec(os, p.id);
     put_vec(os, p.x_m);
     put_vec(os, p.v_m_per_s);
@@ -734,7 +741,8 @@ void System::load(const std::filesystem::path& file) {
   is.read(magic, 8);
   const bool v1 = is && std::memcmp(magic, kMagicV1, 8) == 0;
   const bool v2 = is && std::memcmp(magic, kMagicV2, 8) == 0;
-  if (!is || (!v1 && !v2 && std::memcmp(magic, kMagic, 8) != 0))
+  const bool v3 = is && std::memcmp(magic, kMagicV3, 8) == 0;
+  if (!is || (!v1 && !v2 && !v3 && std::memcmp(magic, kMagic, 8) != 0))
     throw std::runtime_error(file.string() + ": not a focusjet DEM restart file");
   double dt = 0;
   std::uint64_t nm = 0, nw = 0;
@@ -762,6 +770,16 @@ void System::load(const std::filesystem::path& file) {
   } else {
     get(is, dissipated);
   }
+  std::uint8_t exact = 1;
+  if (!v1 && !v2 && !v3) get(is, exact);
+  if (exact > 1) throw std::runtime_error(file.string() + ": restart file corrupt (energy flag)");
+  if (!exact && prm.energy_tracking)
+    throw std::runtime_error(
+        file.string() +
+        ": the restart was written without the energy bookkeeping (granular.energy_tracking = "
+        "false), so its contacts carry no elastic energy or dissipation history; continue it "
+        "with energy_tracking = false, or start the run afresh");
+  energy_exact = exact == 1;
   get_vec(is, p.id);
   get_vec(is, p.x_m);
   get_vec(is, p.v_m_per_s);

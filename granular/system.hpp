@@ -64,6 +64,10 @@ struct WallSlots {
 struct Energies {
   double kinetic = 0, rotational = 0, elastic = 0, gravitational = 0;
   Dissipation dissipated;
+  /// false: a step ran without the energy bookkeeping (SystemParams::energy_tracking), so
+  /// elastic and dissipated are not known (both are left 0); kinetic, rotational and
+  /// gravitational are exact either way
+  bool exact = true;
   double mechanical() const { return kinetic + rotational + elastic + gravitational; }
 };
 
@@ -88,6 +92,13 @@ struct SystemParams {
   /// its listed walls' candidates are provably out of reach (false: it queries them every step;
   /// the forces are the same bitwise either way).
   bool wall_gap_skip = true;
+  /// Energy bookkeeping: each contact's elastic energy and the dissipation by normal damping,
+  /// sliding, rolling, cohesion and stiffness change (Energies). false: the vectorised pair
+  /// kernel reads and writes only the springs (the history's first cache line) and skips the
+  /// bookkeeping arithmetic, as a LIGGGHTS run without energy computes does; the forces, and so
+  /// the trajectories, are bitwise the same either way (no force depends on the bookkeeping).
+  /// Energies::exact turns false at the first step without it, and stays false (restarts too).
+  bool energy_tracking = true;
 };
 
 /// A ScopedTimer when timers are attached, nothing otherwise.
@@ -166,6 +177,9 @@ class System {
   std::int64_t steps = 0, rebuilds = 0, dangerous_builds = 0, lost_count = 0;
   std::vector<std::uint64_t> lost_ids;  ///< ids of the grains that left the domain
   Dissipation dissipated;
+  /// the energy bookkeeping ran at every evaluation so far (see SystemParams::energy_tracking;
+  /// kept by restarts: a restart without it cannot be continued with it)
+  bool energy_exact = true;
   Timers* timers = nullptr;  ///< optional section timers
   /// with timers: per thread, the time spent in the force regions up to its end barrier [s] (the
   /// load balance of the row blocks: max / mean)

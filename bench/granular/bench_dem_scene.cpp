@@ -54,7 +54,7 @@ double cpu_s() {
   std::fprintf(stderr,
                "usage: bench_dem_scene --data settled_N20000.data[.gz] --meshes DIR "
                "[--steps 1000] [--warmup 100] [--threads 1] [--prim] [--timers] [--scalar] "
-               "[--no-candidates] [--no-wall-skip] [--model "
+               "[--no-candidates] [--no-wall-skip] [--no-energy] [--model "
                "hertz/mindlin/epsd2/sjkr]\n");
   std::exit(2);
 }
@@ -66,7 +66,8 @@ int main(int argc, char** argv) {
   std::string data, meshes, model = "hertz/mindlin/epsd2/sjkr";
   long steps = 1000, warmup = 100;
   int threads = 1;
-  bool prim = false, timers = false, scalar = false, no_cand = false, no_wall_skip = false;
+  bool prim = false, timers = false, scalar = false, no_cand = false, no_wall_skip = false,
+       no_energy = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto val = [&]() -> std::string {
@@ -95,6 +96,8 @@ int main(int argc, char** argv) {
       no_cand = true;
     else if (a == "--no-wall-skip")
       no_wall_skip = true;
+    else if (a == "--no-energy")  // as the LIGGGHTS deck: no per-contact energy bookkeeping
+      no_energy = true;
     else
       usage();
   }
@@ -116,6 +119,7 @@ int main(int argc, char** argv) {
     prm.batched_pairs = !scalar;
     prm.candidate_list = !no_cand;
     prm.wall_gap_skip = !no_wall_skip;
+    prm.energy_tracking = !no_energy;
     System sys(prm);
     sys.add_material(glass);
     for (std::size_t i = 0; i < pk.size(); ++i)
@@ -162,7 +166,7 @@ int main(int argc, char** argv) {
         "psteps_per_s=%.4e psteps_per_cpu_s=%.4e bytes_per_particle=%.1f rebuilds=%ld "
         "contacts=%zu near_wall_entries=%zu neighbour_entries=%zu wall_candidates=%zu "
         "contacts_per_particle=%.3f kernel=%s batched_lanes=%ld candidates=%zu cand_builds=%ld "
-        "wall_skips=%ld traj_hash=%016llx state_hash=%016llx\n",
+        "wall_skips=%ld energy=%s traj_hash=%016llx state_hash=%016llx\n",
         pk.size(), sys.threads, steps, prm.dt_s, model.c_str(), prim ? "prim" : "mesh", wall_s, cpu,
         n * static_cast<double>(steps) / wall_s, n * static_cast<double>(steps) / cpu,
         (rss1 - rss0) / n, static_cast<long>(sys.rebuilds) - rebuilds0, sys.n_contacts(),
@@ -170,7 +174,8 @@ int main(int argc, char** argv) {
         static_cast<double>(sys.n_contacts()) / n, scalar ? "scalar" : "batched",
         static_cast<long>(sys.batched_lanes), sys.cand_tau_m >= 0 ? sys.cand_k.size() : 0,
         static_cast<long>(sys.cand_builds), static_cast<long>(sys.wall_skips),
-        static_cast<unsigned long long>(traj_hash), static_cast<unsigned long long>(hash));
+        no_energy ? "off" : "on", static_cast<unsigned long long>(traj_hash),
+        static_cast<unsigned long long>(hash));
     if (timers) {
       std::fprintf(stderr, "%s\n", tm.table().c_str());
       // load balance of the force regions: busy time per thread (up to the end barrier)

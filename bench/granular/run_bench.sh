@@ -17,7 +17,12 @@
 # run minus that of a 0-step run; focusjet: process CPU clock around the loop), which is less
 # sensitive to other jobs on the cores. Memory: LIGGGHTS' "Memory usage per processor" x ranks / N;
 # focusjet: growth of the resident set from before the particles were added to after warm-up / N.
-# The last line is exactly: speedup_vs_liggghts N=20000 threads=1: <ratio>  (wall-clock rates).
+# focusjet runs twice per (N, threads, round): as the LIGGGHTS deck, without per-contact energy
+# bookkeeping (--no-energy; the deck computes none), the "focusjet" columns; and with it (the
+# default of focusjet cases: elastic energy and five dissipation buckets), the "fj+energy"
+# columns. Both give bitwise the same trajectories (the driver's traj_hash).
+# The last line is exactly: speedup_vs_liggghts N=20000 threads=1: <ratio>  (wall-clock rates,
+# focusjet as the deck: no energy bookkeeping).
 set -euo pipefail
 HERE=$(cd "$(dirname "$0")" && pwd)
 BUILD=$(cd "${1:-$HERE/../../build}" && pwd)
@@ -53,7 +58,7 @@ liggghts_run() {
   else /usr/bin/time -f "%U %S" -o "logs/$tag.time" $MPIRUN -np "$np" "${cmd[@]}" < /dev/null > "logs/$tag.screen" 2>&1; fi
 }
 
-declare -A FJ FJC FJM LG LGC LGM RR FJR LGR setup_cpu
+declare -A FJ FJC FJM LG LGC LGM RR FJR LGR FJE RRE FJER setup_cpu
 if [ $have_lig = 1 ]; then
   for N in $NLIST; do
     liggghts_run "$N" 1 0 "lig_N${N}_setup" || echo "LIGGGHTS set-up run failed (N=$N)"
@@ -66,10 +71,19 @@ for N in $NLIST; do
   lig_setup_cpu=${setup_cpu[$N]:-}
   for T in $THREADS; do
     load=$(cut -d' ' -f1-3 /proc/loadavg)
-    fj="" lg=""
+    fj="" fje="" lg=""
     if [ $have_fj = 1 ]; then
       line=$(OMP_NUM_THREADS=$T OMP_PROC_BIND=false "$DRIVER" --data "data/settled_N$N.data" --meshes meshes \
-             --steps "$NSTEPS" --warmup "$WARMUP" --threads "$T" 2> "logs/fj_N${N}_t$T.err" | grep '^FOCUSJET' || true)
+             --steps "$NSTEPS" --warmup "$WARMUP" --threads "$T" 2> "logs/fje_N${N}_t$T.err" | grep '^FOCUSJET' || true)
+      echo "$line" > "logs/fje_N${N}_t${T}_r$r.log"
+      if [ -n "$line" ]; then
+        fje=$(sed -n 's/.*psteps_per_s=\([^ ]*\).*/\1/p' <<< "$line")
+        FJE[$N,$T]+=" $fje"
+      else
+        echo "focusjet (energy on) failed N=$N threads=$T: $(tail -1 logs/fje_N${N}_t$T.err)"
+      fi
+      line=$(OMP_NUM_THREADS=$T OMP_PROC_BIND=false "$DRIVER" --data "data/settled_N$N.data" --meshes meshes \
+             --steps "$NSTEPS" --warmup "$WARMUP" --threads "$T" --no-energy 2> "logs/fj_N${N}_t$T.err" | grep '^FOCUSJET' || true)
       echo "$line" > "logs/fj_N${N}_t${T}_r$r.log"
       if [ -n "$line" ]; then
         fj=$(sed -n 's/.*psteps_per_s=\([^ ]*\).*/\1/p' <<< "$line")
@@ -97,13 +111,15 @@ for N in $NLIST; do
       fi
     fi
     if [ -n "$fj" ] && [ -n "$lg" ]; then RR[$N,$T]+=" $(awk -v a="$fj" -v b="$lg" 'BEGIN{printf "%.2f", a/b}')"; fi
-    FJR[$N,$T,$r]=$fj LGR[$N,$T,$r]=$lg
-    echo "round $r: ran N=$N threads=$T (loadavg before: $load) focusjet ${fj:-n/a} LIGGGHTS ${lg:-n/a}"
+    if [ -n "$fje" ] && [ -n "$lg" ]; then RRE[$N,$T]+=" $(awk -v a="$fje" -v b="$lg" 'BEGIN{printf "%.2f", a/b}')"; fi
+    FJR[$N,$T,$r]=$fj LGR[$N,$T,$r]=$lg FJER[$N,$T,$r]=$fje
+    echo "round $r: ran N=$N threads=$T (loadavg before: $load) focusjet ${fj:-n/a} fj+energy ${fje:-n/a} LIGGGHTS ${lg:-n/a}"
   done
 done
 done
 median() { printf '%s\n' $1 | awk 'NF' | sort -g | awk '{a[NR]=$1} END{if (NR) print a[int((NR+1)/2)]}'; }
 for key in "${!FJ[@]}"; do FJ[$key]=$(median "${FJ[$key]}"); done
+for key in "${!FJE[@]}"; do FJE[$key]=$(median "${FJE[$key]}"); done
 for key in "${!FJC[@]}"; do FJC[$key]=$(median "${FJC[$key]}"); done
 for key in "${!FJM[@]}"; do FJM[$key]=$(median "${FJM[$key]}"); done
 for key in "${!LG[@]}"; do LG[$key]=$(median "${LG[$key]}"); done
@@ -113,32 +129,35 @@ for key in "${!LGM[@]}"; do LGM[$key]=$(median "${LGM[$key]}"); done
 ratio() { awk -v a="${1:-}" -v b="${2:-}" 'BEGIN{if (a+0>0 && b+0>0) printf "%.2f", a/b; else print "n/a"}'; }
 echo
 echo "Tube scene, dense packing, $NSTEPS steps after $WARMUP warm-up; particle-steps per second (medians of $REPS rounds)"
-printf "%-7s %-3s | %-11s %-11s %-6s | %-11s %-11s %-6s | %-9s %-9s\n" N thr focusjet liggghts ratio fj_cpu lig_cpu ratio fj_B/part lig_B/part
+echo "focusjet: no energy bookkeeping, as the LIGGGHTS deck; fj+energy: with it (the default of focusjet cases)"
+printf "%-7s %-3s | %-11s %-11s %-6s | %-11s %-6s | %-11s %-11s %-6s | %-9s %-9s\n" N thr focusjet liggghts ratio fj+energy ratio fj_cpu lig_cpu ratio fj_B/part lig_B/part
 for N in $NLIST; do
   for T in $THREADS; do
-    printf "%-7s %-3s | %-11s %-11s %-6s | %-11s %-11s %-6s | %-9s %-9s\n" "$N" "$T" \
+    printf "%-7s %-3s | %-11s %-11s %-6s | %-11s %-6s | %-11s %-11s %-6s | %-9s %-9s\n" "$N" "$T" \
       "${FJ[$N,$T]:-n/a}" "${LG[$N,$T]:-n/a}" "$(ratio "${FJ[$N,$T]:-}" "${LG[$N,$T]:-}")" \
+      "${FJE[$N,$T]:-n/a}" "$(ratio "${FJE[$N,$T]:-}" "${LG[$N,$T]:-}")" \
       "${FJC[$N,$T]:-n/a}" "${LGC[$N,$T]:-n/a}" "$(ratio "${FJC[$N,$T]:-}" "${LGC[$N,$T]:-}")" \
       "${FJM[$N,$T]:-n/a}" "${LGM[$N,$T]:-n/a}"
   done
 done
 for N in $NLIST; do
   for T in $THREADS; do
-    echo "per-round ratios N=$N threads=$T:${RR[$N,$T]:- n/a}"
+    echo "per-round ratios N=$N threads=$T: focusjet${RR[$N,$T]:- n/a}; fj+energy${RRE[$N,$T]:- n/a}"
   done
 done
 # thread scaling within each round (the 1- and 2-thread runs of a round are minutes apart at
 # most, so a slow spell of the machine between rounds does not enter), and its median
 for N in $NLIST; do
-  fs="" ls=""
+  fs="" fes="" ls=""
   for r in $(seq "$REPS"); do
     fs+=" $(awk -v a="${FJR[$N,2,$r]:-}" -v b="${FJR[$N,1,$r]:-}" 'BEGIN{if (a+0>0 && b+0>0) printf "%.2f", a/b}')"
+    fes+=" $(awk -v a="${FJER[$N,2,$r]:-}" -v b="${FJER[$N,1,$r]:-}" 'BEGIN{if (a+0>0 && b+0>0) printf "%.2f", a/b}')"
     ls+=" $(awk -v a="${LGR[$N,2,$r]:-}" -v b="${LGR[$N,1,$r]:-}" 'BEGIN{if (a+0>0 && b+0>0) printf "%.2f", a/b}')"
   done
-  echo "thread scaling per round N=$N: focusjet${fs} (median $(median "$fs")), LIGGGHTS${ls} (median $(median "$ls"))"
+  echo "thread scaling per round N=$N: focusjet${fs} (median $(median "$fs")), fj+energy${fes} (median $(median "$fes")), LIGGGHTS${ls} (median $(median "$ls"))"
 done
 for N in $NLIST; do
-  echo "thread scaling N=$N (ratio of the medians): focusjet 1->2: $(ratio "${FJ[$N,2]:-}" "${FJ[$N,1]:-}")x, LIGGGHTS 1->2 ranks: $(ratio "${LG[$N,2]:-}" "${LG[$N,1]:-}")x"
+  echo "thread scaling N=$N (ratio of the medians): focusjet 1->2: $(ratio "${FJ[$N,2]:-}" "${FJ[$N,1]:-}")x, fj+energy 1->2: $(ratio "${FJE[$N,2]:-}" "${FJE[$N,1]:-}")x, LIGGGHTS 1->2 ranks: $(ratio "${LG[$N,2]:-}" "${LG[$N,1]:-}")x"
 done
 echo "loadavg now: $(cut -d' ' -f1-3 /proc/loadavg) (timing is only meaningful on idle cores)"
 echo "speedup_vs_liggghts N=20000 threads=1: $(ratio "${FJ[20000,1]:-}" "${LG[20000,1]:-}")"

@@ -373,7 +373,7 @@ TEST(GranularRestart, FormatOneFilesStillLoadAndContinue) {
   std::ifstream f(file, std::ios::binary);
   char magic[8] = {};
   f.read(magic, 8);
-  EXPECT_EQ(std::string(magic, 8), "FJDEM003");
+  EXPECT_EQ(std::string(magic, 8), "FJDEM004");
 }
 
 // Restart format 2 (sessions 3-4: no tangential damping force in the history) still loads. The
@@ -390,13 +390,16 @@ TEST(GranularRestart, FormatTwoFilesStillLoadAndContinue) {
   a->init();
   a->run(600);
   const auto dir = fj::test::scratch_dir("restart_v2");
-  a->save(dir / "v3.bin");
+  a->save(dir / "v4.bin");
   // transcode: header (magic, dt, 2 counts, t, steps, rebuilds, dangerous builds, lost count,
-  // dissipation), then the arrays in System::save order; the contact records lose fdt_prev_N
-  std::ifstream in(dir / "v3.bin", std::ios::binary);
+  // dissipation, from format 4 the energy byte), then the arrays in System::save order; the
+  // contact records lose fdt_prev_N
+  std::ifstream in(dir / "v4.bin", std::ios::binary);
   const std::string b3((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  ASSERT_EQ(b3.substr(0, 8), "FJDEM004");
+  ASSERT_EQ(b3[72 + sizeof(Dissipation)], '\1');  // (the bookkeeping ran at every step)
   std::string b2 = "FJDEM002" + b3.substr(8, 72 + sizeof(Dissipation) - 8);
-  std::size_t off = 72 + sizeof(Dissipation);
+  std::size_t off = 72 + sizeof(Dissipation) + 1;
   struct StateV2 {  // (the session-4 ContactState, 104 B)
     Vec3 shear_m, roll_torque_Nm;
     double u_coh_J, f_coh_prev_N, delta_m, e_el_J, fn_N;
@@ -484,7 +487,7 @@ TEST(GranularRestart, FormatTwoFilesStillLoadAndContinue) {
     s->run(600);
     return s;
   };
-  const auto b = restore(dir / "v2.bin", false), c = restore(dir / "v3.bin", true);
+  const auto b = restore(dir / "v2.bin", false), c = restore(dir / "v4.bin", true);
   a->run(600);
   EXPECT_TRUE(same_bits(b->p.x_m, c->p.x_m));
   EXPECT_TRUE(same_bits(b->p.v_m_per_s, c->p.v_m_per_s));
@@ -1094,4 +1097,172 @@ TEST(GranularDashpot, BucketsAreTheExactDiscreteLossOnAPlaneNormalAndTangential)
       EXPECT_GT(D.tangential_damping, 0.9 * loss);
     }
   }
+}
+
+// ------------------------------------------------------------------ energy bookkeeping off
+// SystemParams::energy_tracking = false: the vectorised pair kernel keeps only the springs and
+// skips the bookkeeping. No force depends on the bookkeeping, so every model (the four the
+// vectorised kernel covers, and epsd/jkr, which runs the scalar kernel either way) gives bitwise
+// the same positions, velocities, spins, forces, torques, springs and active flags, on 1 and 2
+// threads, with two materials; Energies::exact says which runs know their energies.
+TEST(GranularEnergyTracking, OffGivesBitwiseTheSameTrajectoriesAndSprings) {
+  const int nmax = omp_get_max_threads();
+  for (const char* model :
+       {"hertz/mindlin/none/none", "hertz/mindlin/none/sjkr", "hertz/mindlin/epsd2/none",
+        "hertz/mindlin/epsd2/sjkr", "hertz/mindlin/epsd/jkr"}) {
+    for (int threads : {1, 2}) {
+      auto run = [&](bool track) {
+        omp_set_num_threads(threads);
+        Material m = glass(630e6, 0.3, 0.4, 0.08);
+        m.cohesion_energy_density_J_per_m3 = 3e5;
+        m.work_of_adhesion_J_per_m2 = 1e-3;
+        m.rolling_viscous_damping = 0.3;
+        auto s = box(threads == 1 ? 5 : 11, m, 22.5e-6, model, {0, 0, -9.81}, 17, 0.8);
+        Material m2 = glass(2e9, 0.6, 0.2, 0.02);
+        m2.cohesion_energy_density_J_per_m3 = 1e5;
+        s->add_material(m2);
+        if (threads == 1)
+          for (std::size_t i = 1; i < s->p.size(); i += 2) s->p.mat[i] = 1;
+        s->prm.energy_tracking = track;
+        s->init();
+        EXPECT_TRUE(s->energies().exact);  // (the first evaluation always keeps it)
+        s->run(400);
+        return s;
+      };
+      const auto a = run(true), b = run(false);
+      SCOPED_TRACE(std::string(model) + " threads " + std::to_string(threads));
+      expect_same_motion(*a, *b);
+      ASSERT_EQ(a->nb_hist.size(), b->nb_hist.size());
+      std::size_t differ = 0, active = 0;
+      for (std::size_t k = 0; k < a->nb_hist.size(); ++k) {
+        const ContactState &x = a->nb_hist[k], &y = b->nb_hist[k];
+        const bool on_x = x.flags & ContactState::kActive, on_y = y.flags & ContactState::kActive;
+        active += on_x ? 1 : 0;
+        if (on_x != on_y || a->nb_on[k] != b->nb_on[k] ||
+            std::memcmp(&x.shear_m, &y.shear_m, sizeof(Vec3)) != 0 ||
+            std::memcmp(&x.roll_torque_Nm, &y.roll_torque_Nm, sizeof(Vec3)) != 0)
+          ++differ;
+      }
+      EXPECT_EQ(differ, 0u);
+      EXPECT_GT(active, 20u);  // (the scene has contacts: 46-48 of 125 grains at 1 thread)
+      ASSERT_EQ(a->wall_hist.size(), b->wall_hist.size());
+      for (std::size_t i = 0; i < a->wall_hist.size(); ++i) {
+        ASSERT_EQ(a->wall_hist[i].n, b->wall_hist[i].n);
+        for (int q = 0; q < a->wall_hist[i].n; ++q)
+          EXPECT_EQ(std::memcmp(&a->wall_hist[i].c[q].s.shear_m, &b->wall_hist[i].c[q].s.shear_m,
+                                sizeof(Vec3)),
+                    0);
+      }
+      EXPECT_EQ(a->batched_lanes, b->batched_lanes);
+      if (std::string(model).find("jkr") == std::string::npos) {
+        EXPECT_GT(b->batched_lanes, 0);  // (the untracked vectorised kernel did run)
+      }
+      const Energies ea = a->energies(), eb = b->energies();
+      EXPECT_TRUE(ea.exact);
+      EXPECT_FALSE(eb.exact);
+      EXPECT_EQ(ea.kinetic, eb.kinetic);
+      EXPECT_EQ(ea.rotational, eb.rotational);
+      EXPECT_EQ(ea.gravitational, eb.gravitational);
+      EXPECT_GT(ea.dissipated.sliding, 0.0);
+      EXPECT_GT(ea.elastic, 0.0);
+      EXPECT_EQ(eb.elastic, 0.0);  // (not known: left 0)
+      EXPECT_EQ(eb.dissipated.total(), 0.0);
+    }
+  }
+  omp_set_num_threads(nmax);
+}
+
+// Restarts keep the setting's consequence: an untracked run continues bitwise from its restart;
+// its file cannot be continued with the bookkeeping (its histories carry none: refused with a
+// message naming the key), and a format-3 file (session 5/6: no energy byte) loads as tracked
+// and continues bitwise as the same state written in format 4.
+TEST(GranularEnergyTracking, RestartsUntrackedBitwiseRefuseTrackingAndReadFormatThree) {
+  omp_set_num_threads(1);
+  const Material m = glass(630e6, 0.2, 0.5, 0.05);
+  auto make = [&](bool track) {
+    auto s = box(4, m, 22.5e-6, "hertz/mindlin/epsd2/sjkr", {0, 0, -9.81}, 13, 0.3);
+    s->prm.energy_tracking = track;
+    return s;
+  };
+  const auto dir = fj::test::scratch_dir("restart_untracked");
+  auto a = make(false);
+  a->init();
+  a->run(300);
+  a->save(dir / "u.bin");
+  a->run(300);
+  auto b = make(false);
+  b->p = Particles{};
+  b->wall_hist.clear();
+  b->load(dir / "u.bin");
+  EXPECT_FALSE(b->energy_exact);
+  b->init();
+  b->run(300);
+  expect_same_motion(*a, *b);
+  EXPECT_GT(a->n_contacts(), 10u);  // (18 of 64 grains)
+  auto c = make(true);
+  c->p = Particles{};
+  c->wall_hist.clear();
+  try {
+    c->load(dir / "u.bin");
+    ADD_FAILURE() << "an untracked restart continued with the bookkeeping";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("energy_tracking"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("u.bin"), std::string::npos) << e.what();
+  }
+  // format 3: the format-4 file of a tracked run without its energy byte
+  auto t = make(true);
+  t->init();
+  t->run(300);
+  t->save(dir / "t4.bin");
+  std::ifstream in(dir / "t4.bin", std::ios::binary);
+  const std::string b4((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::size_t at = 72 + sizeof(Dissipation);
+  ASSERT_EQ(b4.substr(0, 8), "FJDEM004");
+  ASSERT_EQ(b4[at], '\1');
+  {
+    std::ofstream out(dir / "t3.bin", std::ios::binary);
+    const std::string b3 = "FJDEM003" + b4.substr(8, at - 8) + b4.substr(at + 1);
+    out.write(b3.data(), static_cast<std::streamsize>(b3.size()));
+  }
+  auto restore = [&](const char* f) {
+    auto s = make(true);
+    s->p = Particles{};
+    s->wall_hist.clear();
+    s->load(dir / f);
+    EXPECT_TRUE(s->energy_exact);
+    s->init();
+    s->run(300);
+    return s;
+  };
+  const auto r3 = restore("t3.bin"), r4 = restore("t4.bin");
+  t->run(300);
+  expect_same_motion(*r3, *r4);
+  expect_same_motion(*t, *r4);
+  EXPECT_EQ(std::memcmp(&r3->dissipated, &t->dissipated, sizeof(Dissipation)), 0);
+}
+
+// The case key: granular.energy_tracking = false runs without the energy entries in
+// summary.json (and says so); with the impact probe, which reads the bookkeeping, it is refused
+// with a message naming the key.
+TEST(GranularEnergyTracking, CaseKeyRefusedWithTheProbeAndDropsTheEnergyEntries) {
+  const std::string text = sphere_on_wall(630e6, 0.5, 22.5e-6, 1.001, "energy_tracking = false\n");
+  const auto refused = run_text(text);
+  EXPECT_EQ(refused.code, 2) << refused.err;
+  EXPECT_NE(refused.err.find("granular.energy_tracking"), std::string::npos) << refused.err;
+  EXPECT_NE(refused.err.find("impact_probe"), std::string::npos) << refused.err;
+  const auto off = run_text(text, "--set granular.impact_probe=false");
+  ASSERT_EQ(off.code, 0) << off.err;
+  expect_no_nan(off.j);
+  EXPECT_FALSE(off.j["energy_tracking"].get<bool>());
+  EXPECT_GT(off.j["kinetic_energy_J"].get<double>(), 0.0);
+  EXPECT_FALSE(off.j.contains("elastic_energy_J"));
+  EXPECT_FALSE(off.j.contains("dissipated_normal_damping_J"));
+  EXPECT_FALSE(off.j.contains("energy_balance_error_J"));
+  const auto on =
+      run_text(text, "--set granular.impact_probe=false --set granular.energy_tracking=true");
+  ASSERT_EQ(on.code, 0) << on.err;
+  EXPECT_TRUE(on.j["energy_tracking"].get<bool>());
+  EXPECT_TRUE(on.j.contains("energy_balance_error_J"));
+  // the same motion either way
+  EXPECT_EQ(on.j["kinetic_energy_J"].get<double>(), off.j["kinetic_energy_J"].get<double>());
 }
