@@ -104,15 +104,23 @@ void compute_forces_t(System& s, bool kick) {
       s.pending.resize(static_cast<std::size_t>(T));
     const Vec3 g = s.prm.gravity_m_per_s2;
     // Row blocks of equal estimated work: the rows are cut into kGroups groups per thread, each
-    // weighed by its rows, list entries, active contacts (a contact costs ~20 far entries) and
-    // near-wall entries (a wall query of a few cached triangles, ~20 far entries too),
-    // and the blocks are cut at the group boundaries nearest to equal shares. The weights are
-    // integers computed from the state (list and active flags, both restored by a restart), so
-    // the blocks, and with them the summation order, are the same for the same state.
-    constexpr std::size_t kGroups = 64, kRowWeight = 2, kContactWeight = 20, kWallWeight = 20;
+    // weighed by its rows (integration, ~6 far list entries), list entries, active contacts
+    // (~17 entries: ~20 with the energy bookkeeping, ~15 without; one weight for both, so that
+    // the blocks and the trajectories are bitwise the same either way), near-wall entries (~2:
+    // most are skipped by the wall-gap test) and grains with wall history (~120: queries,
+    // kernel and slots), and
+    // the blocks are cut at the group boundaries nearest to equal shares. The weights were fitted
+    // in the bench scene (docs/granular_engine.md, session 7) to equal per-thread busy times,
+    // taken as the geometric mean over both pinnings of the two threads to the two vCPUs, which
+    // run at different speeds. They are integers computed from the state (list, active and
+    // wall flags, all restored by a restart), so the blocks, and with them the summation order,
+    // are the same for the same state.
+    constexpr std::size_t kGroups = 64, kRowWeight = 6, kContactWeight = 17, kWallWeight = 2,
+                          kWallContactWeight = 120;
     const std::size_t ng = T > 1 ? kGroups * static_cast<std::size_t>(T) : 1;
     std::vector<std::uint64_t> gw(ng, 0);
     const std::uint8_t* const on_c = s.nb_on.data();
+    const std::uint8_t* const won_c = s.wall_on.data();
     const std::size_t* const nbs = s.nb_start.data();
     s.blocks.assign(static_cast<std::size_t>(T) + 1, 0);
     s.n_blocks = 0;
@@ -139,9 +147,11 @@ void compute_forces_t(System& s, bool kick) {
           const std::size_t r1 = n * static_cast<std::size_t>(gi + 1) / ng;
           std::uint64_t c = 0;
           for (std::size_t k = nbs[r0]; k < nbs[r1]; ++k) c += on_c[k];
-          gw[static_cast<std::size_t>(gi)] = kRowWeight * (r1 - r0) + (nbs[r1] - nbs[r0]) +
-                                             kContactWeight * c +
-                                             kWallWeight * (s.near_start[r1] - s.near_start[r0]);
+          std::uint64_t wc = 0;
+          for (std::size_t k = r0; k < r1; ++k) wc += won_c[k];
+          gw[static_cast<std::size_t>(gi)] =
+              kRowWeight * (r1 - r0) + (nbs[r1] - nbs[r0]) + kContactWeight * c +
+              kWallWeight * (s.near_start[r1] - s.near_start[r0]) + kWallContactWeight * wc;
         }  // implicit barrier: every thread sees all weights
         std::uint64_t total = 0;
         for (std::uint64_t w : gw) total += w;

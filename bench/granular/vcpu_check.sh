@@ -5,14 +5,15 @@
 # the two concurrent rates over the alone rate is the most two cores deliver to independent work;
 # twice the slower concurrent rate over the alone rate is what a static 2-way split can reach.
 #   bash bench/granular/vcpu_check.sh BENCH_DEM_SCENE SCRATCH_DIR
-# env: NLIST ("10000 20000"), REPS (3), NSTEPS (1000), WARMUP (100)
+# env: NLIST ("10000 20000"), REPS (3), NSTEPS (1000), WARMUP (100), ARGS (more driver options,
+#      e.g. "--no-energy")
 # SCRATCH_DIR holds data/settled_N*.data and meshes/ (run_bench.sh prepares BUILD/bench-granular).
 set -euo pipefail
 B=$1 S=$2
 NLIST=${NLIST:-10000 20000} REPS=${REPS:-3} NSTEPS=${NSTEPS:-1000} WARMUP=${WARMUP:-100}
 run() {  # run THREADS [taskset cpu]
   local cmd=("$B" --data "$S/data/settled_N$N.data" --meshes "$S/meshes" --steps "$NSTEPS"
-             --warmup "$WARMUP" --threads "$1")
+             --warmup "$WARMUP" --threads "$1" ${ARGS:-})
   if [ $# -gt 1 ]; then cmd=(taskset -c "$2" "${cmd[@]}"); fi
   OMP_NUM_THREADS=$1 "${cmd[@]}" | sed -n 's/.*psteps_per_s=\([^ ]*\).*/\1/p'
 }
