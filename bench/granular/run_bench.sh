@@ -6,7 +6,12 @@
 #
 #   bash bench/granular/run_bench.sh [BUILD_DIR]          (BUILD_DIR default: ./build)
 # env: NLIST ("10000 20000 35000"), THREADS ("1 2"), NSTEPS (1000), WARMUP (100), REPS (3),
-#      SCRATCH (BUILD_DIR/bench-granular), ANCHOR (/work/shared/anchors/dem-baseline)
+#      SCRATCH (BUILD_DIR/bench-granular), ANCHOR (/work/shared/anchors/dem-baseline),
+#      PIN (alt: the 1-thread / 1-rank runs of both codes are pinned with taskset to CPU 0 in odd
+#      rounds and CPU 1 in even ones; a number: always that CPU; empty: not pinned)
+# Pinning: the two vCPUs of the CI machines often run at speeds up to 30 % apart, changing within
+# minutes; unpinned, a 1-thread run lands on either, so a per-core ratio then also measures
+# which vCPU each code got. Pinned, both codes run on the same vCPU seconds apart.
 # Each (N, threads) pair runs focusjet and LIGGGHTS back to back, REPS times over the whole list
 # (the rounds interleave, so a slow spell of the machine hits both codes); the table gives the
 # medians over the rounds and the ratio of the medians, the spread line the range of the per-round
@@ -35,6 +40,9 @@ REPS=${REPS:-3}
 SCRATCH=${SCRATCH:-$BUILD/bench-granular}
 DRIVER=$BUILD/bench/granular/bench_dem_scene
 MPIRUN="mpirun --allow-run-as-root --oversubscribe"
+PIN=${PIN-alt}
+CPU=0  # (the CPU of this round's 1-thread runs, set per round)
+pin() { if [ "$1" = 1 ] && [ -n "$PIN" ]; then echo "taskset -c $CPU"; fi; }  # pin THREADS
 
 mkdir -p "$SCRATCH/data" "$SCRATCH/logs"
 cp "$ANCHOR/in.bench.liggghts" "$SCRATCH/"
@@ -54,7 +62,7 @@ liggghts_run() {
   local N=$1 np=$2 ns=$3 tag=$4
   local cmd=(liggghts -in in.bench.liggghts -var N "$N" -var PX "$np" -var NSTEPS "$ns" -var WARMUP "$WARMUP" -log "logs/$tag.log")
   # (LIGGGHTS 3.8 crashes reading STL under -screen none: the screen goes to a file)
-  if [ "$np" = 1 ]; then /usr/bin/time -f "%U %S" -o "logs/$tag.time" "${cmd[@]}" < /dev/null > "logs/$tag.screen" 2>&1
+  if [ "$np" = 1 ]; then /usr/bin/time -f "%U %S" -o "logs/$tag.time" $(pin 1) "${cmd[@]}" < /dev/null > "logs/$tag.screen" 2>&1
   else /usr/bin/time -f "%U %S" -o "logs/$tag.time" $MPIRUN -np "$np" "${cmd[@]}" < /dev/null > "logs/$tag.screen" 2>&1; fi
 }
 
@@ -67,13 +75,14 @@ if [ $have_lig = 1 ]; then
 fi
 # per-round values are appended (space separated) and reduced to medians below
 for r in $(seq "$REPS"); do
+if [ "$PIN" = alt ]; then CPU=$(( (r - 1) % 2 )); elif [ -n "$PIN" ]; then CPU=$PIN; fi
 for N in $NLIST; do
   lig_setup_cpu=${setup_cpu[$N]:-}
   for T in $THREADS; do
     load=$(cut -d' ' -f1-3 /proc/loadavg)
     fj="" fje="" lg=""
     if [ $have_fj = 1 ]; then
-      line=$(OMP_NUM_THREADS=$T OMP_PROC_BIND=false "$DRIVER" --data "data/settled_N$N.data" --meshes meshes \
+      line=$(OMP_NUM_THREADS=$T OMP_PROC_BIND=false $(pin "$T") "$DRIVER" --data "data/settled_N$N.data" --meshes meshes \
              --steps "$NSTEPS" --warmup "$WARMUP" --threads "$T" 2> "logs/fje_N${N}_t$T.err" | grep '^FOCUSJET' || true)
       echo "$line" > "logs/fje_N${N}_t${T}_r$r.log"
       if [ -n "$line" ]; then
@@ -82,7 +91,7 @@ for N in $NLIST; do
       else
         echo "focusjet (energy on) failed N=$N threads=$T: $(tail -1 logs/fje_N${N}_t$T.err)"
       fi
-      line=$(OMP_NUM_THREADS=$T OMP_PROC_BIND=false "$DRIVER" --data "data/settled_N$N.data" --meshes meshes \
+      line=$(OMP_NUM_THREADS=$T OMP_PROC_BIND=false $(pin "$T") "$DRIVER" --data "data/settled_N$N.data" --meshes meshes \
              --steps "$NSTEPS" --warmup "$WARMUP" --threads "$T" --no-energy 2> "logs/fj_N${N}_t$T.err" | grep '^FOCUSJET' || true)
       echo "$line" > "logs/fj_N${N}_t${T}_r$r.log"
       if [ -n "$line" ]; then
@@ -113,18 +122,19 @@ for N in $NLIST; do
     if [ -n "$fj" ] && [ -n "$lg" ]; then RR[$N,$T]+=" $(awk -v a="$fj" -v b="$lg" 'BEGIN{printf "%.2f", a/b}')"; fi
     if [ -n "$fje" ] && [ -n "$lg" ]; then RRE[$N,$T]+=" $(awk -v a="$fje" -v b="$lg" 'BEGIN{printf "%.2f", a/b}')"; fi
     FJR[$N,$T,$r]=$fj LGR[$N,$T,$r]=$lg FJER[$N,$T,$r]=$fje
-    echo "round $r: ran N=$N threads=$T (loadavg before: $load) focusjet ${fj:-n/a} fj+energy ${fje:-n/a} LIGGGHTS ${lg:-n/a}"
+    echo "round $r: ran N=$N threads=$T$( [ "$T" = 1 ] && [ -n "$PIN" ] && echo " on CPU $CPU") (loadavg before: $load) focusjet ${fj:-n/a} fj+energy ${fje:-n/a} LIGGGHTS ${lg:-n/a}"
   done
 done
 done
-median() { printf '%s\n' $1 | awk 'NF' | sort -g | awk '{a[NR]=$1} END{if (NR) print a[int((NR+1)/2)]}'; }
+# (the mean of the two middle values for an even count)
+median() { printf '%s\n' $1 | awk 'NF' | sort -g | awk '{a[NR]=$1} END{if (NR % 2) print a[(NR+1)/2]; else if (NR) printf "%.4e\n", (a[NR/2] + a[NR/2+1]) / 2}'; }
 for key in "${!FJ[@]}"; do FJ[$key]=$(median "${FJ[$key]}"); done
 for key in "${!FJE[@]}"; do FJE[$key]=$(median "${FJE[$key]}"); done
 for key in "${!FJC[@]}"; do FJC[$key]=$(median "${FJC[$key]}"); done
-for key in "${!FJM[@]}"; do FJM[$key]=$(median "${FJM[$key]}"); done
+for key in "${!FJM[@]}"; do FJM[$key]=$(median "${FJM[$key]}" | awk '{printf "%.1f", $1}'); done
 for key in "${!LG[@]}"; do LG[$key]=$(median "${LG[$key]}"); done
 for key in "${!LGC[@]}"; do LGC[$key]=$(median "${LGC[$key]}"); done
-for key in "${!LGM[@]}"; do LGM[$key]=$(median "${LGM[$key]}"); done
+for key in "${!LGM[@]}"; do LGM[$key]=$(median "${LGM[$key]}" | awk '{printf "%.1f", $1}'); done
 
 ratio() { awk -v a="${1:-}" -v b="${2:-}" 'BEGIN{if (a+0>0 && b+0>0) printf "%.2f", a/b; else print "n/a"}'; }
 echo
@@ -142,7 +152,7 @@ for N in $NLIST; do
 done
 for N in $NLIST; do
   for T in $THREADS; do
-    echo "per-round ratios N=$N threads=$T: focusjet${RR[$N,$T]:- n/a}; fj+energy${RRE[$N,$T]:- n/a}"
+    echo "per-round ratios N=$N threads=$T: focusjet${RR[$N,$T]:- n/a} (median $(median "${RR[$N,$T]:-}" | awk '{printf "%.2f", $1}')); fj+energy${RRE[$N,$T]:- n/a} (median $(median "${RRE[$N,$T]:-}" | awk '{printf "%.2f", $1}'))"
   done
 done
 # thread scaling within each round (the 1- and 2-thread runs of a round are minutes apart at
@@ -154,7 +164,7 @@ for N in $NLIST; do
     fes+=" $(awk -v a="${FJER[$N,2,$r]:-}" -v b="${FJER[$N,1,$r]:-}" 'BEGIN{if (a+0>0 && b+0>0) printf "%.2f", a/b}')"
     ls+=" $(awk -v a="${LGR[$N,2,$r]:-}" -v b="${LGR[$N,1,$r]:-}" 'BEGIN{if (a+0>0 && b+0>0) printf "%.2f", a/b}')"
   done
-  echo "thread scaling per round N=$N: focusjet${fs} (median $(median "$fs")), fj+energy${fes} (median $(median "$fes")), LIGGGHTS${ls} (median $(median "$ls"))"
+  echo "thread scaling per round N=$N: focusjet${fs} (median $(median "$fs" | awk '{printf "%.2f", $1}')), fj+energy${fes} (median $(median "$fes" | awk '{printf "%.2f", $1}')), LIGGGHTS${ls} (median $(median "$ls" | awk '{printf "%.2f", $1}'))"
 done
 for N in $NLIST; do
   echo "thread scaling N=$N (ratio of the medians): focusjet 1->2: $(ratio "${FJ[$N,2]:-}" "${FJ[$N,1]:-}")x, fj+energy 1->2: $(ratio "${FJE[$N,2]:-}" "${FJE[$N,1]:-}")x, LIGGGHTS 1->2 ranks: $(ratio "${LG[$N,2]:-}" "${LG[$N,1]:-}")x"
