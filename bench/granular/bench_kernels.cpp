@@ -159,6 +159,13 @@ void BM_batched_hertz_mindlin(benchmark::State& s) {
 void BM_batched_hertz_mindlin_epsd2_sjkr(benchmark::State& s) {
   BM_BatchKernel<&batch_lanes_rs>(s, 1e-3);
 }
+// without the energy bookkeeping (SystemParams::energy_tracking = false)
+void BM_batched_hertz_mindlin_untracked(benchmark::State& s) {
+  BM_BatchKernel<&batch_lanes_nn_untracked>(s, 0.0);
+}
+void BM_batched_hertz_mindlin_epsd2_sjkr_untracked(benchmark::State& s) {
+  BM_BatchKernel<&batch_lanes_rs_untracked>(s, 1e-3);
+}
 
 BENCHMARK(BM_hertz_mindlin);
 BENCHMARK(BM_hertz_mindlin_epsd2);
@@ -166,6 +173,8 @@ BENCHMARK(BM_hertz_mindlin_epsd2_sjkr);
 BENCHMARK(BM_hertz_mindlin_epsd2_jkr);
 BENCHMARK(BM_batched_hertz_mindlin);
 BENCHMARK(BM_batched_hertz_mindlin_epsd2_sjkr);
+BENCHMARK(BM_batched_hertz_mindlin_untracked);
+BENCHMARK(BM_batched_hertz_mindlin_epsd2_sjkr_untracked);
 
 }  // namespace
 
