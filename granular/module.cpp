@@ -686,7 +686,8 @@ void register_module(Registry& r) {
             "energy bookkeeping: elastic energy and the dissipation by normal damping, sliding, "
             "rolling, cohesion and stiffness change; false: the pair kernel keeps only the "
             "springs (faster, bitwise the same trajectories), and summary.json has no elastic, "
-            "dissipated or balance entries");
+            "dissipated or balance entries; granular.particles only (granular.jet and "
+            "granular.angle_of_repose refuse false)");
   s.boolean("granular.impact_probe", true,
             "measure the first contact (peak force, overlap, duration, restitution, rebound)");
   s.boolean("granular.write_particles", true, "write particles.h5/.xdmf at the end");

@@ -31,6 +31,10 @@ std::string resolve(const Case& c, const std::string& key) {
 }
 
 void validate(const Case& c) {
+  if (!c.boolean("granular.energy_tracking"))
+    throw c.error("granular.energy_tracking",
+                  "false is for granular.particles runs: granular.jet always keeps the energy "
+                  "bookkeeping (its dissipation buckets and energy-balance check need it)");
   if (c.real("granular_jet.vjet_window_start_s") + c.real("granular_jet.vjet_window_s") >
       c.real("granular_jet.measurement_time_s") * (1 + 1e-12))
     throw c.error("granular_jet.vjet_window_s",

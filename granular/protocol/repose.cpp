@@ -202,6 +202,10 @@ ReposeResult run_repose(const ReposeConfig& C, std::uint64_t seed, Log* log, Tim
 namespace {
 
 void validate(const Case& c) {
+  if (!c.boolean("granular.energy_tracking"))
+    throw c.error("granular.energy_tracking",
+                  "false is for granular.particles runs: granular.angle_of_repose does not "
+                  "take it (it runs with the energy bookkeeping)");
   if (c.real("granular_repose.fit_low") >= c.real("granular_repose.fit_high"))
     throw c.error("granular_repose.fit_low", "must be below granular_repose.fit_high");
   if (c.real("granular_repose.cylinder_diameter_m") < 4 * c.real("granular.particle_diameter_m"))

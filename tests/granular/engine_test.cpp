@@ -1266,3 +1266,16 @@ TEST(GranularEnergyTracking, CaseKeyRefusedWithTheProbeAndDropsTheEnergyEntries)
   // the same motion either way
   EXPECT_EQ(on.j["kinetic_energy_J"].get<double>(), off.j["kinetic_energy_J"].get<double>());
 }
+
+// The protocols that build their own systems (granular.jet, granular.angle_of_repose) keep the
+// bookkeeping: energy_tracking = false there is refused, not ignored.
+TEST(GranularEnergyTracking, ProtocolsRefuseTheKeyInsteadOfIgnoringIt) {
+  for (const char* kind : {"granular.jet", "granular.angle_of_repose"}) {
+    SCOPED_TRACE(kind);
+    const auto c = run_text(std::string("[run]\nkind = \"") + kind +
+                            "\"\n[granular]\nenergy_tracking = false\n");
+    EXPECT_EQ(c.code, 2) << c.err;
+    EXPECT_NE(c.err.find("granular.energy_tracking"), std::string::npos) << c.err;
+    EXPECT_NE(c.err.find(kind), std::string::npos) << c.err;
+  }
+}
