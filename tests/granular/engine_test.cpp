@@ -807,6 +807,26 @@ TEST(GranularExtreme, TenMicronGrainsStickWhereCohesionDominatesWeight) {
 // model it covers, two materials, polydisperse grains, fresh, sliding, rolling-limited, cohesive
 // and ending contacts, 1 and 2 threads, one and two materials: positions, velocities, spins,
 // forces, torques, the pair history and every dissipation bucket bitwise equal.
+namespace {
+// A fast, colliding box of polydisperse grains for the kernel comparisons: 125 grains on 1 thread
+// with two materials (every other grain; per-lane material pairs), 1331 on 2 threads with one
+// (set once per batch). The material carries sjkr, JKR and epsd parameters; each model reads its
+// own.
+std::unique_ptr<System> mixed_box(const char* model, int threads) {
+  Material m = glass(630e6, 0.3, 0.4, 0.08);
+  m.cohesion_energy_density_J_per_m3 = 3e5;
+  m.work_of_adhesion_J_per_m2 = 1e-3;
+  m.rolling_viscous_damping = 0.3;
+  auto s = box(threads == 1 ? 5 : 11, m, 22.5e-6, model, {0, 0, -9.81}, 17, 0.8);
+  Material m2 = glass(2e9, 0.6, 0.2, 0.02);
+  m2.cohesion_energy_density_J_per_m3 = 1e5;
+  s->add_material(m2);
+  if (threads == 1)
+    for (std::size_t i = 1; i < s->p.size(); i += 2) s->p.mat[i] = 1;
+  return s;
+}
+}  // namespace
+
 TEST(GranularBatched, BitwiseTheScalarKernel) {
   const int nmax = omp_get_max_threads();
   for (const char* model : {"hertz/mindlin/none/none", "hertz/mindlin/none/sjkr",
@@ -814,15 +834,7 @@ TEST(GranularBatched, BitwiseTheScalarKernel) {
     for (int threads : {1, 2}) {
       auto run = [&](bool batched) {
         omp_set_num_threads(threads);
-        Material m = glass(630e6, 0.3, 0.4, 0.08);
-        m.cohesion_energy_density_J_per_m3 = 3e5;
-        auto s = box(threads == 1 ? 5 : 11, m, 22.5e-6, model, {0, 0, -9.81}, 17, 0.8);
-        Material m2 = glass(2e9, 0.6, 0.2, 0.02);
-        m2.cohesion_energy_density_J_per_m3 = 1e5;
-        s->add_material(m2);
-        // two materials on 1 thread (per-lane material pairs), one on 2 (set once per batch)
-        if (threads == 1)
-          for (std::size_t i = 1; i < s->p.size(); i += 2) s->p.mat[i] = 1;
+        auto s = mixed_box(model, threads);
         s->prm.batched_pairs = batched;
         s->init();
         s->run(400);
@@ -1113,16 +1125,7 @@ TEST(GranularEnergyTracking, OffGivesBitwiseTheSameTrajectoriesAndSprings) {
     for (int threads : {1, 2}) {
       auto run = [&](bool track) {
         omp_set_num_threads(threads);
-        Material m = glass(630e6, 0.3, 0.4, 0.08);
-        m.cohesion_energy_density_J_per_m3 = 3e5;
-        m.work_of_adhesion_J_per_m2 = 1e-3;
-        m.rolling_viscous_damping = 0.3;
-        auto s = box(threads == 1 ? 5 : 11, m, 22.5e-6, model, {0, 0, -9.81}, 17, 0.8);
-        Material m2 = glass(2e9, 0.6, 0.2, 0.02);
-        m2.cohesion_energy_density_J_per_m3 = 1e5;
-        s->add_material(m2);
-        if (threads == 1)
-          for (std::size_t i = 1; i < s->p.size(); i += 2) s->p.mat[i] = 1;
+        auto s = mixed_box(model, threads);
         s->prm.energy_tracking = track;
         s->init();
         EXPECT_TRUE(s->energies().exact);  // (the first evaluation always keeps it)
