@@ -108,13 +108,12 @@ void compute_forces_t(System& s, bool kick) {
     // (~17 entries: ~20 with the energy bookkeeping, ~15 without; one weight for both, so that
     // the blocks and the trajectories are bitwise the same either way), near-wall entries (~2:
     // most are skipped by the wall-gap test) and grains with wall history (~120: queries,
-    // kernel and slots), and
-    // the blocks are cut at the group boundaries nearest to equal shares. The weights were fitted
-    // in the bench scene (docs/granular_engine.md, session 7) to equal per-thread busy times,
-    // taken as the geometric mean over both pinnings of the two threads to the two vCPUs, which
-    // run at different speeds. They are integers computed from the state (list, active and
-    // wall flags, all restored by a restart), so the blocks, and with them the summation order,
-    // are the same for the same state.
+    // kernel and slots), and the blocks are cut at the group boundaries nearest to equal
+    // shares. The weights were fitted in the bench scene (docs/granular_engine.md, session 7) to
+    // equal per-thread busy times, taken as the geometric mean over both pinnings of the two
+    // threads to the two vCPUs, which run at different speeds. They are integers computed from
+    // the state (list, active and wall flags, all restored by a restart), so the blocks, and
+    // with them the summation order, are the same for the same state.
     constexpr std::size_t kGroups = 64, kRowWeight = 6, kContactWeight = 17, kWallWeight = 2,
                           kWallContactWeight = 120;
     const std::size_t ng = T > 1 ? kGroups * static_cast<std::size_t>(T) : 1;
