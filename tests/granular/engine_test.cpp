@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <random>
 
@@ -825,6 +826,15 @@ std::unique_ptr<System> mixed_box(const char* model, int threads) {
     for (std::size_t i = 1; i < s->p.size(); i += 2) s->p.mat[i] = 1;
   return s;
 }
+// mixed_box(model, threads) on that many threads, set(system) applied, initialised
+std::unique_ptr<System> init_mixed_box(const char* model, int threads,
+                                       const std::function<void(System&)>& set) {
+  omp_set_num_threads(threads);
+  auto s = mixed_box(model, threads);
+  set(*s);
+  s->init();
+  return s;
+}
 }  // namespace
 
 TEST(GranularBatched, BitwiseTheScalarKernel) {
@@ -833,10 +843,7 @@ TEST(GranularBatched, BitwiseTheScalarKernel) {
                             "hertz/mindlin/epsd2/none", "hertz/mindlin/epsd2/sjkr"}) {
     for (int threads : {1, 2}) {
       auto run = [&](bool batched) {
-        omp_set_num_threads(threads);
-        auto s = mixed_box(model, threads);
-        s->prm.batched_pairs = batched;
-        s->init();
+        auto s = init_mixed_box(model, threads, [&](System& x) { x.prm.batched_pairs = batched; });
         s->run(400);
         return s;
       };
@@ -1124,10 +1131,7 @@ TEST(GranularEnergyTracking, OffGivesBitwiseTheSameTrajectoriesAndSprings) {
         "hertz/mindlin/epsd2/sjkr", "hertz/mindlin/epsd/jkr"}) {
     for (int threads : {1, 2}) {
       auto run = [&](bool track) {
-        omp_set_num_threads(threads);
-        auto s = mixed_box(model, threads);
-        s->prm.energy_tracking = track;
-        s->init();
+        auto s = init_mixed_box(model, threads, [&](System& x) { x.prm.energy_tracking = track; });
         EXPECT_TRUE(s->energies().exact);  // (the first evaluation always keeps it)
         s->run(400);
         return s;
