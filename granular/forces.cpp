@@ -1,11 +1,13 @@
 // focusjet granular: the pair and wall force loops, one instantiation per contact model, and the
 // registry mapping model names to them (the only place combinations are instantiated).
 //
-// One parallel region per force evaluation: row-block weights, pair loop (each thread its block
-// of rows), the wall loop (the block's grains), one barrier, the reactions queued for later blocks
-// (added by the owner of the grain, in thread order), and in System::step the second half kick.
-// Pair contacts of the models pair_batch.hpp covers go through its vectorised kernel (bitwise the
-// scalar kernel).
+// One parallel region per force evaluation: row-block weights, the pair loop (each thread its
+// block of rows, backwards), the wall loop (the block's grains), one barrier, the reactions
+// queued for later blocks (added by the owner of the grain, from the nearest block back), the
+// wall forces, and in System::step the second half kick. Every sum has an order fixed by the state,
+// so the cut of the blocks changes no bit and the runs are bitwise equal across thread counts. Pair
+// contacts of the models pair_batch.hpp covers go through its vectorised kernel (bitwise the scalar
+// kernel).
 #include <omp.h>
 
 #include <algorithm>
@@ -81,7 +83,12 @@ void compute_forces_t(System& s, bool kick) {
   // path reads and writes only the springs and the dissipation is not summed (the scalar paths
   // still compute it; nothing the forces use depends on it)
   const bool track = s.prm.energy_tracking || !kick;
-  std::vector<Dissipation> dis(static_cast<std::size_t>(T)), wdis(static_cast<std::size_t>(T));
+  // Fixed groups of kGroupRows rows, the same for any thread count: the blocks are cut at group
+  // boundaries and the dissipation is summed per group (in the loop's order within a group, then
+  // over the groups in order), so the sums do not depend on where the blocks are cut.
+  constexpr std::size_t kGroupShift = 6, kGroupRows = std::size_t{1} << kGroupShift;
+  const std::size_t ng = (n + kGroupRows - 1) / kGroupRows;
+  std::vector<Dissipation> gdis(track ? ng : 0), gwdis(track ? ng : 0);
   std::vector<std::int64_t> lanes(static_cast<std::size_t>(T), 0);
   std::atomic<bool> overflow{false};
   const auto ngrains = static_cast<std::ptrdiff_t>(s.near_grains.size());
@@ -97,27 +104,34 @@ void compute_forces_t(System& s, bool kick) {
           wall_move[w] = norm(*tr - *s.wall_ref_m[w]);
   std::vector<std::int64_t> skips(static_cast<std::size_t>(T), 0);
   std::vector<double> busy(static_cast<std::size_t>(T), 0.0);
+  std::vector<std::uint64_t> block_work(static_cast<std::size_t>(T), 0);
   using Clock = std::chrono::steady_clock;
+  const bool by_time = s.prm.balance == Balance::time && T > 1;
+  const bool clocked = s.timers != nullptr || by_time;
   auto t_mark = Clock::now();  // (section times: thread 0 after each barrier)
   {
-    if (s.pending.size() < static_cast<std::size_t>(T))
-      s.pending.resize(static_cast<std::size_t>(T));
+    const auto TS = static_cast<std::size_t>(T);
+    if (s.pending.size() < TS * TS) s.pending.resize(TS * TS);
+    if (s.wall_forces.size() < TS) s.wall_forces.resize(TS);
     const Vec3 g = s.prm.gravity_m_per_s2;
-    // Row blocks of equal estimated work: the rows are cut into kGroups groups per thread, each
-    // weighed by its rows (integration, ~6 far list entries), list entries, active contacts
-    // (~17 entries: ~20 with the energy bookkeeping, ~15 without; one weight for both, so that
-    // the blocks and the trajectories are bitwise the same either way), near-wall entries (~2:
-    // most are skipped by the wall-gap test) and grains with wall history (~120: queries,
-    // kernel and slots), and the blocks are cut at the group boundaries nearest to equal
-    // shares. The weights were fitted in the bench scene (docs/granular_engine.md, session 7) to
-    // equal per-thread busy times, taken as the geometric mean over both pinnings of the two
-    // threads to the two vCPUs, which run at different speeds. They are integers computed from
-    // the state (list, active and wall flags, all restored by a restart), so the blocks, and
-    // with them the summation order, are the same for the same state.
-    constexpr std::size_t kGroups = 64, kRowWeight = 6, kContactWeight = 17, kWallWeight = 2,
+    // Row blocks: the groups are weighed by their rows (integration, ~6 far list entries), list
+    // entries, active contacts (~17 entries: ~20 with the energy bookkeeping, ~15 without),
+    // near-wall entries (~2: most are skipped by the wall-gap test) and grains with wall history
+    // (~120: queries, kernel and slots); thread t's block ends at the group boundary nearest to
+    // the share s_0 + ... + s_t of the total (System::balance_share; equal shares when it is
+    // empty). Balance::time sets the shares from each thread's measured speed (weight per busy
+    // second, smoothed over steps), as LAMMPS's `balance ... weight time` does for domains: the
+    // two vCPUs of this machine kind run at speeds that differ by up to 30 % and drift. The
+    // weights were fitted in the bench scene (docs/granular_engine.md, session 7). Where the
+    // blocks are cut changes no result: every sum is in an order fixed by the state alone.
+    constexpr std::size_t kRowWeight = 6, kContactWeight = 17, kWallWeight = 2,
                           kWallContactWeight = 120;
-    const std::size_t ng = T > 1 ? kGroups * static_cast<std::size_t>(T) : 1;
-    std::vector<std::uint64_t> gw(ng, 0);
+    std::vector<std::uint64_t> gw(T > 1 ? ng : 0, 0);
+    std::vector<double> share_prefix(TS + 1, 0.0);
+    const bool shares_set = s.balance_share.size() == TS;
+    for (std::size_t b = 0; b < TS; ++b)
+      share_prefix[b + 1] =
+          share_prefix[b] + (shares_set ? s.balance_share[b] : 1.0 / static_cast<double>(TS));
     const std::uint8_t* const on_c = s.nb_on.data();
     const std::uint8_t* const won_c = s.wall_on.data();
     const std::size_t* const nbs = s.nb_start.data();
@@ -125,25 +139,33 @@ void compute_forces_t(System& s, bool kick) {
     s.n_blocks = 0;
 #pragma omp parallel num_threads(T)
     {
-      // Each thread owns a block of rows [i0, i1) and writes the forces of its own grains
-      // directly (gravity first); a reaction on a grain j >= i1 of a later block is queued and
-      // added after the loop by the thread owning j, in thread order (deterministic for a fixed
-      // thread count, and the order of the serial sum of session 3).
+      // Each thread owns a block of rows [i0, i1) and writes the forces of its own grains: gravity,
+      // then the pair loop over its rows backwards: a grain's own row (in reverse list order),
+      // then the reactions of the rows before it (j > i: half list) in descending row order,
+      // those of its own block directly; the reactions on grains of later blocks are queued for
+      // their owners, which add them after the barrier, from the nearest block back (still in
+      // descending row order); last, the grain's wall forces, summed apart in the wall loop. So
+      // each grain's sum has the same order for any cut and any thread count, and the runs are
+      // bitwise equal across thread counts.
       const int t = omp_get_thread_num();
-      const auto t_enter = s.timers ? Clock::now() : Clock::time_point{};
-      std::vector<PendingForce>& pend = s.pending[static_cast<std::size_t>(t)];
-      pend.clear();
+      const auto t_enter = clocked ? Clock::now() : Clock::time_point{};
+      const int TT = omp_get_num_threads();  // (<= T if the runtime gives fewer)
+      const auto tt = static_cast<std::size_t>(t), TTs = static_cast<std::size_t>(TT);
+      std::vector<PendingForce>* const pend = s.pending.data() + tt * TS;
+      for (std::size_t u = 0; u < TTs; ++u) pend[u].clear();
       Dissipation d;
       std::int64_t n_lanes = 0;  // contacts evaluated by the vectorised kernel
       std::uint8_t* const on = s.nb_on.data();
-      const int TT = omp_get_num_threads();  // (<= T if the runtime gives fewer)
-      std::size_t i0 = 0, i1 = n;
+      // rc[b]: the first row of block b (rc[TT] = n)
+      std::vector<std::size_t> rc(TTs + 1, n);
+      rc[0] = 0;
+      std::uint64_t my_work = 0;
       if (TT > 1) {
         const auto ngs = static_cast<std::ptrdiff_t>(ng);
 #pragma omp for schedule(static)
         for (std::ptrdiff_t gi = 0; gi < ngs; ++gi) {
-          const std::size_t r0 = n * static_cast<std::size_t>(gi) / ng;
-          const std::size_t r1 = n * static_cast<std::size_t>(gi + 1) / ng;
+          const std::size_t r0 = static_cast<std::size_t>(gi) * kGroupRows;
+          const std::size_t r1 = std::min(n, r0 + kGroupRows);
           std::uint64_t c = 0;
           for (std::size_t k = nbs[r0]; k < nbs[r1]; ++k) c += on_c[k];
           std::uint64_t wc = 0;
@@ -154,25 +176,50 @@ void compute_forces_t(System& s, bool kick) {
         }  // implicit barrier: every thread sees all weights
         std::uint64_t total = 0;
         for (std::uint64_t w : gw) total += w;
-        const auto cut = [&](int b) {  // first group whose prefix reaches b/T of the total
-          if (b <= 0) return std::size_t{0};
-          if (b >= TT) return ng;
-          const std::uint64_t target =
-              total * static_cast<std::uint64_t>(b) / static_cast<std::uint64_t>(TT);
-          std::uint64_t acc = 0;
-          std::size_t gi = 0;
-          while (gi < ng && acc < target) acc += gw[gi++];
-          return gi;
-        };
-        i0 = n * cut(t) / ng;
-        i1 = n * cut(t + 1) / ng;
+        // block b ends at the first group whose prefix reaches share_prefix[b + 1] of the total
+        std::uint64_t acc = 0;
+        std::size_t gi = 0;
+        for (std::size_t b = 1; b < TTs; ++b) {
+          const double share = TTs == TS ? share_prefix[b] / share_prefix[TS]
+                                         : static_cast<double>(b) / static_cast<double>(TTs);
+          const double target = share * static_cast<double>(total);
+          while (gi < ng && static_cast<double>(acc) < target) acc += gw[gi++];
+          rc[b] = std::min(n, gi * kGroupRows);
+        }
+        for (std::size_t q = rc[tt] >> kGroupShift; q < ng && q * kGroupRows < rc[tt + 1]; ++q)
+          my_work += gw[q];
       }
+      const std::size_t i0 = rc[tt], i1 = rc[tt + 1];
+      // the dissipation per group: d holds the sum of group cur_g (its rows in loop order)
+      std::size_t cur_g = i1 > i0 ? (i1 - 1) >> kGroupShift : 0;
+      Dissipation* gd = gdis.data();
+      const auto dis_row = [&](std::size_t i) FJ_DEM_LAMBDA_INLINE {
+        if (!track) return;
+        const std::size_t q = i >> kGroupShift;
+        if (q != cur_g) {
+          gd[cur_g] = d;
+          d = Dissipation{};
+          cur_g = q;
+        }
+      };
+      // a reaction on grain j > i: added now if j is in this block, else queued for its owner
+      const auto react = [&](std::size_t j, const Vec3& f, const Vec3& tq) FJ_DEM_LAMBDA_INLINE {
+        if (j < i1) {
+          P.f_N[j] += f;
+          P.t_Nm[j] += tq;
+          return;
+        }
+        std::size_t b = tt + 1;
+        while (j >= rc[b + 1]) ++b;
+        pend[b].push_back({static_cast<std::uint32_t>(j), f, tq});
+      };
       for (std::size_t i = i0; i < i1; ++i) {
         P.f_N[i] = P.lost[i] ? Vec3{} : P.m_kg[i] * g;
         P.t_Nm[i] = {};
       }
       // One list entry k = (i, j) that passed the distance filter, by the scalar kernel.
       const auto scalar_entry = [&](std::size_t i, std::size_t k) FJ_DEM_LAMBDA_INLINE {
+        dis_row(i);
         const std::size_t j = s.nb_j[k];
         ContactState& st = s.nb_hist[k];
         const Vec3 xi = P.x_m[i];
@@ -208,20 +255,14 @@ void compute_forces_t(System& s, bool kick) {
         const Vec3 tq = cross(in.n, out.force_N);  // torque lever -l n
         P.f_N[i] += out.force_N;
         P.t_Nm[i] += -li * tq + out.roll_torque_Nm;
-        if (j < i1) {
-          P.f_N[j] -= out.force_N;
-          P.t_Nm[j] += -lj * tq - out.roll_torque_Nm;
-        } else {
-          pend.push_back(
-              {static_cast<std::uint32_t>(j), -out.force_N, -lj * tq - out.roll_torque_Nm});
-        }
+        react(j, -out.force_N, -lj * tq - out.roll_torque_Nm);
       };
       // The list entries of row i that pass the distance filter (far and inactive entries are
-      // skipped without reading their history), visit(k, j, dx, d2, rj) in list order.
+      // skipped without reading their history), visit(k, j, dx, d2, rj) in reverse list order.
       const auto row_entries = [&](std::size_t i, auto&& visit) FJ_DEM_LAMBDA_INLINE {
         const Vec3 xi = P.x_m[i];
         const double ri = P.r_m[i];
-        for (std::size_t k = nbs[i]; k < nbs[i + 1]; ++k) {
+        for (std::size_t k = nbs[i + 1]; k-- > nbs[i];) {
           const std::size_t j = s.nb_j[k];
           const Vec3 dx = xi - P.x_m[j];
           const double rj = P.r_m[j];
@@ -231,9 +272,12 @@ void compute_forces_t(System& s, bool kick) {
           visit(k, j, dx, d2, rj);
         }
       };
-      // Every entry of the block's rows (not lost) that passes the distance filter, in list
-      // order: visit(i, k, j, dx, d2, rj). With a valid candidate list only its entries are
-      // tested (the others cannot pass the filter; System::build_candidates).
+      // Every entry of the block's rows (not lost) that passes the distance filter, in reverse
+      // list order: visit(i, k, j, dx, d2, rj). (Backwards, so that the reactions a grain j gets
+      // from the rows before it arrive in descending row order: first those of its own block,
+      // added directly, then those of the earlier blocks, after the barrier.) With a valid
+      // candidate list only its entries are tested (the others cannot pass the filter;
+      // System::build_candidates).
       const auto block_entries = [&](auto&& visit) FJ_DEM_LAMBDA_INLINE {
         if (use_cand) {
           const std::uint32_t* const ck = s.cand_k.data();
@@ -249,8 +293,9 @@ void compute_forces_t(System& s, bool kick) {
           constexpr std::size_t kChunk = 512;
           alignas(8) std::uint8_t pass[kChunk + 8];
           std::uint16_t sel[kChunk];
-          for (std::size_t cb = c0; cb < c1; cb += kChunk) {
-            const std::size_t m = std::min(kChunk, c1 - cb);
+          for (std::size_t c_end = c1; c_end > c0;) {
+            const std::size_t m = std::min(kChunk, c_end - c0), cb = c_end - m;
+            c_end = cb;
             for (std::size_t q = 0; q < m; ++q) {
               const std::size_t c = cb + q, i = ci[c], k = ck[c], j = s.nb_j[k];
               const Vec3 dx = P.x_m[i] - P.x_m[j];
@@ -268,10 +313,10 @@ void compute_forces_t(System& s, bool kick) {
               }
             }
             constexpr std::size_t kAhead = 6;  // (history prefetch distance, entries)
-            for (std::size_t q = 0; q < ns; ++q) {
-              if (q + kAhead < ns) {
+            for (std::size_t q = ns; q-- > 0;) {
+              if (q >= kAhead) {
                 const char* h =
-                    reinterpret_cast<const char*>(s.nb_hist.data() + ck[cb + sel[q + kAhead]]);
+                    reinterpret_cast<const char*>(s.nb_hist.data() + ck[cb + sel[q - kAhead]]);
                 __builtin_prefetch(h);  // (the springs: the first cache line)
                 if (track) __builtin_prefetch(h + sizeof(ContactState) - 1);
               }
@@ -286,7 +331,7 @@ void compute_forces_t(System& s, bool kick) {
           }
           return;
         }
-        for (std::size_t i = i0; i < i1; ++i) {
+        for (std::size_t i = i1; i-- > i0;) {
           if (P.lost[i]) continue;
           row_entries(i, [&](std::size_t k, std::size_t j, const Vec3& dx, double d2, double rj)
                              FJ_DEM_LAMBDA_INLINE { visit(i, k, j, dx, d2, rj); });
@@ -321,6 +366,7 @@ void compute_forces_t(System& s, bool kick) {
                 continue;
               }
               ContactState& st = s.nb_hist[k];
+              if constexpr (kE) dis_row(i);
               st.shear_m = {b.sx[l], b.sy[l], b.sz[l]};
               if constexpr (kRoll<M>) st.roll_torque_Nm = {b.rx[l], b.ry[l], b.rz[l]};
               if constexpr (kE) {
@@ -348,12 +394,7 @@ void compute_forces_t(System& s, bool kick) {
               const Vec3 f{b.fx[l], b.fy[l], b.fz[l]}, tj{b.tjx[l], b.tjy[l], b.tjz[l]};
               P.f_N[i] += f;
               P.t_Nm[i] += Vec3{b.tix[l], b.tiy[l], b.tiz[l]};
-              if (j < i1) {
-                P.f_N[j] -= f;
-                P.t_Nm[j] += tj;
-              } else {
-                pend.push_back({static_cast<std::uint32_t>(j), -f, tj});
-              }
+              react(j, -f, tj);
             }
             b.n = 0;
           };
@@ -429,18 +470,24 @@ void compute_forces_t(System& s, bool kick) {
       } else {
         scalar_rows();
       }
-      dis[static_cast<std::size_t>(t)] = d;
-      d = Dissipation{};
+      if (track && i0 < i1) gd[cur_g] = d;
       lanes[static_cast<std::size_t>(t)] = n_lanes;
       if (t == 0 && s.timers) {
         const auto now = Clock::now();
         s.timers->add("pair forces", std::chrono::duration<double>(now - t_mark).count());
         t_mark = now;
       }
-      // walls: the grains of the near-wall list in this block (per grain, deterministic; the
-      // thread touches only its own grains from here on, whose data stay in its core's cache)
+      d = Dissipation{};
+      cur_g = i0 >> kGroupShift;
+      gd = gwdis.data();
+      // walls: the grains of the near-wall list in this block. A grain's wall forces are summed
+      // apart and added after all its pair reactions: now, unless an earlier block may hold a
+      // reaction on it (its slot is within System::nb_reach of the block's first row); then
+      // after those, past the barrier
       std::vector<WallHit> hits;
       std::vector<WallContact> old;
+      std::vector<PendingForce>& wadd = s.wall_forces[tt];
+      wadd.clear();
       const std::uint32_t* const ngr = s.near_grains.data();
       const std::ptrdiff_t g0 =
           std::lower_bound(ngr, ngr + ngrains, static_cast<std::uint32_t>(i0)) - ngr;
@@ -450,6 +497,7 @@ void compute_forces_t(System& s, bool kick) {
         if (g_i + 4 < g1) __builtin_prefetch(s.wall_hist.data() + ngr[g_i + 4]);
         const std::size_t i = ngr[g_i];
         if (P.lost[i]) continue;
+        dis_row(i);
         const std::uint32_t q0 = s.near_start[i], q1 = s.near_start[i + 1];
         if (gap_skip && !s.wall_on[i]) {
           // no wall history, and no listed wall's candidate can reach the grain (near_gap_m): the
@@ -463,7 +511,8 @@ void compute_forces_t(System& s, bool kick) {
             continue;
           }
         }
-        Vec3 f = P.f_N[i], tq = P.t_Nm[i];
+        Vec3 f{}, tq{};  // (this grain's wall forces and torques)
+        bool touched = false;
         // the old contacts (usually none or one) are copied out; the new ones are written in place
         WallSlots& slots = s.wall_hist[i];
         old.assign(slots.c.begin(), slots.c.begin() + slots.n);
@@ -502,6 +551,7 @@ void compute_forces_t(System& s, bool kick) {
                                         Body{ri, P.m_kg[i], P.I_kg_m2[i]}, Body::wall());
             ContactOutput out;
             if (!M::compute(in, cp, st, out, d)) continue;
+            touched = true;
             f += out.force_N;
             tq += -li * cross(in.n, out.force_N) + out.roll_torque_Nm;
             if (n_now == WallSlots::kCapacity) {
@@ -530,10 +580,16 @@ void compute_forces_t(System& s, bool kick) {
         for (int k = n_now; k < slots.n; ++k) slots.c[k] = WallContact{};
         slots.n = n_now;
         s.wall_on[i] = n_now > 0 ? 1 : 0;
-        P.f_N[i] = f;
-        P.t_Nm[i] = tq;
+        if (touched) {
+          if (i0 > 0 && i < i0 + s.nb_reach) {  // (an earlier block may hold a reaction on i)
+            wadd.push_back({static_cast<std::uint32_t>(i), f, tq});
+          } else {
+            P.f_N[i] += f;
+            P.t_Nm[i] += tq;
+          }
+        }
       }
-      wdis[static_cast<std::size_t>(t)] = d;
+      if (track && i0 < i1) gd[cur_g] = d;
       if (t == 0 && s.timers) {
         const auto now = Clock::now();
         s.timers->add("walls", std::chrono::duration<double>(now - t_mark).count());
@@ -542,17 +598,20 @@ void compute_forces_t(System& s, bool kick) {
       // the one barrier: the reactions queued by earlier blocks are complete. (The walls come
       // before it, so that one cut of the rows balances the pairs and the walls together: with
       // the barrier between them, each phase waited for its slower thread.)
-      const auto t_work = s.timers ? Clock::now() : Clock::time_point{};
+      const auto t_work = clocked ? Clock::now() : Clock::time_point{};
 #pragma omp barrier
-      const auto t_resume = s.timers ? Clock::now() : Clock::time_point{};
-      // the reactions queued by earlier blocks on grains of this block, in thread order (for each
-      // grain the order of the serial sum over threads), added to the pair and wall forces
-      for (int u = 0; u < t; ++u)
-        for (const PendingForce& q : s.pending[static_cast<std::size_t>(u)])
-          if (q.j >= i0 && q.j < i1) {
-            P.f_N[q.j] += q.f_N;
-            P.t_Nm[q.j] += q.t_Nm;
-          }
+      const auto t_resume = clocked ? Clock::now() : Clock::time_point{};
+      // the reactions on this block's grains queued by the earlier blocks, from the nearest one
+      // back (for each grain: in descending row order, after those of its own block)
+      for (std::size_t u = tt; u-- > 0;)
+        for (const PendingForce& q : s.pending[u * TS + tt]) {
+          P.f_N[q.j] += q.f_N;
+          P.t_Nm[q.j] += q.t_Nm;
+        }
+      for (const PendingForce& q : s.wall_forces[tt]) {  // then the walls
+        P.f_N[q.j] += q.f_N;
+        P.t_Nm[q.j] += q.t_Nm;
+      }
       if (t == 0 && s.timers) {
         const auto now = Clock::now();
         s.timers->add("pair reactions", std::chrono::duration<double>(now - t_mark).count());
@@ -569,19 +628,20 @@ void compute_forces_t(System& s, bool kick) {
       s.blocks[static_cast<std::size_t>(t)] = i0;
       if (t == TT - 1) s.blocks[static_cast<std::size_t>(TT)] = i1;
       if (t == 0) s.n_blocks = TT;
-      if (s.timers)  // this thread's busy time (without the waits at the barrier and the end)
-        busy[static_cast<std::size_t>(t)] =
-            std::chrono::duration<double>(t_work - t_enter).count() +
-            std::chrono::duration<double>(Clock::now() - t_resume).count();
+      if (clocked)  // this thread's busy time (without the waits at the barrier and the end)
+        busy[tt] = std::chrono::duration<double>(t_work - t_enter).count() +
+                   std::chrono::duration<double>(Clock::now() - t_resume).count();
+      block_work[tt] = my_work;
     }
   }
+  if (by_time) s.update_balance(busy, block_work);
   if (s.timers) {
     if (s.thread_busy_s.size() < busy.size()) s.thread_busy_s.resize(busy.size(), 0.0);
     for (std::size_t t = 0; t < busy.size(); ++t) s.thread_busy_s[t] += busy[t];
   }
   if (track) {
-    for (const auto& d : dis) s.dissipated += d;
-    for (const auto& d : wdis) s.dissipated += d;
+    for (const auto& d : gdis) s.dissipated += d;
+    for (const auto& d : gwdis) s.dissipated += d;
   } else {
     s.energy_exact = false;
   }

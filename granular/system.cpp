@@ -4,6 +4,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cstring>
 #include <fstream>
 #include <limits>
@@ -16,6 +17,7 @@
 namespace fj::dem {
 
 namespace {
+using Clock = std::chrono::steady_clock;
 template <class T>
 void permute(std::vector<T>& v, const std::vector<std::size_t>& perm) {
   std::vector<T> out;  // (no value-initialisation: wall_hist is 0.7 kB per grain)
@@ -323,6 +325,10 @@ void System::sync_active() {
   grain_material = p.mat.empty() ? -1 : p.mat[0];
   for (int m : p.mat)
     if (m != grain_material) grain_material = -1;
+  nb_reach = 0;
+  for (std::size_t i = 0; i + 1 < nb_start.size(); ++i)
+    for (std::size_t k = nb_start[i]; k < nb_start[i + 1]; ++k)
+      nb_reach = std::max<std::size_t>(nb_reach, nb_j[k] - i);
   nb_on.resize(nb_hist.size());
   for (std::size_t k = 0; k < nb_hist.size(); ++k)
     nb_on[k] = (nb_hist[k].flags & ContactState::kActive) ? 1 : 0;
@@ -482,8 +488,12 @@ void System::step() {
     ScopedTimerOpt t(timers, "integrate");
     const bool dc = prm.domain_check;
     const Vec3 &a = prm.domain_min_m, &b = prm.domain_max_m;
+    const bool clocked = prm.balance == Balance::time && T > 1;
+    if (clocked && balance_integrate_s.size() != static_cast<std::size_t>(T))
+      balance_integrate_s.assign(static_cast<std::size_t>(T), 0.0);
 #pragma omp parallel num_threads(T) reduction(max : dmax2)
     {
+      const auto t_in = clocked ? Clock::now() : Clock::time_point{};
       const int th = omp_get_thread_num(), TT = omp_get_num_threads();
       std::vector<std::uint32_t>& out = leaving[static_cast<std::size_t>(th)];
       // each thread a contiguous ascending range, so the lists in thread order are in slot
@@ -507,6 +517,9 @@ void System::step() {
       // (a grain leaving now does not count: it is frozen below)
       dmax2 = std::max(dmax2, max_displacement2(p.x_m.data(), x_ref.data(), p.lost.data(), i0, i1,
                                                 out.data(), out.size()));
+      if (clocked)
+        balance_integrate_s[static_cast<std::size_t>(th)] =
+            std::chrono::duration<double>(Clock::now() - t_in).count();
     }
   }
   {
@@ -549,6 +562,24 @@ void System::step() {
   }
   compute_forces_and_kick();
   disp_bound_m = -1;
+}
+
+void System::update_balance(const std::vector<double>& busy_s,
+                            const std::vector<std::uint64_t>& work) {
+  constexpr double kRate = 0.1;  // (a time constant of ten steps)
+  const std::size_t T = busy_s.size();
+  if (T < 2 || work.size() != T) return;
+  std::vector<double> v(T);
+  double sum = 0;
+  for (std::size_t t = 0; t < T; ++t) {
+    const double tau = busy_s[t] + (t < balance_integrate_s.size() ? balance_integrate_s[t] : 0.0);
+    if (work[t] == 0 || !(tau > 0)) return;  // (an empty block or no clock: nothing learnt)
+    v[t] = static_cast<double>(work[t]) / tau;
+    sum += v[t];
+  }
+  if (balance_share.size() != T) balance_share.assign(T, 1.0 / static_cast<double>(T));
+  for (std::size_t t = 0; t < T; ++t) balance_share[t] += kRate * (v[t] / sum - balance_share[t]);
+  std::fill(balance_integrate_s.begin(), balance_integrate_s.end(), 0.0);
 }
 
 Energies System::energies() const {

@@ -4,10 +4,14 @@
 //
 // Contact history: a pair contact is keyed by (lower id, higher id), a wall contact by
 // (particle id, wall index, feature id); both survive neighbour rebuilds, re-sorting and restarts.
-// Threads: the pair loop runs over rows of a half neighbour list split into fixed blocks per
-// thread; a thread writes the forces of the grains of its own block directly and queues the
-// reactions on grains of later blocks, added after the loop in thread order, so a run is bitwise
-// reproducible for a fixed thread count and equal to roundoff across counts. A step has two
+// Threads: the pair loop runs over rows of a half neighbour list split into blocks per thread
+// (cut by estimated work and, with Balance::time, each thread's measured speed); a thread writes
+// the wall and pair forces of its own grains directly, running over its rows backwards, and
+// queues the reactions on grains of later blocks, added after the loop from the nearest block
+// back. So every grain's sum runs in an order fixed by the state alone (gravity, own row, the
+// reactions in descending row order, then the walls), and a run is bitwise the same for any cut and
+// any thread count (per-thread force arrays reduced at the end, as in LAMMPS's OPENMP package, are
+// equal only to roundoff across counts). A step has two
 // parallel regions: kick + drift + leak check + largest displacement, then forces + second kick
 // (forces.cpp). The pair contacts of hertz/mindlin/{none,epsd2}/{none,sjkr} are evaluated by a
 // vectorised structure-of-arrays kernel (pair_batch.hpp), bitwise equal to the scalar one.
@@ -71,6 +75,11 @@ struct Energies {
   double mechanical() const { return kinetic + rotational + elastic + gravitational; }
 };
 
+/// How the threads' row blocks are cut (forces.cpp): by the estimated work alone, or by the
+/// estimated work and the measured speed of each thread. The results are bitwise the same either
+/// way (no sum depends on the cut).
+enum class Balance { work, time };
+
 struct SystemParams {
   double dt_s = 1e-7;
   Vec3 gravity_m_per_s2{0, 0, -9.81};
@@ -99,6 +108,8 @@ struct SystemParams {
   /// the trajectories, are bitwise the same either way (no force depends on the bookkeeping).
   /// Energies::exact turns false at the first step without it, and stays false (restarts too).
   bool energy_tracking = true;
+  /// Balance::time: the blocks follow each thread's measured speed (System::balance_share).
+  Balance balance = Balance::time;
 };
 
 /// A ScopedTimer when timers are attached, nothing otherwise.
@@ -112,7 +123,7 @@ class ScopedTimerOpt {
   std::optional<ScopedTimer> t_;
 };
 
-/// A pair reaction on a grain of a later thread block, added after the pair loop.
+/// A pair reaction on grain j, queued for the thread owning j and added after the pair loop.
 struct PendingForce {
   std::uint32_t j;
   Vec3 f_N, t_Nm;
@@ -197,6 +208,8 @@ class System {
   // wall_hist[i] may hold a contact (conservative). Re-synced from the histories by
   // sync_active(), called on rebuilds, restarts and whenever the sizes disagree.
   std::vector<std::uint8_t> nb_on, wall_on;
+  /// the largest j - i of the list's entries (i, j) [slots] (by sync_active)
+  std::size_t nb_reach = 0;
   /// Re-syncs nb_on / wall_on from the histories (and drops the candidate list below).
   void sync_active();
   // Candidate entries of the pair loop: the list entries (k, in list order, with their rows i)
@@ -224,7 +237,20 @@ class System {
   // per-thread force buffers (unused since session 2: the pair loop writes forces directly and
   // queues cross-block reactions in `pending`; kept for source compatibility)
   std::vector<std::vector<Vec3>> buf_f, buf_t;
-  std::vector<std::vector<PendingForce>> pending;  ///< per thread, reactions on later blocks
+  /// reactions queued by thread u for the block of thread b: pending[u * threads + b]
+  std::vector<std::vector<PendingForce>> pending;
+  /// per thread, the wall forces and torques of its grains that touch a wall, added last
+  std::vector<std::vector<PendingForce>> wall_forces;
+  /// Per thread, its share of the estimated work of the row blocks (sum 1; empty: equal shares).
+  /// Balance::time updates it after every force evaluation of a step; Balance::work leaves it as
+  /// set. Where it cuts the blocks changes no result.
+  std::vector<double> balance_share;
+  /// per thread, the busy time of the step's first parallel region (kick, drift) [s]
+  std::vector<double> balance_integrate_s;
+  /// Balance::time: moves balance_share a tenth of the way toward the shares that would have
+  /// given the threads equal busy times (busy_s: force region, plus balance_integrate_s), each
+  /// thread's speed taken as its block's weight per busy second.
+  void update_balance(const std::vector<double>& busy_s, const std::vector<std::uint64_t>& work);
   /// The row blocks of the last force evaluation, thread t: [blocks[t], blocks[t + 1]) for t <
   /// n_blocks; System::step gives each thread the same grains (no cache line changes core).
   std::vector<std::size_t> blocks;

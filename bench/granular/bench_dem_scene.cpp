@@ -54,7 +54,7 @@ double cpu_s() {
   std::fprintf(stderr,
                "usage: bench_dem_scene --data settled_N20000.data[.gz] --meshes DIR "
                "[--steps 1000] [--warmup 100] [--threads 1] [--prim] [--timers] [--scalar] "
-               "[--no-candidates] [--no-wall-skip] [--no-energy] [--model "
+               "[--no-candidates] [--no-wall-skip] [--no-energy] [--balance time|work] [--model "
                "hertz/mindlin/epsd2/sjkr]\n");
   std::exit(2);
 }
@@ -68,6 +68,7 @@ int main(int argc, char** argv) {
   int threads = 1;
   bool prim = false, timers = false, scalar = false, no_cand = false, no_wall_skip = false,
        no_energy = false;
+  Balance balance = Balance::time;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto val = [&]() -> std::string {
@@ -98,7 +99,11 @@ int main(int argc, char** argv) {
       no_wall_skip = true;
     else if (a == "--no-energy")  // as the LIGGGHTS deck: no per-contact energy bookkeeping
       no_energy = true;
-    else
+    else if (a == "--balance") {  // the row blocks by measured speed (default) or by work alone
+      const std::string b = val();
+      if (b != "time" && b != "work") usage();
+      balance = b == "time" ? Balance::time : Balance::work;
+    } else
       usage();
   }
   if (data.empty() || (meshes.empty() && !prim) || steps <= 0 || warmup < 0 || threads < 1) usage();
@@ -120,6 +125,7 @@ int main(int argc, char** argv) {
     prm.candidate_list = !no_cand;
     prm.wall_gap_skip = !no_wall_skip;
     prm.energy_tracking = !no_energy;
+    prm.balance = balance;
     System sys(prm);
     sys.add_material(glass);
     for (std::size_t i = 0; i < pk.size(); ++i)
@@ -166,7 +172,7 @@ int main(int argc, char** argv) {
         "psteps_per_s=%.4e psteps_per_cpu_s=%.4e bytes_per_particle=%.1f rebuilds=%ld "
         "contacts=%zu near_wall_entries=%zu neighbour_entries=%zu wall_candidates=%zu "
         "contacts_per_particle=%.3f kernel=%s batched_lanes=%ld candidates=%zu cand_builds=%ld "
-        "wall_skips=%ld energy=%s traj_hash=%016llx state_hash=%016llx\n",
+        "wall_skips=%ld energy=%s balance=%s traj_hash=%016llx state_hash=%016llx\n",
         pk.size(), sys.threads, steps, prm.dt_s, model.c_str(), prim ? "prim" : "mesh", wall_s, cpu,
         n * static_cast<double>(steps) / wall_s, n * static_cast<double>(steps) / cpu,
         (rss1 - rss0) / n, static_cast<long>(sys.rebuilds) - rebuilds0, sys.n_contacts(),
@@ -174,8 +180,8 @@ int main(int argc, char** argv) {
         static_cast<double>(sys.n_contacts()) / n, scalar ? "scalar" : "batched",
         static_cast<long>(sys.batched_lanes), sys.cand_tau_m >= 0 ? sys.cand_k.size() : 0,
         static_cast<long>(sys.cand_builds), static_cast<long>(sys.wall_skips),
-        no_energy ? "off" : "on", static_cast<unsigned long long>(traj_hash),
-        static_cast<unsigned long long>(hash));
+        no_energy ? "off" : "on", balance == Balance::time ? "time" : "work",
+        static_cast<unsigned long long>(traj_hash), static_cast<unsigned long long>(hash));
     if (timers) {
       std::fprintf(stderr, "%s\n", tm.table().c_str());
       // load balance of the force regions: busy time per thread (up to the end barrier)
@@ -189,6 +195,11 @@ int main(int argc, char** argv) {
       if (sum > 0)
         std::fprintf(stderr, "  imbalance max/mean %.3f\n",
                      mx * static_cast<double>(sys.thread_busy_s.size()) / sum);
+      if (!sys.balance_share.empty()) {
+        std::fprintf(stderr, "work shares of the row blocks at the end:");
+        for (double b : sys.balance_share) std::fprintf(stderr, " %.3f", b);
+        std::fprintf(stderr, "\n");
+      }
     }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "bench_dem_scene: %s\n", e.what());

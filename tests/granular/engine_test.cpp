@@ -504,9 +504,10 @@ TEST(GranularRestart, FormatTwoFilesStillLoadAndContinue) {
   EXPECT_EQ(a->dissipated.normal_damping, b->dissipated.normal_damping);  // (from fn_N)
 }
 
-// With threads the pair loop's row blocks are cut by the work (active contacts) of the state: a
-// restart must reproduce them, so N steps + restart + N steps equals 2N steps bitwise at 2 threads
-// too (1331 grains, above System::kMinParallel).
+// With threads the pair loop's row blocks are cut by the work of the state and the threads'
+// measured speeds, which a restart does not reproduce; no sum depends on the cut, so N steps +
+// restart + N steps equals 2N steps bitwise at 2 threads too (1331 grains, above
+// System::kMinParallel).
 TEST(GranularRestart, BitwiseAtTwoThreads) {
   const int nmax = omp_get_max_threads();
   omp_set_num_threads(2);
@@ -535,7 +536,9 @@ TEST(GranularRestart, BitwiseAtTwoThreads) {
   EXPECT_EQ(a->energies().dissipated.total(), b->energies().dissipated.total());
 }
 
-TEST(GranularThreads, BitwiseAtFixedThreadsRoundoffAcrossThreadCounts) {
+// Every force and dissipation sum has an order fixed by the state (forces.cpp): 1, 2 and 3
+// threads give the same bits.
+TEST(GranularThreads, BitwiseAtFixedThreadsAndAcrossThreadCounts) {
   const int nmax = omp_get_max_threads();
   auto run = [&](int threads) {
     omp_set_num_threads(threads);
@@ -543,14 +546,16 @@ TEST(GranularThreads, BitwiseAtFixedThreadsRoundoffAcrossThreadCounts) {
     s->init();
     EXPECT_GE(s->p.size(), System::kMinParallel);
     s->run(150);
+    EXPECT_EQ(s->threads, threads);
     return by_id(*s, s->p.x_m);
   };
-  const auto a = run(2), b = run(2), c = run(1);
+  const auto a = run(2), b = run(2), c = run(1), d = run(3);
   omp_set_num_threads(nmax);
   EXPECT_TRUE(same_bits(a, b));
+  EXPECT_TRUE(same_bits(a, c));
+  EXPECT_TRUE(same_bits(a, d));
   double dmax = 0;
   for (std::size_t i = 0; i < a.size(); ++i) dmax = std::max(dmax, norm(a[i] - c[i]));
-  EXPECT_LT(dmax, 1e-12 * 22.5e-6 * 11);
   std::printf("1 vs 2 threads: max position difference %.3e m\n", dmax);
 }
 
@@ -836,6 +841,75 @@ std::unique_ptr<System> init_mixed_box(const char* model, int threads,
   return s;
 }
 }  // namespace
+
+// Where the row blocks are cut changes no bit: the fast, colliding, cohesive box (1331 grains,
+// rebuilds, ending contacts, walls) on 1 thread, on 2 threads with equal, lopsided both ways and
+// measured (Balance::time) shares, and on 3 threads (measured shares, and a middle block
+// narrower than the rows a grain's reactions come from): positions, velocities, spins, forces,
+// torques and every dissipation bucket bitwise equal, for the vectorised kernel (epsd2/sjkr) and
+// the scalar one (epsd/jkr). The lopsided cuts do differ.
+TEST(GranularThreads, BitwiseForAnyBlockCut) {
+  const int nmax = omp_get_max_threads();
+  for (const char* model : {"hertz/mindlin/epsd2/sjkr", "hertz/mindlin/epsd/jkr"}) {
+    auto run = [&](int threads, Balance bal, std::vector<double> shares) {
+      omp_set_num_threads(threads);
+      auto s = mixed_box(model, 2);
+      s->prm.balance = bal;
+      s->balance_share = std::move(shares);
+      s->init();
+      s->run(300);
+      return s;
+    };
+    const auto ref = run(1, Balance::work, {});
+    const auto lo = run(2, Balance::work, {0.2, 0.8}), hi = run(2, Balance::work, {0.8, 0.2});
+    const auto eq = run(2, Balance::work, {}), tm = run(2, Balance::time, {});
+    const auto t3 = run(3, Balance::time, {});
+    // a narrow middle block (one or two 64-row groups): grains at the start of the last block get
+    // reactions from both earlier blocks
+    const auto n3 = run(3, Balance::work, {0.45, 0.05, 0.5});
+    SCOPED_TRACE(model);
+    ASSERT_EQ(lo->blocks.size(), 3u);
+    ASSERT_EQ(hi->blocks.size(), 3u);
+    ASSERT_EQ(n3->blocks.size(), 4u);
+    EXPECT_GT(n3->blocks[2], n3->blocks[1]);
+    EXPECT_LE(n3->blocks[2] - n3->blocks[1], 128u);
+    EXPECT_LT(lo->blocks[1] + ref->p.size() / 4, hi->blocks[1]);  // (the cuts differ)
+    EXPECT_EQ(t3->threads, 3);
+    ASSERT_EQ(tm->balance_share.size(), 2u);  // (the measured shares were taken)
+    EXPECT_NEAR(tm->balance_share[0] + tm->balance_share[1], 1.0, 1e-12);
+    EXPECT_GT(ref->rebuilds, 0);
+    EXPECT_GT(ref->dissipated.sliding, 0.0);
+    EXPECT_GT(ref->dissipated.cohesion + ref->dissipated.normal_damping, 0.0);
+    for (const System* x : {lo.get(), hi.get(), eq.get(), tm.get(), t3.get(), n3.get()}) {
+      expect_same_motion(*ref, *x);
+      EXPECT_EQ(std::memcmp(&ref->dissipated, &x->dissipated, sizeof(Dissipation)), 0);
+      EXPECT_EQ(ref->n_contacts(), x->n_contacts());
+    }
+  }
+  omp_set_num_threads(nmax);
+}
+
+// Balance::time: the shares move a tenth of the way per evaluation toward equal busy times, each
+// thread's speed being its block's weight per busy second (force region plus the integration).
+TEST(GranularThreads, TimeBalanceMovesTheSharesTowardEqualBusyTimes) {
+  System s(SystemParams{});
+  s.update_balance({1.0, 0.5}, {100, 100});  // thread 1 twice as fast: shares -> 1/3, 2/3
+  ASSERT_EQ(s.balance_share.size(), 2u);
+  EXPECT_DOUBLE_EQ(s.balance_share[0], 0.5 + 0.1 * (1.0 / 3.0 - 0.5));
+  EXPECT_DOUBLE_EQ(s.balance_share[1], 0.5 + 0.1 * (2.0 / 3.0 - 0.5));
+  for (int k = 0; k < 200; ++k) s.update_balance({1.0, 0.5}, {100, 100});
+  EXPECT_NEAR(s.balance_share[0], 1.0 / 3.0, 1e-9);
+  s.balance_integrate_s = {0.0, 0.5};  // the integration counts: now equally fast
+  for (int k = 0; k < 200; ++k) {
+    s.balance_integrate_s = {0.0, 0.5};
+    s.update_balance({1.0, 0.5}, {100, 100});
+  }
+  EXPECT_NEAR(s.balance_share[0], 0.5, 1e-9);
+  const std::vector<double> before = s.balance_share;
+  s.update_balance({1.0, 0.0}, {100, 100});  // no time measured: nothing learnt
+  s.update_balance({1.0, 1.0}, {100, 0});    // an empty block: nothing learnt
+  EXPECT_EQ(s.balance_share, before);
+}
 
 TEST(GranularBatched, BitwiseTheScalarKernel) {
   const int nmax = omp_get_max_threads();
