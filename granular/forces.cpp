@@ -2,12 +2,12 @@
 // registry mapping model names to them (the only place combinations are instantiated).
 //
 // One parallel region per force evaluation: row-block weights, the pair loop (each thread its
-// block of rows, backwards), the wall loop (the block's grains), one barrier, the reactions
-// queued for later blocks (added by the owner of the grain, from the nearest block back), the
-// wall forces, and in System::step the second half kick. Every sum has an order fixed by the state,
-// so the cut of the blocks changes no bit and the runs are bitwise equal across thread counts. Pair
-// contacts of the models pair_batch.hpp covers go through its vectorised kernel (bitwise the scalar
-// kernel).
+// block of rows, backwards), the wall loop (the block's grains), one wait (for the earlier blocks
+// only), the reactions queued for later blocks (added by the owner of the grain, from the nearest
+// block back), the wall forces, and in System::step the second half kick. Every sum has an order
+// fixed by the state, so the cut of the blocks changes no bit and the runs are bitwise equal
+// across thread counts. Pair contacts of the models pair_batch.hpp covers go through its
+// vectorised kernel (bitwise the scalar kernel).
 #include <omp.h>
 
 #include <algorithm>
@@ -18,6 +18,7 @@
 #include <map>
 #include <memory>
 #include <optional>
+#include <thread>
 #include <type_traits>
 #include <vector>
 
@@ -40,6 +41,17 @@ namespace {
 #define FJ_DEM_LAMBDA_INLINE __attribute__((always_inline))
 #define FJ_DEM_PHASE
 #endif
+
+// A spin-wait step: a pause, and after a while a yield (more threads than cores).
+inline void spin_pause(unsigned spin) {
+  if (spin < 4096) {
+#if defined(__x86_64__) || defined(__i386__)
+    __builtin_ia32_pause();
+#endif
+  } else {
+    std::this_thread::yield();
+  }
+}
 
 template <class M>
 struct BatchTraits {
@@ -137,6 +149,8 @@ void compute_forces_t(System& s, bool kick) {
     const std::size_t* const nbs = s.nb_start.data();
     s.blocks.assign(static_cast<std::size_t>(T) + 1, 0);
     s.n_blocks = 0;
+    std::vector<std::atomic<int>> loops_done(TS);  // per block: its loops are done
+    for (auto& f : loops_done) f.store(0, std::memory_order_relaxed);
 #pragma omp parallel num_threads(T)
     {
       // Each thread owns a block of rows [i0, i1) and writes the forces of its own grains: gravity,
@@ -595,11 +609,16 @@ void compute_forces_t(System& s, bool kick) {
         s.timers->add("walls", std::chrono::duration<double>(now - t_mark).count());
         t_mark = now;
       }
-      // the one barrier: the reactions queued by earlier blocks are complete. (The walls come
-      // before it, so that one cut of the rows balances the pairs and the walls together: with
-      // the barrier between them, each phase waited for its slower thread.)
+      // The one wait, for the blocks before this one only: their queued reactions are complete
+      // once they have flagged the end of their pair and wall loops (release / acquire). Block 0
+      // waits for nothing and goes on to its half kick while the later blocks still compute.
+      // (The walls come before it, so that one cut of the rows balances the pairs and the walls
+      // together: with a wait between them, each phase waited for its slower thread.)
       const auto t_work = clocked ? Clock::now() : Clock::time_point{};
-#pragma omp barrier
+      loops_done[tt].store(1, std::memory_order_release);
+      for (std::size_t u = 0; u < tt; ++u)
+        for (unsigned spin = 0; loops_done[u].load(std::memory_order_acquire) == 0; ++spin)
+          spin_pause(spin);
       const auto t_resume = clocked ? Clock::now() : Clock::time_point{};
       // the reactions on this block's grains queued by the earlier blocks, from the nearest one
       // back (for each grain: in descending row order, after those of its own block)

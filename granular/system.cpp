@@ -4,7 +4,6 @@
 #include <omp.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cstring>
 #include <fstream>
 #include <limits>
@@ -17,7 +16,6 @@
 namespace fj::dem {
 
 namespace {
-using Clock = std::chrono::steady_clock;
 template <class T>
 void permute(std::vector<T>& v, const std::vector<std::size_t>& perm) {
   std::vector<T> out;  // (no value-initialisation: wall_hist is 0.7 kB per grain)
@@ -200,6 +198,11 @@ void System::rebuild() {
   }
   const std::int64_t ncell = nd[0] * nd[1] * nd[2];
   std::vector<std::int64_t> cid(n);
+  // Cell layers in z, from the top when gravity points down: the dense bottom (more contacts, the
+  // bottom wall) goes to the last row block. A block waits only for the reactions queued by the
+  // blocks before it (forces.cpp), so the slower pair and wall phase of the bottom overlaps the
+  // second half kick of the blocks above instead of holding them up.
+  const bool top_first = prm.gravity_m_per_s2.z < 0;
   for (std::size_t i = 0; i < n; ++i) {
     if (p.lost[i]) {
       cid[i] = ncell;
@@ -208,7 +211,8 @@ void System::rebuild() {
     const Vec3& x = p.x_m[i];
     const std::int64_t cx = std::min(nd[0] - 1, static_cast<std::int64_t>((x.x - lo.x) / cell));
     const std::int64_t cy = std::min(nd[1] - 1, static_cast<std::int64_t>((x.y - lo.y) / cell));
-    const std::int64_t cz = std::min(nd[2] - 1, static_cast<std::int64_t>((x.z - lo.z) / cell));
+    std::int64_t cz = std::min(nd[2] - 1, static_cast<std::int64_t>((x.z - lo.z) / cell));
+    if (top_first) cz = nd[2] - 1 - cz;
     cid[i] = (cz * nd[1] + cy) * nd[0] + cx;
   }
   // 3. counting sort by cell (stable): particles re-sorted in cell order
@@ -488,12 +492,8 @@ void System::step() {
     ScopedTimerOpt t(timers, "integrate");
     const bool dc = prm.domain_check;
     const Vec3 &a = prm.domain_min_m, &b = prm.domain_max_m;
-    const bool clocked = prm.balance == Balance::time && T > 1;
-    if (clocked && balance_integrate_s.size() != static_cast<std::size_t>(T))
-      balance_integrate_s.assign(static_cast<std::size_t>(T), 0.0);
 #pragma omp parallel num_threads(T) reduction(max : dmax2)
     {
-      const auto t_in = clocked ? Clock::now() : Clock::time_point{};
       const int th = omp_get_thread_num(), TT = omp_get_num_threads();
       std::vector<std::uint32_t>& out = leaving[static_cast<std::size_t>(th)];
       // each thread a contiguous ascending range, so the lists in thread order are in slot
@@ -517,9 +517,6 @@ void System::step() {
       // (a grain leaving now does not count: it is frozen below)
       dmax2 = std::max(dmax2, max_displacement2(p.x_m.data(), x_ref.data(), p.lost.data(), i0, i1,
                                                 out.data(), out.size()));
-      if (clocked)
-        balance_integrate_s[static_cast<std::size_t>(th)] =
-            std::chrono::duration<double>(Clock::now() - t_in).count();
     }
   }
   {
@@ -572,14 +569,12 @@ void System::update_balance(const std::vector<double>& busy_s,
   std::vector<double> v(T);
   double sum = 0;
   for (std::size_t t = 0; t < T; ++t) {
-    const double tau = busy_s[t] + (t < balance_integrate_s.size() ? balance_integrate_s[t] : 0.0);
-    if (work[t] == 0 || !(tau > 0)) return;  // (an empty block or no clock: nothing learnt)
-    v[t] = static_cast<double>(work[t]) / tau;
+    if (work[t] == 0 || !(busy_s[t] > 0)) return;  // (an empty block or no clock: nothing learnt)
+    v[t] = static_cast<double>(work[t]) / busy_s[t];
     sum += v[t];
   }
   if (balance_share.size() != T) balance_share.assign(T, 1.0 / static_cast<double>(T));
   for (std::size_t t = 0; t < T; ++t) balance_share[t] += kRate * (v[t] / sum - balance_share[t]);
-  std::fill(balance_integrate_s.begin(), balance_integrate_s.end(), 0.0);
 }
 
 Energies System::energies() const {

@@ -245,11 +245,11 @@ class System {
   /// Balance::time updates it after every force evaluation of a step; Balance::work leaves it as
   /// set. Where it cuts the blocks changes no result.
   std::vector<double> balance_share;
-  /// per thread, the busy time of the step's first parallel region (kick, drift) [s]
-  std::vector<double> balance_integrate_s;
   /// Balance::time: moves balance_share a tenth of the way toward the shares that would have
-  /// given the threads equal busy times (busy_s: force region, plus balance_integrate_s), each
-  /// thread's speed taken as its block's weight per busy second.
+  /// given the threads equal busy times in the force region (busy_s, without its waits), each
+  /// thread's speed taken as its block's weight per busy second. (The step's first region, kick
+  /// and drift, is left out: its work goes with the rows, not the weights, and the force region
+  /// is four to five times longer, so balancing it alone wastes least.)
   void update_balance(const std::vector<double>& busy_s, const std::vector<std::uint64_t>& work);
   /// The row blocks of the last force evaluation, thread t: [blocks[t], blocks[t + 1]) for t <
   /// n_blocks; System::step gives each thread the same grains (no cache line changes core).

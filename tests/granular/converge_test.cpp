@@ -74,18 +74,22 @@ TEST(GranularConverge, ImpactDtSweepErrorsDecreaseAtSecondOrder) {
   std::filesystem::remove_all(dir);
 }
 
-// focusjet converge on the granular jet (a CI-size bed, 0.1 ms after impact): one preparation at
+// focusjet converge on the granular jet (a CI-size bed, 0.05 ms after impact): one preparation at
 // the case's dt, then the impact from that state at 0.2 / 0.1 / 0.05 T_R against the finest. On
-// this bed V_jet/U0 and I_m/I_b converge (the coarser error is the larger), and the energy-balance
-// residual falls with dt within the engine's first-order bound |r| < 0.5 dt / T_R.
+// this bed I_m/I_b converges (the coarser error is the larger), and the energy-balance residual
+// falls with dt within the engine's first-order bound |r| < 0.5 dt / T_R. V_jet/U0 is not yet a
+// jet here (negative: the surface still falls) and is seeded by roundoff: two builds that differ
+// only in the order of the force sums gave values 2-5 % apart at 0.1 ms (session 8), more than
+// the dt errors, and at 0.05 ms errors of 9.8e-4 / 1.7e-4 in one and 8.8e-4 / 8.7e-4 in the
+// other. So for V_jet/U0 the test asserts only that the sweep agrees to 1 %, not an order.
 TEST(GranularConverge, JetDtSweepTableAgainstRunTime) {
   const auto dir = scratch_dir("converge_jet");
   const auto r = run_focusjet(
       "-q --threads 1 converge " + source_path("cases/granular/jet_ci.toml") + " -o " +
       dir.string() +
-      " --set granular.n_particles=800 --set granular_jet.measurement_time_s=1e-4"
-      " --set granular_jet.vjet_window_s=1e-4 --set granular_jet.settle_max_time_s=2e-3"
-      " --set granular_jet.slice_times_s=[5e-5]");
+      " --set granular.n_particles=800 --set granular_jet.measurement_time_s=5e-5"
+      " --set granular_jet.vjet_window_s=5e-5 --set granular_jet.settle_max_time_s=2e-3"
+      " --set granular_jet.slice_times_s=[2e-5]");
   ASSERT_EQ(r.code, 0) << r.err;
   std::ifstream in(dir / "converge.csv");
   std::string line;
@@ -109,9 +113,12 @@ TEST(GranularConverge, JetDtSweepTableAgainstRunTime) {
   }
   EXPECT_EQ(rows[2][4], 0.0);  // the reference level
   EXPECT_EQ(rows[2][5], 0.0);
-  EXPECT_GT(rows[0][4], rows[1][4]);  // V_jet/U0: 0.2 T_R further from the finest than 0.1 T_R
+  EXPECT_GT(rows[0][4], 0.0);  // V_jet/U0: the sweep agrees to 1 % (see above)
+  EXPECT_LT(rows[0][4], 0.01);
   EXPECT_GT(rows[1][4], 0.0);
-  EXPECT_GT(rows[0][5], rows[1][5]);                      // I_m/I_b likewise
+  EXPECT_LT(rows[1][4], 0.01);
+  EXPECT_GT(rows[0][5], rows[1][5]);  // I_m/I_b: 0.2 T_R further from the finest than 0.1 T_R
+  EXPECT_GT(rows[1][5], 0.0);
   EXPECT_GT(std::abs(rows[0][6]), std::abs(rows[1][6]));  // residual falls with dt
   EXPECT_GT(std::abs(rows[1][6]), std::abs(rows[2][6]));
   std::ifstream js(dir / "summary.json");

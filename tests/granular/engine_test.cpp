@@ -293,7 +293,8 @@ TEST(GranularRestart, FormatOneFilesStillLoadAndContinue) {
   auto a = make();
   a->init();
   a->run(600);
-  EXPECT_EQ(a->p.x_m[0].x, 2.2399274942927078e-05);  // the old code's value at step 600
+  // the old code's value at step 600, of grain id 0
+  EXPECT_EQ(a->p.x_m[static_cast<std::size_t>(a->index_of(0))].x, 2.2399274942927078e-05);
   const Dissipation d600 = a->dissipated;
   const std::size_t contacts600 = a->n_contacts();
   // this state as a format-1 file restores it: the tangential damping forces of step 600 set to 0
@@ -890,7 +891,7 @@ TEST(GranularThreads, BitwiseForAnyBlockCut) {
 }
 
 // Balance::time: the shares move a tenth of the way per evaluation toward equal busy times, each
-// thread's speed being its block's weight per busy second (force region plus the integration).
+// thread's speed being its block's weight per busy second in the force region.
 TEST(GranularThreads, TimeBalanceMovesTheSharesTowardEqualBusyTimes) {
   System s(SystemParams{});
   s.update_balance({1.0, 0.5}, {100, 100});  // thread 1 twice as fast: shares -> 1/3, 2/3
@@ -899,12 +900,9 @@ TEST(GranularThreads, TimeBalanceMovesTheSharesTowardEqualBusyTimes) {
   EXPECT_DOUBLE_EQ(s.balance_share[1], 0.5 + 0.1 * (2.0 / 3.0 - 0.5));
   for (int k = 0; k < 200; ++k) s.update_balance({1.0, 0.5}, {100, 100});
   EXPECT_NEAR(s.balance_share[0], 1.0 / 3.0, 1e-9);
-  s.balance_integrate_s = {0.0, 0.5};  // the integration counts: now equally fast
-  for (int k = 0; k < 200; ++k) {
-    s.balance_integrate_s = {0.0, 0.5};
-    s.update_balance({1.0, 0.5}, {100, 100});
-  }
-  EXPECT_NEAR(s.balance_share[0], 0.5, 1e-9);
+  // with those shares the blocks hold 50 and 100 weight units in equal times: they stay
+  for (int k = 0; k < 50; ++k) s.update_balance({1.0, 1.0}, {50, 100});
+  EXPECT_NEAR(s.balance_share[0], 1.0 / 3.0, 1e-9);
   const std::vector<double> before = s.balance_share;
   s.update_balance({1.0, 0.0}, {100, 100});  // no time measured: nothing learnt
   s.update_balance({1.0, 1.0}, {100, 0});    // an empty block: nothing learnt
