@@ -6,12 +6,12 @@
 // (particle id, wall index, feature id); both survive neighbour rebuilds, re-sorting and restarts.
 // Threads: the pair loop runs over rows of a half neighbour list split into blocks per thread
 // (cut by estimated work and, with Balance::time, each thread's measured speed); a thread writes
-// the wall and pair forces of its own grains directly, running over its rows backwards, and
-// queues the reactions on grains of later blocks, added after the loop from the nearest block
+// the pair and wall forces of its own grains, running over its rows backwards, and queues the
+// reactions on grains of later blocks, added by their owner after the loop from the nearest block
 // back. So every grain's sum runs in an order fixed by the state alone (gravity, own row, the
-// reactions in descending row order, then the walls), and a run is bitwise the same for any cut and
-// any thread count (per-thread force arrays reduced at the end, as in LAMMPS's OPENMP package, are
-// equal only to roundoff across counts). A step has two
+// reactions in descending row order, then the walls), and a run is bitwise the same for any cut
+// and any thread count (per-thread force arrays reduced at the end, as in LAMMPS's OPENMP
+// package, are equal only to roundoff across counts). A step has two
 // parallel regions: kick + drift + leak check + largest displacement, then forces + second kick
 // (forces.cpp). The pair contacts of hertz/mindlin/{none,epsd2}/{none,sjkr} are evaluated by a
 // vectorised structure-of-arrays kernel (pair_batch.hpp), bitwise equal to the scalar one.
@@ -239,7 +239,8 @@ class System {
   std::vector<std::vector<Vec3>> buf_f, buf_t;
   /// reactions queued by thread u for the block of thread b: pending[u * threads + b]
   std::vector<std::vector<PendingForce>> pending;
-  /// per thread, the wall forces and torques of its grains that touch a wall, added last
+  /// per thread, the wall forces and torques of its grains that an earlier block may hold a
+  /// reaction on (System::nb_reach), added after those reactions
   std::vector<std::vector<PendingForce>> wall_forces;
   /// Per thread, its share of the estimated work of the row blocks (sum 1; empty: equal shares).
   /// Balance::time updates it after every force evaluation of a step; Balance::work leaves it as
