@@ -216,11 +216,16 @@ void compute_forces_t(System& s, bool kick) {
           cur_g = q;
         }
       };
+      // a force and torque added to grain i of this block
+      const auto add_force = [&](std::size_t i, const Vec3& f, const Vec3& tq)
+                                 FJ_DEM_LAMBDA_INLINE {
+                                   P.f_N[i] += f;
+                                   P.t_Nm[i] += tq;
+                                 };
       // a reaction on grain j > i: added now if j is in this block, else queued for its owner
       const auto react = [&](std::size_t j, const Vec3& f, const Vec3& tq) FJ_DEM_LAMBDA_INLINE {
         if (j < i1) {
-          P.f_N[j] += f;
-          P.t_Nm[j] += tq;
+          add_force(j, f, tq);
           return;
         }
         std::size_t b = tt + 1;
@@ -598,8 +603,7 @@ void compute_forces_t(System& s, bool kick) {
           if (i0 > 0 && i < i0 + s.nb_reach) {  // (an earlier block may hold a reaction on i)
             wadd.push_back({static_cast<std::uint32_t>(i), f, tq});
           } else {
-            P.f_N[i] += f;
-            P.t_Nm[i] += tq;
+            add_force(i, f, tq);
           }
         }
       }
@@ -622,15 +626,11 @@ void compute_forces_t(System& s, bool kick) {
       const auto t_resume = clocked ? Clock::now() : Clock::time_point{};
       // the reactions on this block's grains queued by the earlier blocks, from the nearest one
       // back (for each grain: in descending row order, after those of its own block)
-      for (std::size_t u = tt; u-- > 0;)
-        for (const PendingForce& q : s.pending[u * TS + tt]) {
-          P.f_N[q.j] += q.f_N;
-          P.t_Nm[q.j] += q.t_Nm;
-        }
-      for (const PendingForce& q : s.wall_forces[tt]) {  // then the walls
-        P.f_N[q.j] += q.f_N;
-        P.t_Nm[q.j] += q.t_Nm;
-      }
+      const auto add_queued = [&](const std::vector<PendingForce>& queue) {
+        for (const PendingForce& q : queue) add_force(q.j, q.f_N, q.t_Nm);
+      };
+      for (std::size_t u = tt; u-- > 0;) add_queued(s.pending[u * TS + tt]);
+      add_queued(s.wall_forces[tt]);  // then the walls
       if (t == 0 && s.timers) {
         const auto now = Clock::now();
         s.timers->add("pair reactions", std::chrono::duration<double>(now - t_mark).count());
