@@ -138,7 +138,18 @@ void compute_forces_t(System& s, bool kick) {
     // blocks are cut changes no result: every sum is in an order fixed by the state alone.
     constexpr std::size_t kRowWeight = 6, kContactWeight = 17, kWallWeight = 2,
                           kWallContactWeight = 120;
-    std::vector<std::uint64_t> gw(T > 1 ? ng : 0, 0);
+    // this evaluation's weights: those the threads took after their loops in the last one
+    // (System::group_weight), or weighed here first if there are none
+    std::vector<std::uint64_t>& gw = s.group_weight[s.weight_buf];
+    std::vector<std::uint64_t>& gw_next = s.group_weight[s.weight_buf ^ 1];
+    const bool weighed = gw.size() == ng;
+    if (T > 1) {
+      if (!weighed) gw.assign(ng, 0);
+      gw_next.resize(ng);
+    } else {
+      gw.clear();
+      gw_next.clear();
+    }
     std::vector<double> share_prefix(TS + 1, 0.0);
     const bool shares_set = s.balance_share.size() == TS;
     for (std::size_t b = 0; b < TS; ++b)
@@ -149,6 +160,17 @@ void compute_forces_t(System& s, bool kick) {
     const std::size_t* const nbs = s.nb_start.data();
     s.blocks.assign(static_cast<std::size_t>(T) + 1, 0);
     s.n_blocks = 0;
+    // the estimated work of group q from its rows, list entries, active contacts, near-wall
+    // entries and grains with wall contacts
+    const auto group_weight = [&](std::size_t q) {
+      const std::size_t r0 = q * kGroupRows, r1 = std::min(n, r0 + kGroupRows);
+      std::uint64_t c = 0;
+      for (std::size_t k = nbs[r0]; k < nbs[r1]; ++k) c += on_c[k];
+      std::uint64_t wc = 0;
+      for (std::size_t k = r0; k < r1; ++k) wc += won_c[k];
+      return kRowWeight * (r1 - r0) + (nbs[r1] - nbs[r0]) + kContactWeight * c +
+             kWallWeight * (s.near_start[r1] - s.near_start[r0]) + kWallContactWeight * wc;
+    };
     std::vector<std::atomic<int>> loops_done(TS);  // per block: its loops are done
     for (auto& f : loops_done) f.store(0, std::memory_order_relaxed);
 #pragma omp parallel num_threads(T)
@@ -175,19 +197,12 @@ void compute_forces_t(System& s, bool kick) {
       rc[0] = 0;
       std::uint64_t my_work = 0;
       if (TT > 1) {
-        const auto ngs = static_cast<std::ptrdiff_t>(ng);
+        if (!weighed) {
+          const auto ngs = static_cast<std::ptrdiff_t>(ng);
 #pragma omp for schedule(static)
-        for (std::ptrdiff_t gi = 0; gi < ngs; ++gi) {
-          const std::size_t r0 = static_cast<std::size_t>(gi) * kGroupRows;
-          const std::size_t r1 = std::min(n, r0 + kGroupRows);
-          std::uint64_t c = 0;
-          for (std::size_t k = nbs[r0]; k < nbs[r1]; ++k) c += on_c[k];
-          std::uint64_t wc = 0;
-          for (std::size_t k = r0; k < r1; ++k) wc += won_c[k];
-          gw[static_cast<std::size_t>(gi)] =
-              kRowWeight * (r1 - r0) + (nbs[r1] - nbs[r0]) + kContactWeight * c +
-              kWallWeight * (s.near_start[r1] - s.near_start[r0]) + kWallContactWeight * wc;
-        }  // implicit barrier: every thread sees all weights
+          for (std::ptrdiff_t gi = 0; gi < ngs; ++gi)
+            gw[static_cast<std::size_t>(gi)] = group_weight(static_cast<std::size_t>(gi));
+        }  // (implicit barrier: every thread sees all weights)
         std::uint64_t total = 0;
         for (std::uint64_t w : gw) total += w;
         // block b ends at the first group whose prefix reaches share_prefix[b + 1] of the total
@@ -643,6 +658,11 @@ void compute_forces_t(System& s, bool kick) {
         if (t == 0 && s.timers)
           s.timers->add("integrate", std::chrono::duration<double>(Clock::now() - t_mark).count());
       }
+      // the weights of this block's groups for the next evaluation, from the contacts and the
+      // wall contacts this thread has just found (its blocks start at group boundaries)
+      if (!gw_next.empty())
+        for (std::size_t q = i0 >> kGroupShift; q * kGroupRows < i1; ++q)
+          gw_next[q] = group_weight(q);
       // the blocks, for the next step's first loop (System::step: the same grains per thread)
       s.blocks[static_cast<std::size_t>(t)] = i0;
       if (t == TT - 1) s.blocks[static_cast<std::size_t>(TT)] = i1;
@@ -653,6 +673,7 @@ void compute_forces_t(System& s, bool kick) {
       block_work[tt] = my_work;
     }
   }
+  if (T > 1) s.weight_buf ^= 1;
   if (by_time) s.update_balance(busy, block_work);
   if (s.timers) {
     if (s.thread_busy_s.size() < busy.size()) s.thread_busy_s.resize(busy.size(), 0.0);

@@ -157,6 +157,7 @@ void System::sort_by_cell(const std::vector<std::size_t>& perm) {
 
 void System::rebuild() {
   const std::size_t n = p.size();
+  for (auto& gw : group_weight) gw.clear();  // (weighed afresh by the next force evaluation)
   // 1. the active contacts of the old list (old slots i < j, entry k); their history follows the
   //    grains through the re-sort below (a contact is a pair of grains, i.e. of stable ids)
   struct Active {
@@ -342,6 +343,7 @@ void System::sync_active() {
 
 void System::build_near_walls() {
   const std::size_t n = p.size(), nw = walls.size();
+  for (auto& gw : group_weight) gw.clear();  // (weighed afresh by the next force evaluation)
   wall_ref_m.assign(nw, std::nullopt);
   if (prm.near_wall_list)
     for (std::size_t w = 0; w < nw; ++w) wall_ref_m[w] = walls[w]->translation_m();

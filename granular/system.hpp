@@ -256,6 +256,14 @@ class System {
   /// n_blocks; System::step gives each thread the same grains (no cache line changes core).
   std::vector<std::size_t> blocks;
   int n_blocks = 0;
+  /// The estimated work of each 64-row group (the weights that cut the row blocks), double
+  /// buffered: each force evaluation cuts by group_weight[weight_buf] and has every thread weigh
+  /// its own groups into the other buffer after its loops (from the contacts and wall contacts it
+  /// has just found), so the next one needs no pass and no barrier to weigh them. rebuild() and
+  /// build_near_walls() clear both: the lists changed, and they are weighed afresh. (Weights cut
+  /// the blocks only; they change no result.)
+  std::vector<std::uint64_t> group_weight[2];
+  int weight_buf = 0;
   ForceFn forces = nullptr;
   // near-wall list (CSR over slots: the walls, in increasing index, each grain queries); a
   // superset of the walls a grain can touch until the next refresh, so it never changes a force

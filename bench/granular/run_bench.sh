@@ -7,11 +7,17 @@
 #   bash bench/granular/run_bench.sh [BUILD_DIR]          (BUILD_DIR default: ./build)
 # env: NLIST ("10000 20000 35000"), THREADS ("1 2"), NSTEPS (1000), WARMUP (100), REPS (3),
 #      SCRATCH (BUILD_DIR/bench-granular), ANCHOR (/work/shared/anchors/dem-baseline),
-#      PIN (alt: the 1-thread / 1-rank runs of both codes are pinned with taskset to CPU 0 in odd
-#      rounds and CPU 1 in even ones; a number: always that CPU; empty: not pinned)
+#      PIN (both: in every round the 1-thread / 1-rank runs of both codes run twice, pinned with
+#      taskset to CPU 0 and to CPU 1, the order alternating by round; alt: one of them, CPU 0 in
+#      odd rounds and CPU 1 in even ones; a number: always that CPU; empty: not pinned)
 # Pinning: the two vCPUs of the CI machines often run at speeds up to 30 % apart, changing within
 # minutes; unpinned, a 1-thread run lands on either, so a per-core ratio then also measures
 # which vCPU each code got. Pinned, both codes run on the same vCPU seconds apart.
+# Thread scaling on such vCPUs: a 2-thread run uses both, so the most it can reach is the sum of
+# the two 1-thread rates. Against the 1-thread run on the faster vCPU that is below 2 (1.77 when
+# they differ by 30 %), against the slower one above 2 (2.3). PIN=both therefore reports the
+# scaling of each round against each vCPU and against the mean of the two 1-thread rates (the
+# expected rate of an unpinned 1-thread run; its ceiling is exactly 2 for any speed difference).
 # Each (N, threads) pair runs focusjet and LIGGGHTS back to back, REPS times over the whole list
 # (the rounds interleave, so a slow spell of the machine hits both codes); the table gives the
 # medians over the rounds and the ratio of the medians, the spread line the range of the per-round
@@ -40,8 +46,8 @@ REPS=${REPS:-3}
 SCRATCH=${SCRATCH:-$BUILD/bench-granular}
 DRIVER=$BUILD/bench/granular/bench_dem_scene
 MPIRUN="mpirun --allow-run-as-root --oversubscribe"
-PIN=${PIN-alt}
-CPU=0  # (the CPU of this round's 1-thread runs, set per round)
+PIN=${PIN-both}
+CPU=0  # (the CPU of the next 1-thread runs, set per round and run)
 pin() { if [ "$1" = 1 ] && [ -n "$PIN" ]; then echo "taskset -c $CPU"; fi; }  # pin THREADS
 
 mkdir -p "$SCRATCH/data" "$SCRATCH/logs"
@@ -75,10 +81,20 @@ if [ $have_lig = 1 ]; then
 fi
 # per-round values are appended (space separated) and reduced to medians below
 for r in $(seq "$REPS"); do
-if [ "$PIN" = alt ]; then CPU=$(( (r - 1) % 2 )); elif [ -n "$PIN" ]; then CPU=$PIN; fi
 for N in $NLIST; do
   lig_setup_cpu=${setup_cpu[$N]:-}
+  # the runs of this round: threads[@cpu]; with PIN=both the 1-thread ones on each CPU
+  runs=""
   for T in $THREADS; do
+    if [ "$T" = 1 ] && [ "$PIN" = both ]; then
+      if (( r % 2 )); then runs+=" 1@0 1@1"; else runs+=" 1@1 1@0"; fi
+    elif [ "$T" = 1 ] && [ "$PIN" = alt ]; then runs+=" 1@$(( (r - 1) % 2 ))"
+    elif [ "$T" = 1 ] && [ -n "$PIN" ]; then runs+=" 1@$PIN"
+    else runs+=" $T"; fi
+  done
+  for run in $runs; do
+    T=${run%@*}
+    if [ "$run" != "$T" ]; then CPU=${run#*@}; fi
     load=$(cut -d' ' -f1-3 /proc/loadavg)
     fj="" fje="" lg=""
     if [ $have_fj = 1 ]; then
@@ -121,8 +137,10 @@ for N in $NLIST; do
     fi
     if [ -n "$fj" ] && [ -n "$lg" ]; then RR[$N,$T]+=" $(awk -v a="$fj" -v b="$lg" 'BEGIN{printf "%.2f", a/b}')"; fi
     if [ -n "$fje" ] && [ -n "$lg" ]; then RRE[$N,$T]+=" $(awk -v a="$fje" -v b="$lg" 'BEGIN{printf "%.2f", a/b}')"; fi
-    FJR[$N,$T,$r]=$fj LGR[$N,$T,$r]=$lg FJER[$N,$T,$r]=$fje
-    echo "round $r: ran N=$N threads=$T$( [ "$T" = 1 ] && [ -n "$PIN" ] && echo " on CPU $CPU") (loadavg before: $load) focusjet ${fj:-n/a} fj+energy ${fje:-n/a} LIGGGHTS ${lg:-n/a}"
+    # per round and run: the 1-thread ones by CPU (u: unpinned)
+    c=u; if [ "$run" != "$T" ]; then c=$CPU; fi
+    FJR[$N,$T,$r,$c]=$fj LGR[$N,$T,$r,$c]=$lg FJER[$N,$T,$r,$c]=$fje
+    echo "round $r: ran N=$N threads=$T$( [ "$c" != u ] && echo " on CPU $CPU") (loadavg before: $load) focusjet ${fj:-n/a} fj+energy ${fje:-n/a} LIGGGHTS ${lg:-n/a}"
   done
 done
 done
@@ -138,7 +156,7 @@ for key in "${!LGM[@]}"; do LGM[$key]=$(median "${LGM[$key]}" | awk '{printf "%.
 
 ratio() { awk -v a="${1:-}" -v b="${2:-}" 'BEGIN{if (a+0>0 && b+0>0) printf "%.2f", a/b; else print "n/a"}'; }
 echo
-echo "Tube scene, dense packing, $NSTEPS steps after $WARMUP warm-up; particle-steps per second (medians of $REPS rounds)"
+echo "Tube scene, dense packing, $NSTEPS steps after $WARMUP warm-up; particle-steps per second (medians of $REPS rounds$( [ "$PIN" = both ] && echo "; 1 thread: of the runs on both CPUs"))"
 echo "focusjet: no energy bookkeeping, as the LIGGGHTS deck; fj+energy: with it (the default of focusjet cases)"
 printf "%-7s %-3s | %-11s %-11s %-6s | %-11s %-6s | %-11s %-11s %-6s | %-9s %-9s\n" N thr focusjet liggghts ratio fj+energy ratio fj_cpu lig_cpu ratio fj_B/part lig_B/part
 for N in $NLIST; do
@@ -156,15 +174,40 @@ for N in $NLIST; do
   done
 done
 # thread scaling within each round (the 1- and 2-thread runs of a round are minutes apart at
-# most, so a slow spell of the machine between rounds does not enter), and its median
-for N in $NLIST; do
-  fs="" fes="" ls=""
+# most, so a slow spell of the machine between rounds does not enter), and its median: the
+# 2-thread rate over the round's 1-thread rate, against the mean of the 1-thread rates on both
+# CPUs when there are both (PIN=both; see the top), and against each CPU's alone
+# scale2 A2 B1 [C1]: A2 / B1, or A2 / mean(B1, C1)
+scale2() { awk -v a="${1:-}" -v b="${2:-}" -v c="${3:-}" 'BEGIN{if (c != "") { if (c+0>0) b = (b + c) / 2; else b = 0 }
+  if (a+0>0 && b+0>0) printf "%.2f", a/b}'; }
+scaling_line() {  # scaling_line N LABEL CPUS... (a CPU each: against it; two: their mean)
+  local N=$1 label=$2 fs="" fes="" ls=""; shift 2
   for r in $(seq "$REPS"); do
-    fs+=" $(awk -v a="${FJR[$N,2,$r]:-}" -v b="${FJR[$N,1,$r]:-}" 'BEGIN{if (a+0>0 && b+0>0) printf "%.2f", a/b}')"
-    fes+=" $(awk -v a="${FJER[$N,2,$r]:-}" -v b="${FJER[$N,1,$r]:-}" 'BEGIN{if (a+0>0 && b+0>0) printf "%.2f", a/b}')"
-    ls+=" $(awk -v a="${LGR[$N,2,$r]:-}" -v b="${LGR[$N,1,$r]:-}" 'BEGIN{if (a+0>0 && b+0>0) printf "%.2f", a/b}')"
+    local k1=() k2=()
+    for c in "$@"; do k1+=("${FJR[$N,1,$r,$c]:-}"); k2+=("${FJER[$N,1,$r,$c]:-}"); done
+    local k3=(); for c in "$@"; do k3+=("${LGR[$N,1,$r,$c]:-}"); done
+    fs+=" $(scale2 "${FJR[$N,2,$r,u]:-}" "${k1[@]}")"
+    fes+=" $(scale2 "${FJER[$N,2,$r,u]:-}" "${k2[@]}")"
+    ls+=" $(scale2 "${LGR[$N,2,$r,u]:-}" "${k3[@]}")"
   done
-  echo "thread scaling per round N=$N: focusjet${fs} (median $(median "$fs" | awk '{printf "%.2f", $1}')), fj+energy${fes} (median $(median "$fes" | awk '{printf "%.2f", $1}')), LIGGGHTS${ls} (median $(median "$ls" | awk '{printf "%.2f", $1}'))"
+  echo "thread scaling per round N=$N$label: focusjet${fs} (median $(median "$fs" | awk '{printf "%.2f", $1}')), fj+energy${fes} (median $(median "$fes" | awk '{printf "%.2f", $1}')), LIGGGHTS${ls} (median $(median "$ls" | awk '{printf "%.2f", $1}'))"
+}
+for N in $NLIST; do
+  if [ "$PIN" = both ]; then
+    scaling_line "$N" " (against the mean of the 1-thread runs on CPU 0 and CPU 1)" 0 1
+    scaling_line "$N" " (against the 1-thread run on CPU 0)" 0
+    scaling_line "$N" " (against the 1-thread run on CPU 1)" 1
+  else
+    # the round's one 1-thread run, on the CPU it was pinned to (or unpinned)
+    fs="" fes="" ls=""
+    for r in $(seq "$REPS"); do
+      c=u; [ "$PIN" = alt ] && c=$(( (r - 1) % 2 )); [ -n "$PIN" ] && [ "$PIN" != alt ] && c=$PIN
+      fs+=" $(scale2 "${FJR[$N,2,$r,u]:-}" "${FJR[$N,1,$r,$c]:-}")"
+      fes+=" $(scale2 "${FJER[$N,2,$r,u]:-}" "${FJER[$N,1,$r,$c]:-}")"
+      ls+=" $(scale2 "${LGR[$N,2,$r,u]:-}" "${LGR[$N,1,$r,$c]:-}")"
+    done
+    echo "thread scaling per round N=$N: focusjet${fs} (median $(median "$fs" | awk '{printf "%.2f", $1}')), fj+energy${fes} (median $(median "$fes" | awk '{printf "%.2f", $1}')), LIGGGHTS${ls} (median $(median "$ls" | awk '{printf "%.2f", $1}'))"
+  fi
 done
 for N in $NLIST; do
   echo "thread scaling N=$N (ratio of the medians): focusjet 1->2: $(ratio "${FJ[$N,2]:-}" "${FJ[$N,1]:-}")x, fj+energy 1->2: $(ratio "${FJE[$N,2]:-}" "${FJE[$N,1]:-}")x, LIGGGHTS 1->2 ranks: $(ratio "${LG[$N,2]:-}" "${LG[$N,1]:-}")x"

@@ -890,6 +890,38 @@ TEST(GranularThreads, BitwiseForAnyBlockCut) {
   omp_set_num_threads(nmax);
 }
 
+// The group weights a force evaluation leaves for the next one (each thread weighs its own
+// groups after its loops, System::group_weight) are those a fresh weighing of the same state
+// gives: 2 and 3 threads, after steps with rebuilds and contacts that form and end; and a rebuild
+// clears them.
+TEST(GranularThreads, CarriedGroupWeightsEqualAFreshWeighing) {
+  const int nmax = omp_get_max_threads();
+  for (int threads : {2, 3}) {
+    omp_set_num_threads(threads);
+    auto s = mixed_box("hertz/mindlin/epsd2/sjkr", 2);
+    s->init();
+    s->run(150);
+    SCOPED_TRACE(threads);
+    ASSERT_GT(s->rebuilds, 0);
+    const std::vector<std::uint64_t> carried = s->group_weight[s->weight_buf];
+    ASSERT_EQ(carried.size(), (s->p.size() + 63) / 64);
+    // the same state weighed afresh: the next evaluation (no step between) finds no weights,
+    // weighs every group before its loops into the buffer it cuts by, then swaps the buffers
+    for (auto& gw : s->group_weight) gw.clear();
+    const int buf = s->weight_buf;
+    s->compute_forces();
+    EXPECT_EQ(s->weight_buf, buf ^ 1);
+    EXPECT_EQ(s->group_weight[buf], carried);
+    EXPECT_EQ(s->group_weight[buf ^ 1], carried);  // (what it left: its contacts are the same)
+    std::uint64_t total = 0;
+    for (std::uint64_t w : carried) total += w;
+    EXPECT_GT(total, 6u * s->p.size());  // (more than the rows: list entries and contacts)
+    s->rebuild();
+    EXPECT_TRUE(s->group_weight[0].empty() && s->group_weight[1].empty());
+  }
+  omp_set_num_threads(nmax);
+}
+
 // Balance::time: the shares move a tenth of the way per evaluation toward equal busy times, each
 // thread's speed being its block's weight per busy second in the force region.
 TEST(GranularThreads, TimeBalanceMovesTheSharesTowardEqualBusyTimes) {
