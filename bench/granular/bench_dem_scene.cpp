@@ -5,7 +5,16 @@
 // same material, not rigid, as LIGGGHTS' "type 1" meshes), gravity 9.81, dt = 0.2 Rayleigh time,
 // skin 0.1 d, walls = meshes/tube.stl + meshes/bottom.stl (or --prim: analytic cylinder + plane).
 // Prints one line "FOCUSJET key=value ..." for the script.
+// --interleave R: the thread scaling measured in one process instead, R rounds of three chunks
+// of --steps steps each (1 thread pinned to CPU 0, 1 thread pinned to CPU 1, then --threads 2
+// threads on both; the order rotates by round, each chunk after a few untimed steps): one
+// trajectory (bitwise the same for any thread count), chunks a fraction of a second apart, so a
+// change of the machine's speed between separate runs does not enter. Prints a line per round
+// and "INTERLEAVE ..." with the medians of the per-round scalings: against the mean of the two
+// 1-thread rates (the expected rate of an unpinned 1-thread run; its ceiling is 2 whatever the
+// speeds of the two vCPUs) and against each.
 #include <omp.h>
+#include <sched.h>
 #include <sys/resource.h>
 #include <time.h>
 
@@ -20,6 +29,7 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "bench/granular/anchor_material.hpp"
 #include "granular/mesh/lammps_data.hpp"
@@ -55,8 +65,73 @@ double cpu_s() {
                "usage: bench_dem_scene --data settled_N20000.data[.gz] --meshes DIR "
                "[--steps 1000] [--warmup 100] [--threads 1] [--prim] [--timers] [--scalar] "
                "[--no-candidates] [--no-wall-skip] [--no-energy] [--balance time|work] [--model "
-               "hertz/mindlin/epsd2/sjkr]\n");
+               "hertz/mindlin/epsd2/sjkr] [--interleave ROUNDS (with --threads 2)]\n");
   std::exit(2);
+}
+
+double median_of(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t k = v.size();
+  return k == 0 ? 0.0 : k % 2 ? v[k / 2] : 0.5 * (v[k / 2 - 1] + v[k / 2]);
+}
+
+/// --interleave: see the top. The worker thread exists (the warm-up ran on 2 threads with the
+/// process's mask); only the calling (master) thread is pinned for the 1-thread chunks.
+int run_interleaved(fj::dem::System& sys, long rounds, long steps) {
+  cpu_set_t all;
+  CPU_ZERO(&all);
+  if (sched_getaffinity(0, sizeof all, &all) != 0 || !CPU_ISSET(0, &all) || !CPU_ISSET(1, &all)) {
+    std::fprintf(stderr, "bench_dem_scene: --interleave needs CPUs 0 and 1\n");
+    return 1;
+  }
+  const auto pin = [&](int cpu) {  // cpu < 0: the process's mask again
+    cpu_set_t one;
+    CPU_ZERO(&one);
+    CPU_SET(cpu < 0 ? 0 : cpu, &one);
+    return sched_setaffinity(0, sizeof(cpu_set_t), cpu < 0 ? &all : &one) == 0;
+  };
+  const double n = static_cast<double>(sys.p.size());
+  constexpr long kSettle = 100;  // untimed steps after a change (the idle worker stops spinning)
+  const auto chunk = [&](int threads, int cpu) {
+    sys.threads = threads;
+    if (!pin(cpu)) throw std::runtime_error("sched_setaffinity failed");
+    sys.run(kSettle);
+    const auto t0 = std::chrono::steady_clock::now();
+    sys.run(steps);
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return n * static_cast<double>(steps) / s;  // particle-steps per second
+  };
+  std::vector<double> vs_mean, vs0, vs1;
+  double sum1[2] = {0, 0}, sum2 = 0;
+  for (long r = 0; r < rounds; ++r) {
+    double rate[3] = {0, 0, 0};  // 1 thread on CPU 0, on CPU 1; 2 threads
+    for (long k = 0; k < 3; ++k) {
+      const long c = (k + r) % 3;
+      rate[c] = c < 2 ? chunk(1, static_cast<int>(c)) : chunk(2, -1);
+    }
+    const double mean1 = 0.5 * (rate[0] + rate[1]);
+    vs_mean.push_back(rate[2] / mean1);
+    vs0.push_back(rate[2] / rate[0]);
+    vs1.push_back(rate[2] / rate[1]);
+    sum1[0] += rate[0];
+    sum1[1] += rate[1];
+    sum2 += rate[2];
+    std::printf(
+        "round %ld: 1 thread CPU 0 %.4e CPU 1 %.4e, 2 threads %.4e: scaling %.3f (against "
+        "CPU 0 %.3f, CPU 1 %.3f)\n",
+        r + 1, rate[0], rate[1], rate[2], vs_mean.back(), vs0.back(), vs1.back());
+  }
+  sys.threads = 2;
+  pin(-1);
+  const double R = static_cast<double>(rounds);
+  std::printf(
+      "INTERLEAVE N=%zu rounds=%ld steps_per_chunk=%ld rate1_cpu0=%.4e rate1_cpu1=%.4e "
+      "rate2=%.4e scaling_median=%.3f scaling_vs_cpu0_median=%.3f "
+      "scaling_vs_cpu1_median=%.3f scaling_min=%.3f scaling_max=%.3f\n",
+      sys.p.size(), rounds, steps, sum1[0] / R, sum1[1] / R, sum2 / R, median_of(vs_mean),
+      median_of(vs0), median_of(vs1), *std::min_element(vs_mean.begin(), vs_mean.end()),
+      *std::max_element(vs_mean.begin(), vs_mean.end()));
+  return 0;
 }
 
 }  // namespace
@@ -69,6 +144,7 @@ int main(int argc, char** argv) {
   bool prim = false, timers = false, scalar = false, no_cand = false, no_wall_skip = false,
        no_energy = false;
   Balance balance = Balance::time;
+  long interleave = 0;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto val = [&]() -> std::string {
@@ -103,9 +179,12 @@ int main(int argc, char** argv) {
       const std::string b = val();
       if (b != "time" && b != "work") usage();
       balance = b == "time" ? Balance::time : Balance::work;
-    } else
+    } else if (a == "--interleave")
+      interleave = std::stol(val());
+    else
       usage();
   }
+  if (interleave < 0 || (interleave > 0 && threads != 2)) usage();
   if (data.empty() || (meshes.empty() && !prim) || steps <= 0 || warmup < 0 || threads < 1) usage();
   try {
     omp_set_num_threads(threads);
@@ -146,6 +225,7 @@ int main(int argc, char** argv) {
     sys.init();
     sys.run(warmup);
     const double rss1 = rss_bytes();
+    if (interleave > 0) return run_interleaved(sys, interleave, steps);
     const long rebuilds0 = static_cast<long>(sys.rebuilds);
     fj::Timers tm;  // --timers: section times of the timed loop on stderr
     if (timers) sys.timers = &tm;

@@ -18,6 +18,10 @@
 # they differ by 30 %), against the slower one above 2 (2.3). PIN=both therefore reports the
 # scaling of each round against each vCPU and against the mean of the two 1-thread rates (the
 # expected rate of an unpinned 1-thread run; its ceiling is exactly 2 for any speed difference).
+# INTERLEAVE (12; 0: skip): after the rounds, focusjet's 1 -> 2 thread scaling is also measured
+# within one process (bench_dem_scene --interleave: rounds of 1 thread on CPU 0, 1 thread on
+# CPU 1 and 2 threads, 200 steps each, one trajectory), which no change of the machine's speed
+# between separate runs enters; the "thread scaling ... (interleaved in one process)" lines.
 # Each (N, threads) pair runs focusjet and LIGGGHTS back to back, REPS times over the whole list
 # (the rounds interleave, so a slow spell of the machine hits both codes); the table gives the
 # medians over the rounds and the ratio of the medians, the spread line the range of the per-round
@@ -47,6 +51,7 @@ SCRATCH=${SCRATCH:-$BUILD/bench-granular}
 DRIVER=$BUILD/bench/granular/bench_dem_scene
 MPIRUN="mpirun --allow-run-as-root --oversubscribe"
 PIN=${PIN-both}
+INTERLEAVE=${INTERLEAVE:-12}
 CPU=0  # (the CPU of the next 1-thread runs, set per round and run)
 pin() { if [ "$1" = 1 ] && [ -n "$PIN" ]; then echo "taskset -c $CPU"; fi; }  # pin THREADS
 
@@ -212,5 +217,18 @@ done
 for N in $NLIST; do
   echo "thread scaling N=$N (ratio of the medians): focusjet 1->2: $(ratio "${FJ[$N,2]:-}" "${FJ[$N,1]:-}")x, fj+energy 1->2: $(ratio "${FJE[$N,2]:-}" "${FJE[$N,1]:-}")x, LIGGGHTS 1->2 ranks: $(ratio "${LG[$N,2]:-}" "${LG[$N,1]:-}")x"
 done
+if [ $have_fj = 1 ] && [ "$INTERLEAVE" -gt 0 ] && [[ " $THREADS " == *" 2 "* ]]; then
+  for N in $NLIST; do
+    line=$(OMP_NUM_THREADS=2 OMP_PROC_BIND=false "$DRIVER" --data "data/settled_N$N.data" --meshes meshes \
+           --steps 200 --warmup "$WARMUP" --threads 2 --no-energy --interleave "$INTERLEAVE" \
+           2> "logs/fj_interleave_N$N.err" | tee "logs/fj_interleave_N$N.log" | grep '^INTERLEAVE' || true)
+    if [ -n "$line" ]; then
+      get() { sed -n "s/.* $1=\([^ ]*\).*/\1/p" <<< "$line"; }
+      echo "thread scaling N=$N (interleaved in one process, $INTERLEAVE rounds of 200 steps): focusjet 1->2: median $(get scaling_median)x against the mean of the 1-thread rates on CPU 0 and CPU 1 (rounds $(get scaling_min) to $(get scaling_max)); $(get scaling_vs_cpu0_median)x against CPU 0, $(get scaling_vs_cpu1_median)x against CPU 1"
+    else
+      echo "focusjet interleaved scaling failed N=$N: $(tail -1 "logs/fj_interleave_N$N.err")"
+    fi
+  done
+fi
 echo "loadavg now: $(cut -d' ' -f1-3 /proc/loadavg) (timing is only meaningful on idle cores)"
 echo "speedup_vs_liggghts N=20000 threads=1: $(ratio "${FJ[20000,1]:-}" "${LG[20000,1]:-}")"
