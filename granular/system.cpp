@@ -23,6 +23,41 @@ void permute(std::vector<T>& v, const std::vector<std::size_t>& perm) {
   for (std::size_t k = 0; k < perm.size(); ++k) out.push_back(v[perm[k]]);
   v.swap(out);
 }
+
+/// v[k] = v[perm[k]] for the wall slots, in place by cycles: no second 1.2 kB per grain (a fresh
+/// array of tens of MB is page-faulted in at every rebuild: it was most of the rebuild's time).
+/// A slot holds zeros past its n contacts (forces.cpp clears the freed ones), so a move copies
+/// the source's contacts and clears what the destination held past them: the cost goes with
+/// the grains that touch a wall, not with all of them. The result is that of permute() above.
+void permute_slots(std::vector<WallSlots>& v, const std::vector<std::size_t>& perm) {
+  const auto move = [](WallSlots& dst, const WallSlots& src) {  // (both zero past their n)
+    for (int q = 0; q < WallSlots::kCapacity; ++q) {
+      const auto u = static_cast<std::size_t>(q);
+      if (q < src.n)
+        dst.c[u] = src.c[u];
+      else if (q < dst.n)
+        dst.c[u] = WallContact{};
+      else
+        break;
+    }
+    dst.n = src.n;
+  };
+  std::vector<std::uint8_t> done(perm.size(), 0);
+  WallSlots tmp;
+  const WallSlots empty;
+  for (std::size_t s = 0; s < perm.size(); ++s) {
+    if (done[s] || perm[s] == s) continue;
+    move(tmp, v[s]);
+    std::size_t k = s;
+    for (; perm[k] != s; k = perm[k]) {
+      move(v[k], v[perm[k]]);
+      done[k] = 1;
+    }
+    move(v[k], tmp);
+    done[k] = 1;
+    move(tmp, empty);
+  }
+}
 }  // namespace
 
 System::System(SystemParams params) : prm(std::move(params)) {}
@@ -151,7 +186,7 @@ void System::sort_by_cell(const std::vector<std::size_t>& perm) {
   permute(p.I_kg_m2, perm);
   permute(p.mat, perm);
   permute(p.lost, perm);
-  permute(wall_hist, perm);
+  permute_slots(wall_hist, perm);
   if (wall_on.size() == perm.size()) permute(wall_on, perm);
 }
 

@@ -75,8 +75,9 @@ double median_of(std::vector<double> v) {
   return k == 0 ? 0.0 : k % 2 ? v[k / 2] : 0.5 * (v[k / 2 - 1] + v[k / 2]);
 }
 
-/// --interleave: see the top. The worker thread exists (the warm-up ran on 2 threads with the
-/// process's mask); only the calling (master) thread is pinned for the 1-thread chunks.
+/// --interleave: see the top. The 1-thread chunks pin the calling (master) thread to their CPU;
+/// the 2-thread chunks pin OpenMP thread t to CPU t (left floating, both threads were at times
+/// put on one CPU for a whole chunk after a 1-thread chunk: half the rate).
 int run_interleaved(fj::dem::System& sys, long rounds, long steps) {
   cpu_set_t all;
   CPU_ZERO(&all);
@@ -84,17 +85,24 @@ int run_interleaved(fj::dem::System& sys, long rounds, long steps) {
     std::fprintf(stderr, "bench_dem_scene: --interleave needs CPUs 0 and 1\n");
     return 1;
   }
-  const auto pin = [&](int cpu) {  // cpu < 0: the process's mask again
+  const auto pin = [&](int cpu) {  // the calling thread; cpu < 0: the process's mask again
     cpu_set_t one;
     CPU_ZERO(&one);
     CPU_SET(cpu < 0 ? 0 : cpu, &one);
     return sched_setaffinity(0, sizeof(cpu_set_t), cpu < 0 ? &all : &one) == 0;
   };
+  const auto pin_team = [&]() {  // OpenMP thread t of a 2-thread team to CPU t
+    int ok = 1;
+#pragma omp parallel num_threads(2) reduction(min : ok)
+    ok = pin(omp_get_thread_num()) ? 1 : 0;
+    return ok == 1;
+  };
   const double n = static_cast<double>(sys.p.size());
   constexpr long kSettle = 100;  // untimed steps after a change (the idle worker stops spinning)
   const auto chunk = [&](int threads, int cpu) {
     sys.threads = threads;
-    if (!pin(cpu)) throw std::runtime_error("sched_setaffinity failed");
+    if (!(threads == 1 ? pin(cpu) : pin_team()))
+      throw std::runtime_error("sched_setaffinity failed");
     sys.run(kSettle);
     const auto t0 = std::chrono::steady_clock::now();
     sys.run(steps);
@@ -122,6 +130,7 @@ int run_interleaved(fj::dem::System& sys, long rounds, long steps) {
         r + 1, rate[0], rate[1], rate[2], vs_mean.back(), vs0.back(), vs1.back());
   }
   sys.threads = 2;
+#pragma omp parallel num_threads(2)
   pin(-1);
   const double R = static_cast<double>(rounds);
   std::printf(

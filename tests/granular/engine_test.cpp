@@ -8,6 +8,7 @@
 #include <cstring>
 #include <fstream>
 #include <functional>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <random>
 
@@ -842,6 +843,58 @@ std::unique_ptr<System> init_mixed_box(const char* model, int threads,
   return s;
 }
 }  // namespace
+
+// The wall slots follow their grains through a re-sort (rebuild() moves them in place, copying
+// only the contacts): the colliding box with grains on all six walls, then a rebuild that sorts
+// the cell layers the other way (gravity reversed: from the bottom instead of the top), which
+// moves nearly every grain. Each grain's slots, by id, are those before, field by field, and
+// zero past their count.
+TEST(GranularHistory, WallSlotsFollowTheirGrainsThroughAReSort) {
+  const int nmax = omp_get_max_threads();
+  omp_set_num_threads(1);
+  auto s = mixed_box("hertz/mindlin/epsd2/sjkr", 2);
+  s->init();
+  s->run(200);
+  std::map<std::uint64_t, WallSlots> before;
+  std::size_t with_walls = 0, two_or_more = 0;
+  for (std::size_t i = 0; i < s->p.size(); ++i) {
+    before[s->p.id[i]] = s->wall_hist[i];
+    with_walls += s->wall_hist[i].n > 0;
+    two_or_more += s->wall_hist[i].n > 1;
+  }
+  ASSERT_GT(with_walls, 100u);
+  ASSERT_GT(two_or_more, 0u);  // (grains at an edge of the box)
+  const std::vector<std::uint64_t> ids_before = s->p.id;
+  s->prm.gravity_m_per_s2 = {0, 0, 9.81};
+  s->rebuild();
+  std::size_t moved = 0;
+  const auto same = [](const void* a, const void* b, std::size_t len) {
+    return std::memcmp(a, b, len) == 0;
+  };
+  for (std::size_t i = 0; i < s->p.size(); ++i) {
+    moved += s->p.id[i] != ids_before[i];
+    const WallSlots &x = s->wall_hist[i], &y = before.at(s->p.id[i]);
+    ASSERT_EQ(x.n, y.n) << "grain " << s->p.id[i];
+    for (std::size_t q = 0; q < static_cast<std::size_t>(WallSlots::kCapacity); ++q) {
+      const WallContact &a = x.c[q], &b = y.c[q];
+      const WallContact zero{};
+      const WallContact& want = static_cast<int>(q) < y.n ? b : zero;
+      const ContactState &u = a.s, &v = want.s;
+      EXPECT_TRUE(a.wall == want.wall && a.feature == want.feature && u.flags == v.flags &&
+                  same(&u.shear_m, &v.shear_m, sizeof(Vec3)) &&
+                  same(&u.roll_torque_Nm, &v.roll_torque_Nm, sizeof(Vec3)) &&
+                  same(&u.fdt_prev_N, &v.fdt_prev_N, sizeof(Vec3)) &&
+                  same(&u.u_coh_J, &v.u_coh_J, sizeof(double)) &&
+                  same(&u.f_coh_prev_N, &v.f_coh_prev_N, sizeof(double)) &&
+                  same(&u.delta_m, &v.delta_m, sizeof(double)) &&
+                  same(&u.e_el_J, &v.e_el_J, sizeof(double)) &&
+                  same(&u.fn_N, &v.fn_N, sizeof(double)) && same(&u.a_m, &v.a_m, sizeof(double)))
+          << "grain " << s->p.id[i] << " slot " << q;
+    }
+  }
+  EXPECT_GT(moved, s->p.size() / 2);
+  omp_set_num_threads(nmax);
+}
 
 // Where the row blocks are cut changes no bit: the fast, colliding, cohesive box (1331 grains,
 // rebuilds, ending contacts, walls) on 1 thread, on 2 threads with equal, lopsided both ways and
