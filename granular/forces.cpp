@@ -162,7 +162,7 @@ void compute_forces_t(System& s, bool kick) {
     s.n_blocks = 0;
     // the estimated work of group q from its rows, list entries, active contacts, near-wall
     // entries and grains with wall contacts
-    const auto group_weight = [&](std::size_t q) {
+    const auto weigh = [&](std::size_t q) {
       const std::size_t r0 = q * kGroupRows, r1 = std::min(n, r0 + kGroupRows);
       std::uint64_t c = 0;
       for (std::size_t k = nbs[r0]; k < nbs[r1]; ++k) c += on_c[k];
@@ -201,7 +201,7 @@ void compute_forces_t(System& s, bool kick) {
           const auto ngs = static_cast<std::ptrdiff_t>(ng);
 #pragma omp for schedule(static)
           for (std::ptrdiff_t gi = 0; gi < ngs; ++gi)
-            gw[static_cast<std::size_t>(gi)] = group_weight(static_cast<std::size_t>(gi));
+            gw[static_cast<std::size_t>(gi)] = weigh(static_cast<std::size_t>(gi));
         }  // (implicit barrier: every thread sees all weights)
         std::uint64_t total = 0;
         for (std::uint64_t w : gw) total += w;
@@ -661,8 +661,7 @@ void compute_forces_t(System& s, bool kick) {
       // the weights of this block's groups for the next evaluation, from the contacts and the
       // wall contacts this thread has just found (its blocks start at group boundaries)
       if (!gw_next.empty())
-        for (std::size_t q = i0 >> kGroupShift; q * kGroupRows < i1; ++q)
-          gw_next[q] = group_weight(q);
+        for (std::size_t q = i0 >> kGroupShift; q * kGroupRows < i1; ++q) gw_next[q] = weigh(q);
       // the blocks, for the next step's first loop (System::step: the same grains per thread)
       s.blocks[static_cast<std::size_t>(t)] = i0;
       if (t == TT - 1) s.blocks[static_cast<std::size_t>(TT)] = i1;
