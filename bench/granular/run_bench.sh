@@ -185,12 +185,18 @@ done
 # scale2 A2 B1 [C1]: A2 / B1, or A2 / mean(B1, C1)
 scale2() { awk -v a="${1:-}" -v b="${2:-}" -v c="${3:-}" 'BEGIN{if (c != "") { if (c+0>0) b = (b + c) / 2; else b = 0 }
   if (a+0>0 && b+0>0) printf "%.2f", a/b}'; }
-scaling_line() {  # scaling_line N LABEL CPUS... (a CPU each: against it; two: their mean)
+# scaling_line N LABEL CPUS...: a CPU each: against it; two: their mean; "round": the round's one
+# 1-thread run, on the CPU it was pinned to (PIN=alt or a number) or unpinned
+scaling_line() {
   local N=$1 label=$2 fs="" fes="" ls=""; shift 2
   for r in $(seq "$REPS"); do
-    local k1=() k2=()
-    for c in "$@"; do k1+=("${FJR[$N,1,$r,$c]:-}"); k2+=("${FJER[$N,1,$r,$c]:-}"); done
-    local k3=(); for c in "$@"; do k3+=("${LGR[$N,1,$r,$c]:-}"); done
+    local k1=() k2=() k3=() c
+    for c in "$@"; do
+      if [ "$c" = round ]; then
+        c=u; if [ "$PIN" = alt ]; then c=$(( (r - 1) % 2 )); elif [ -n "$PIN" ]; then c=$PIN; fi
+      fi
+      k1+=("${FJR[$N,1,$r,$c]:-}"); k2+=("${FJER[$N,1,$r,$c]:-}"); k3+=("${LGR[$N,1,$r,$c]:-}")
+    done
     fs+=" $(scale2 "${FJR[$N,2,$r,u]:-}" "${k1[@]}")"
     fes+=" $(scale2 "${FJER[$N,2,$r,u]:-}" "${k2[@]}")"
     ls+=" $(scale2 "${LGR[$N,2,$r,u]:-}" "${k3[@]}")"
@@ -203,15 +209,7 @@ for N in $NLIST; do
     scaling_line "$N" " (against the 1-thread run on CPU 0)" 0
     scaling_line "$N" " (against the 1-thread run on CPU 1)" 1
   else
-    # the round's one 1-thread run, on the CPU it was pinned to (or unpinned)
-    fs="" fes="" ls=""
-    for r in $(seq "$REPS"); do
-      c=u; [ "$PIN" = alt ] && c=$(( (r - 1) % 2 )); [ -n "$PIN" ] && [ "$PIN" != alt ] && c=$PIN
-      fs+=" $(scale2 "${FJR[$N,2,$r,u]:-}" "${FJR[$N,1,$r,$c]:-}")"
-      fes+=" $(scale2 "${FJER[$N,2,$r,u]:-}" "${FJER[$N,1,$r,$c]:-}")"
-      ls+=" $(scale2 "${LGR[$N,2,$r,u]:-}" "${LGR[$N,1,$r,$c]:-}")"
-    done
-    echo "thread scaling per round N=$N: focusjet${fs} (median $(median "$fs" | awk '{printf "%.2f", $1}')), fj+energy${fes} (median $(median "$fes" | awk '{printf "%.2f", $1}')), LIGGGHTS${ls} (median $(median "$ls" | awk '{printf "%.2f", $1}'))"
+    scaling_line "$N" "" round
   fi
 done
 for N in $NLIST; do
