@@ -60,39 +60,153 @@ def load_summary(run_dir):
         return {}
 
 
+def vjet_matched(r):
+    """V_jet/U0 over the matched window (the paper's t U0 / R_T in the run's own tube)."""
+    return fnum(r.get("vjet_over_U0_matched"))
+
+
+def window_note(r):
+    """' (to 4.2 ms)' when a run stopped before its matched window, else ''."""
+    w, reached = fnum(r.get("matched_window_s")), fnum(r.get("matched_window_reached_s"))
+    if w and reached is not None and reached < w * (1 - 1e-6):
+        return f" (to {reached * 1e3:.2g} ms of {w * 1e3:.2g})"
+    return ""
+
+
+def liquid_points(rows):
+    """(medium label, H, L, V_jet/U0 matched, run, note) of every liquid point: the impulsive runs,
+    the cavitating runs, and the incompressible twins the cavitating runs carry where no impulsive
+    run was planned at the same point."""
+    out = []
+    imp = {(r["fill_height_m"], r["drop_height_m"]) for r in rows
+           if r["medium"] == "liquid" and r["status"] == "ok"}
+    for r in rows:
+        if r["status"] != "ok" or r["medium"] not in ("liquid", "liquid_cavitation"):
+            continue
+        H, L = fnum(r["drop_height_m"]), fnum(r["fill_height_m"])
+        if vjet_matched(r) is not None:
+            out.append((r["medium"], H, L, vjet_matched(r), r["run"], window_note(r)))
+        twin = fnum(r.get("vjet_over_U0_incompressible"))
+        if (r["medium"] == "liquid_cavitation" and twin is not None
+                and (r["fill_height_m"], r["drop_height_m"]) not in imp):
+            out.append(("liquid", H, L, twin, r["run"], ""))
+    return out
+
+
 def fig3(rows, out, captions):
-    fig, ax = plt.subplots(figsize=(5.2, 3.8))
+    fig, ax = plt.subplots(figsize=(5.6, 4.0))
     srcs = []
-    for medium, marker, fill in (("liquid", "o", "none"), ("granular", "s", None)):
-        groups = {}
-        for r in rows:
-            if r["medium"] != medium or r["status"] != "ok" or fnum(r["vjet_over_U0"]) is None:
-                continue
-            key = (fnum(r["drop_height_m"]), fnum(r["particle_diameter_m"]))
-            groups.setdefault(key, []).append(
-                (fnum(r["fill_height_m"]), fnum(r["vjet_over_U0"]), r["run"]))
-        for (H, d), pts in sorted(groups.items(), key=lambda kv: (kv[0][0], kv[0][1] or 0)):
-            by_L = {}
-            for L, v, run in pts:
-                by_L.setdefault(L, []).append(v)
-                srcs.append(run)
-            Ls = sorted(by_L)
-            mean = [np.mean(by_L[L]) for L in Ls]
-            std = [np.std(by_L[L], ddof=1) if len(by_L[L]) > 1 else 0 for L in Ls]
-            lab = f"{medium}, H = {H * 1e3:.0f} mm" + (f", d = {d * 1e6:.0f} um" if d else "")
-            kw = dict(marker=marker, linestyle="-", capsize=3, label=lab)
-            if fill == "none":
-                kw["markerfacecolor"] = "none"
-            ax.errorbar(np.array(Ls) * 1e3, mean, yerr=std, **kw)
+    liq = {}
+    for medium, H, L, v, run, note in liquid_points(rows):
+        liq.setdefault((medium, H), []).append((L, v, note))
+        srcs.append(run)
+    for (medium, H), pts in sorted(liq.items()):
+        pts.sort()
+        cav = medium == "liquid_cavitation"
+        ax.plot([p[0] * 1e3 for p in pts], [p[1] for p in pts], "^-" if cav else "o-",
+                markerfacecolor="none",
+                label=f"liquid, H = {H * 1e3:.0f} mm" + (", cavitating" if cav else ""))
+        for L, v, note in pts:
+            if note:
+                ax.annotate(note.strip(" ()"), (L * 1e3, v), fontsize=6, xytext=(3, -8),
+                            textcoords="offset points")
+    groups = {}
+    for r in rows:
+        if r["medium"] != "granular" or r["status"] != "ok" or vjet_matched(r) is None:
+            continue
+        key = (fnum(r["drop_height_m"]), fnum(r["particle_diameter_m"]))
+        groups.setdefault(key, {}).setdefault(fnum(r["fill_height_m"]), []).append(
+            (vjet_matched(r), fnum(r["vjet_over_U0"])))
+        srcs.append(r["run"])
+    for (H, d), by_L in sorted(groups.items()):
+        Ls = sorted(by_L)
+        st = [stats([v for v, _ in by_L[L]]) for L in Ls]
+        ax.errorbar(np.array(Ls) * 1e3, [x[0] for x in st], yerr=[x[1] for x in st], marker="s",
+                    linestyle="-", capsize=3,
+                    label=f"granular, H = {H * 1e3:.0f} mm, d = {d * 1e6:.0f} um (n = "
+                          f"{min(x[2] for x in st)}-{max(x[2] for x in st)})")
     ax.axhline(ALPHA_PAPER, color="k", linestyle="--", linewidth=1, label=r"$\alpha$ = 1.95")
     ax.set_xlabel(r"$L_G$ [mm]")
-    ax.set_ylabel(r"$V_{jet}/U_0$ (relative to the tube, Eq. 2)")
-    ax.legend(fontsize=7)
+    ax.set_ylabel(r"$V_{jet}/U_0$ over the matched window (tube frame, Eq. 2)")
+    ax.legend(fontsize=6)
     save(fig, out, "fig3", captions,
-         "V_jet/U0 against the fill height L_G: granular (filled squares, mean and standard "
-         "deviation over repeats) and liquid (open circles); dashed: the paper's alpha = 1.95. "
-         "Granular L_G is the real-tube height the scaled DEM tube represents (same L_G/D_T).",
+         "V_jet/U0 against the fill height L_G over the matched window, the paper's t U0 / R_T = "
+         "10 ms x U0 / R_T in each run's own tube (10 ms in the 14.2 mm tube, 0.634 ms in the "
+         "20-grain DEM tube): granular (filled squares, mean and sample standard deviation over "
+         "the seeds) and liquid (open circles: impulsive stop; open triangles: the cavitating "
+         "bottom history, annotated where the run stopped before its window); dashed: the "
+         "paper's alpha = 1.95. Granular L_G is the real-tube height the scaled DEM tube "
+         "represents (same L_G/D_T).",
          srcs)
+
+
+def stats(vals):
+    """(mean, sample std, n, standard error) of the finite values."""
+    v = [x for x in vals if x is not None and math.isfinite(x)]
+    if not v:
+        return (None, None, 0, None)
+    m = float(np.mean(v))
+    sd = float(np.std(v, ddof=1)) if len(v) > 1 else 0.0
+    return (m, sd, len(v), sd / math.sqrt(len(v)))
+
+
+def tip_history(run_dir, medium):
+    """(t U0 / R_T, tip velocity relative to the tube / U0) of a run, or None."""
+    name, vcol = (("tip.csv", "u_tip_over_U0") if medium.startswith("liquid")
+                  else ("tip_trajectory.csv", "tip_velocity_tube_frame_over_U0"))
+    path = os.path.join(run_dir, name)
+    if not os.path.exists(path):
+        return None
+    d = read_csv(path)
+    if not d or "t_U0_over_R" not in d[0] or vcol not in d[0]:
+        return None
+    t = np.array([fnum(x["t_U0_over_R"]) or np.nan for x in d])
+    v = np.array([fnum(x[vcol]) if fnum(x[vcol]) is not None else np.nan for x in d])
+    return t, v, path
+
+
+def fig_tip_history(study, rows, out, captions):
+    """Tip velocity (tube frame) / U0 against t U0 / R_T, both media, at the first H."""
+    Hs = sorted({fnum(r["drop_height_m"]) for r in rows if r["status"] == "ok"
+                 and r["medium"] in ("liquid", "granular")})
+    if not Hs:
+        return
+    H = Hs[0]
+    fig, ax = plt.subplots(figsize=(5.6, 3.8))
+    srcs = []
+    colours = {}
+    for r in sorted(rows, key=lambda r: fnum(r["fill_height_m"])):
+        if (r["status"] != "ok" or fnum(r["drop_height_m"]) != H or r["medium"] not in
+                ("liquid", "granular") or r["repeat"] not in ("0", "0.0")):
+            continue
+        h = tip_history(os.path.join(study, "runs", r["run"]), r["medium"])
+        if h is None:
+            continue
+        t, v, path = h
+        L = fnum(r["fill_height_m"])
+        col = colours.setdefault(L, f"C{len(colours)}")
+        if r["medium"] == "granular":  # the grains' tip velocity is noisy: a running mean
+            k = max(1, len(v) // 40)
+            v = np.convolve(np.nan_to_num(v), np.ones(k) / k, mode="same")
+        ax.plot(t, v, "-" if r["medium"] == "liquid" else "--", color=col, linewidth=1,
+                label=f"{r['medium']}, L_G = {L * 1e3:.0f} mm")
+        srcs.append(path)
+    if not srcs:
+        plt.close(fig)
+        return
+    U0 = next((fnum(r["U0_m_per_s"]) for r in rows if fnum(r["drop_height_m"]) == H
+               and fnum(r["U0_m_per_s"])), math.sqrt(2 * 9.81 * H))
+    tw = 10e-3 * U0 / 7.1e-3
+    ax.axvline(tw, color="k", linestyle=":", linewidth=1, label="matched window (10 ms)")
+    ax.set_xlim(0, 1.3 * tw)
+    ax.set_xlabel(r"$t\,U_0 / R_T$")
+    ax.set_ylabel("tip velocity relative to the tube / U0")
+    ax.legend(fontsize=6)
+    save(fig, out, "fig_tip_history", captions,
+         f"Tip velocity relative to the tube / U0 against the dimensionless time t U0 / R_T, "
+         f"H = {H * 1e3:.0f} mm, seed 0: liquid (solid, the free-surface apex) and granular "
+         f"(dashed, the mean vertical velocity of the tip grains, running mean over 1/40 of the "
+         f"record); dotted: the paper's 10 ms in the 14.2 mm tube.", srcs)
 
 
 def fig5(study, out, captions):
@@ -537,107 +651,296 @@ def fig_contact_angle(theta_dir, out, captions):
     return pts
 
 
-def claims(rows, summary):
-    out = []
+PAPER_SIZE_MIN_GRAINS = 9000     # the paper's DEM: ~10k grains and more
+PAPER_SIZE_MIN_ACROSS = 19.5     # the paper's DEM tube: 20 grains across
+DT_ERROR_MAX = 0.02              # a verdict needs the time-step error of V_jet/U0 below 2 %
+GRANULAR_BAND = 0.3              # "V_jet/U0 ~ 2": the paper's scatter, +-0.3
+LIQUID_BAND = 0.1                # "alpha ~ 1.95": +-0.1
 
-    def mean(vals):
-        vals = [v for v in vals if v is not None]
-        return (float(np.mean(vals)), len(vals)) if vals else (None, 0)
 
-    liq = [r for r in rows if r["medium"] == "liquid" and r["status"] == "ok"]
-    gra = [r for r in rows if r["medium"] == "granular" and r["status"] == "ok"]
-    a, n = mean([fnum(r["vjet_over_U0"]) for r in liq
-                 if 0.020 < fnum(r["fill_height_m"]) <= 0.060])
-    out.append(("liquid alpha ~ 1.95 for 20 < L_G <= 60 mm",
-                f"mean V_jet/U0 = {a:.3f} over {n} runs" if a is not None else "no run",
-                None if a is None else abs(a - ALPHA_PAPER) <= 0.1))
-    g, n = mean([fnum(r["vjet_over_U0"]) for r in gra if fnum(r["fill_height_m"]) <= 0.050])
-    out.append(("granular V_jet/U0 ~ 2 at L_G <= 50 mm",
-                f"mean V_jet/U0 = {g:.3f} over {n} runs" if g is not None else "no run",
-                None if g is None else abs(g - 2.0) <= 0.3))
-    # decline with L_G: compare the smallest and largest L_G at the same H and d
-    res = []
-    for key in {(r["drop_height_m"], r["particle_diameter_m"]) for r in gra}:
-        pts = sorted((fnum(r["fill_height_m"]), fnum(r["vjet_over_U0"])) for r in gra
-                     if (r["drop_height_m"], r["particle_diameter_m"]) == key
-                     and fnum(r["vjet_over_U0"]) is not None)
-        if len(pts) >= 2 and pts[-1][0] > 0.05:
-            res.append((key, pts[0], pts[-1]))
-    if res:
-        txt = "; ".join(f"H={fnum(k[0]) * 1e3:.0f} mm: {a[1]:.3f} at {a[0] * 1e3:.0f} mm -> "
-                        f"{b[1]:.3f} at {b[0] * 1e3:.0f} mm" for k, a, b in res)
-        out.append(("granular V_jet/U0 falls past ~50 mm", txt, all(b[1] < a[1] for _, a, b in res)))
-    else:
-        out.append(("granular V_jet/U0 falls past ~50 mm", "no L_G above 50 mm run", None))
+def paper_size(r):
+    n, D, d = (fnum(r.get("dem_n_particles")), fnum(r.get("dem_tube_diameter_m")),
+               fnum(r.get("particle_diameter_m")))
+    return (n is not None and D and d and n >= PAPER_SIZE_MIN_GRAINS
+            and D / d >= PAPER_SIZE_MIN_ACROSS)
+
+
+def run_dt_fraction(study, run):
+    """granular_jet.dt_rayleigh_fraction of a run, from its case.resolved.toml (None if absent)."""
+    import re
+    try:
+        with open(os.path.join(study, "runs", run, "case.resolved.toml")) as f:
+            text = f.read()
+    except OSError:
+        return None
+    sec = text.split("[granular_jet]", 1)
+    m = re.search(r"^\s*#?\s*dt_rayleigh_fraction\s*=\s*([-+0-9.eE]+)", sec[-1], re.M)
+    return float(m.group(1)) if m else None
+
+
+def dem_dt_error(study, gra, converge_dirs):
+    """(relative time-step error of V_jet/U0 at the runs' dt, dt fraction, source) from the
+    granular.jet convergence study; (None, None, reason) when there is none."""
+    fr = {run_dt_fraction(study, r["run"]) for r in gra}
+    fr.discard(None)
+    if len(fr) != 1:
+        return None, None, "the runs' time step is unknown or not one value"
+    f = fr.pop()
+    for d in converge_dirs:
+        path = os.path.join(d, "converge.csv")
+        if not os.path.exists(path):
+            continue
+        rows = read_csv(path)
+        if not rows or "impulse_ratio_meniscus_over_bottom" not in rows[0]:
+            continue  # not the granular jet's study
+        for r in rows:
+            if fnum(r["dt_over_rayleigh_time"]) and abs(fnum(r["dt_over_rayleigh_time"]) - f) < 1e-9:
+                return fnum(r["err_vjet_rel"]), f, os.path.basename(d)
+    return None, f, "no granular.jet convergence study at the runs' dt"
+
+
+def verdict_diff(d, se, want_positive=True):
+    """pass / FAIL / n/a for a difference d of means with standard error se (2 se needed)."""
+    if d is None or se is None:
+        return "n/a"
+    if abs(d) <= 2 * se:
+        return "n/a"
+    return "pass" if (d > 0) == want_positive else "FAIL"
+
+
+def fmt_stat(st):
+    m, sd, n, se = st
+    return "no run" if m is None else f"{m:.3f} +- {sd:.3f} (n = {n}, se {se:.3f})"
+
+
+def granular_groups(gra, key="vjet_over_U0_matched"):
+    """{(H, d): {L: stats}} of a granular summary key over the seeds."""
+    g = {}
+    for r in gra:
+        g.setdefault((fnum(r["drop_height_m"]), fnum(r["particle_diameter_m"])), {}).setdefault(
+            fnum(r["fill_height_m"]), []).append(fnum(r.get(key)))
+    return {k: {L: stats(v) for L, v in by.items()} for k, by in g.items()}
+
+
+def claim_liquid_alpha(rows):
+    pts = [(L, v, note) for m, H, L, v, _, note in liquid_points(rows)
+           if m == "liquid" and 0.020 < L <= 0.060]
+    if not pts:
+        return ("liquid alpha ~ 1.95 for 20 < L_G <= 60 mm", "no run", "n/a")
+    a = float(np.mean([v for _, v, _ in pts]))
+    txt = (f"mean V_jet/U0 (matched window, 10 ms) = {a:.3f} over {len(pts)} runs: "
+           + ", ".join(f"{v:.3f} at {L * 1e3:.0f} mm{n}" for L, v, n in sorted(pts)))
+    return ("liquid alpha ~ 1.95 for 20 < L_G <= 60 mm", txt,
+            "pass" if abs(a - ALPHA_PAPER) <= LIQUID_BAND else "FAIL")
+
+
+def claim_granular_two(groups, gate):
+    c = "granular V_jet/U0 ~ 2 at L_G <= 50 mm"
+    if gate:
+        return (c, gate, "n/a")
+    parts, verdicts = [], []
+    for (H, d), by in sorted(groups.items()):
+        for L, st in sorted(by.items()):
+            if L > 0.050 or st[2] < 3:
+                continue
+            m, _, _, se = st
+            parts.append(f"H = {H * 1e3:.0f} mm, L_G = {L * 1e3:.0f} mm: {fmt_stat(st)}")
+            dev = abs(m - 2.0)
+            verdicts.append("pass" if dev + 2 * se <= GRANULAR_BAND else
+                            "FAIL" if dev - 2 * se > GRANULAR_BAND else "n/a")
+    if not verdicts:
+        return (c, "no point with 3 seeds at L_G <= 50 mm", "n/a")
+    v = "FAIL" if "FAIL" in verdicts else "pass" if all(x == "pass" for x in verdicts) else "n/a"
+    return (c, "; ".join(parts) + f" (band 2 +- {GRANULAR_BAND})", v)
+
+
+def claim_granular_falls(groups, gate):
+    c = "granular V_jet/U0 falls past ~50 mm"
+    if gate:
+        return (c, gate, "n/a")
+    parts, verdicts = [], []
+    for (H, d), by in sorted(groups.items()):
+        lo = [L for L in by if L <= 0.050 and by[L][2] >= 3]
+        hi = [L for L in by if L > 0.050 and by[L][2] >= 3]
+        if not lo or not hi:
+            continue
+        a, b = by[max(lo)], by[max(hi)]
+        diff, se = a[0] - b[0], math.hypot(a[3], b[3])
+        parts.append(f"H = {H * 1e3:.0f} mm: {a[0]:.3f} at {max(lo) * 1e3:.0f} mm -> {b[0]:.3f} "
+                     f"at {max(hi) * 1e3:.0f} mm (difference {diff:+.3f}, 2 se = {2 * se:.3f})")
+        verdicts.append(verdict_diff(diff, se))
+    if not verdicts:
+        return (c, "no pair of points with 3 seeds on both sides of 50 mm", "n/a")
+    v = "FAIL" if "FAIL" in verdicts else "pass" if all(x == "pass" for x in verdicts) else "n/a"
+    return (c, "; ".join(parts), v)
+
+
+def claim_grain_size(gra, gate):
+    c = "jet faster for 45 um than 70 um at large L_G"
     ds = sorted({fnum(r["particle_diameter_m"]) for r in gra})
-    if len(ds) >= 2:
-        m = {d: mean([fnum(r["vjet_over_U0"]) for r in gra if fnum(r["particle_diameter_m"]) == d
-                      and fnum(r["fill_height_m"]) > 0.05])[0] for d in ds}
-        ok = None if None in m.values() else m[ds[0]] > m[ds[-1]]
-        out.append(("jet faster for 45 um than 70 um at large L_G",
-                    ", ".join(f"d={d * 1e6:.0f} um: {m[d]}" for d in ds), ok))
+    if gate:
+        return (c, gate, "n/a")
+    if len(ds) < 2:
+        return (c, "one grain size only (figures_full runs both)", "n/a")
+    st = {d: stats([vjet_matched(r) for r in gra if fnum(r["particle_diameter_m"]) == d
+                    and fnum(r["fill_height_m"]) > 0.05]) for d in ds}
+    a, b = st[ds[0]], st[ds[-1]]
+    if a[0] is None or b[0] is None or min(a[2], b[2]) < 3:
+        return (c, "fewer than 3 seeds per grain size above 50 mm", "n/a")
+    return (c, f"d = {ds[0] * 1e6:.0f} um: {fmt_stat(a)}; d = {ds[-1] * 1e6:.0f} um: "
+            f"{fmt_stat(b)}", verdict_diff(a[0] - b[0], math.hypot(a[3], b[3])))
+
+
+def claim_liquid_rise(rows):
+    c = "liquid rise past ~60 mm with Ca < 1"
+    cav = [r for r in rows if r["medium"] == "liquid_cavitation" and r["status"] == "ok"
+           and vjet_matched(r) is not None]
+    if not cav:
+        return (c, "no cavitating liquid run", "n/a")
+    lo = [r for r in cav if 0.020 < fnum(r["fill_height_m"]) <= 0.060]
+    up = [r for r in cav if fnum(r["fill_height_m"]) > 0.060]
+    if not lo or not up:
+        return (c, "no cavitating run on both sides of 60 mm", "n/a")
+    def ratio(r):
+        inc = fnum(r.get("vjet_over_U0_incompressible_same_window"))
+        return vjet_matched(r) / inc if inc else None
+    txt = "; ".join(
+        f"L_G = {fnum(r['fill_height_m']) * 1e3:.0f} mm, H = {fnum(r['drop_height_m']) * 1e3:.0f}"
+        f" mm: {vjet_matched(r):.3f}{window_note(r)}, x{ratio(r) or float('nan'):.3f} the "
+        f"incompressible run, Ca = {fnum(r['cavitation_number']) or float('nan'):.2g}"
+        for r in sorted(cav, key=lambda r: (fnum(r["drop_height_m"]), fnum(r["fill_height_m"]))))
+    rise = np.mean([vjet_matched(r) for r in up]) > np.mean([vjet_matched(r) for r in lo]) + 0.05
+    ca_lo = [fnum(r["cavitation_number"]) for r in lo if fnum(r["cavitation_number"]) is not None]
+    if not rise:
+        return (c, txt, "FAIL")
+    if ca_lo and min(ca_lo) < 1.0:
+        dur = sorted({fnum(r.get("forcing_impact_duration_s")) for r in cav
+                      if fnum(r.get("forcing_impact_duration_s"))})
+        why = (f"; Ca < 1 already at L_G <= 60 mm ({min(ca_lo):.2g}): the impact pulse of the "
+               f"Hertz contact lasts {dur[0] * 1e6:.0f} us, not the ~0.7 ms at which Ca = 1 would "
+               f"fall at 50-60 mm (docs/cavitation.md, 'Impact duration')") if dur else ""
+        return (c, txt + why, "explained" if dur else "FAIL")
+    return (c, txt, "pass")
+
+
+def claim_impulse_ratio(groups, gate):
+    c = "I_m/I_b falls with depth"
+    if gate:
+        return (c, gate, "n/a")
+    parts, verdicts = [], []
+    for (H, d), by in sorted(groups.items()):
+        Ls = sorted(L for L in by if by[L][2] >= 3)
+        if len(Ls) < 2:
+            continue
+        a, b = by[Ls[0]], by[Ls[-1]]
+        parts.append(f"H = {H * 1e3:.0f} mm: {fmt_stat(a)} at {Ls[0] * 1e3:.0f} mm -> "
+                     f"{fmt_stat(b)} at {Ls[-1] * 1e3:.0f} mm")
+        verdicts.append(verdict_diff(a[0] - b[0], math.hypot(a[3], b[3])))
+    if not verdicts:
+        return (c, "fewer than two L_G with 3 seeds", "n/a")
+    v = "FAIL" if "FAIL" in verdicts else "pass" if all(x == "pass" for x in verdicts) else "n/a"
+    return (c, "; ".join(parts), v)
+
+
+def claim_flat(rows, gra, gate):
+    c = "a flat granular surface gives no jet"
+    if gate:
+        return (c, gate, "n/a")
+    flat = [r for r in rows if r["medium"] == "granular_flat" and r["status"] == "ok"
+            and paper_size(r)]
+    if not flat:
+        return (c, "no flat-surface run at the paper's size", "n/a")
+    f0 = flat[0]
+    twins = [r for r in gra if r["fill_height_m"] == f0["fill_height_m"]
+             and r["drop_height_m"] == f0["drop_height_m"]
+             and r["particle_diameter_m"] == f0["particle_diameter_m"]
+             and any(r["run"] == "granular" + f["run"][len("granular_flat"):] for f in flat)]
+    fs_, cs = stats([vjet_matched(r) for r in flat]), stats([vjet_matched(r) for r in twins])
+    if min(fs_[2], cs[2]) < 3:
+        return (c, f"flat {fmt_stat(fs_)} against curved {fmt_stat(cs)}: fewer than 3 seeds",
+                "n/a")
+    txt = (f"flat {fmt_stat(fs_)} against curved {fmt_stat(cs)} (same packings, L_G = "
+           f"{fnum(f0['fill_height_m']) * 1e3:.0f} mm, H = {fnum(f0['drop_height_m']) * 1e3:.0f} mm)")
+    v = verdict_diff(cs[0] - fs_[0], math.hypot(cs[3], fs_[3]))
+    if v == "pass" and not fs_[0] < 0.5 * cs[0]:
+        v = "FAIL"  # a flat jet of more than half the curved one is a jet
+    return (c, txt, v)
+
+
+def claims(study, rows, converge_dirs):
+    """The paper's claims against the study: (claim, focusjet's numbers, verdict) with verdict
+    pass, FAIL, explained (a FAIL whose measured cause is named, with its number) or n/a (the
+    runs cannot decide: the reason is given). Granular verdicts use only runs at the paper's size
+    (>= 9000 grains, 20 grains across) whose time-step error is below 2 %, at least 3 seeds per
+    point, and a difference counts only above twice its standard error."""
+    gra_all = [r for r in rows if r["medium"] == "granular" and r["status"] == "ok"]
+    gra = [r for r in gra_all if paper_size(r) and vjet_matched(r) is not None]
+    gate = ""
+    if not gra:
+        gate = (f"no granular run at the paper's size (>= {PAPER_SIZE_MIN_GRAINS} grains, 20 "
+                f"grains across) with a matched-window V_jet")
     else:
-        out.append(("jet faster for 45 um than 70 um at large L_G", "one grain size only", None))
-    cav = [r for r in rows if r["medium"] == "liquid_cavitation" and r["status"] == "ok"]
-    src = cav if cav else liq
-    hi = [(fnum(r["fill_height_m"]), fnum(r["vjet_over_U0"]), fnum(r["cavitation_number"]))
-          for r in src]
-    lo = [v for L, v, _ in hi if 0.020 < L <= 0.060 and v is not None]
-    up = [(v, ca) for L, v, ca in hi if L > 0.060 and v is not None]
-    lo_ca = [ca for L, _, ca in hi if 0.020 < L <= 0.060 and ca is not None]
-    if lo and up:
-        txt = (f"V_jet/U0 {np.mean(lo):.3f} at <= 60 mm, {np.mean([u[0] for u in up]):.3f} "
-               f"above; Ca above 60 mm: "
-               + ", ".join(f"{u[1]:.2g}" for u in up if u[1] is not None))
-        if cav:
-            inc = [fnum(r["vjet_over_U0"]) for r in liq if fnum(r["fill_height_m"]) > 0.060
-                   and any(c["fill_height_m"] == r["fill_height_m"]
-                           and c["drop_height_m"] == r["drop_height_m"] for c in cav)]
-            inc = [v for v in inc if v is not None]
-            txt += (" (with the cavitating bottom history"
-                    + (f"; incompressible {np.mean(inc):.3f} above 60 mm" if inc else "")
-                    + (f"; Ca at <= 60 mm: " + ", ".join(f"{c:.2g}" for c in lo_ca)
-                       if lo_ca else "") + ")")
-        else:
-            txt += " (the jet model is incompressible: set comparison.liquid_cavitation_case)"
-        # the claim has two halves: the rise above 60 mm, and Ca < 1 only there
-        ok = np.mean([u[0] for u in up]) > np.mean(lo) + 0.05
-        if cav and lo_ca:
-            ok = ok and min(lo_ca) >= 1.0
-        out.append(("liquid rise past ~60 mm with Ca < 1", txt, bool(ok)))
-    else:
-        out.append(("liquid rise past ~60 mm with Ca < 1", "no liquid run above 60 mm", None))
-    ratios = sorted((fnum(r["fill_height_m"]), fnum(r["impulse_ratio_meniscus_over_bottom"]))
-                    for r in gra if fnum(r["impulse_ratio_meniscus_over_bottom"]) is not None)
-    if len({L for L, _ in ratios}) >= 2:
-        first = np.mean([v for L, v in ratios if L == ratios[0][0]])
-        last = np.mean([v for L, v in ratios if L == ratios[-1][0]])
-        out.append(("I_m/I_b falls with depth", f"{first:.3f} at {ratios[0][0] * 1e3:.0f} mm -> "
-                    f"{last:.3f} at {ratios[-1][0] * 1e3:.0f} mm", last < first))
-    else:
-        out.append(("I_m/I_b falls with depth", "fewer than two L_G", None))
-    flat = [r for r in rows if r["medium"] == "granular_flat" and r["status"] == "ok"]
-    if flat:
-        f = flat[0]
-        twin = next((r for r in gra if r["run"] == "granular" + f["run"][len("granular_flat"):]),
-                    None)
-        fv, cv = fnum(f["vjet_over_U0"]), fnum(twin["vjet_over_U0"]) if twin else None
-        out.append(("a flat granular surface gives no jet",
-                    f"flat {fv:.3f} against curved {cv:.3f} (same packing, "
-                    f"L_G = {fnum(f['fill_height_m']) * 1e3:.0f} mm, "
-                    f"H = {fnum(f['drop_height_m']) * 1e3:.0f} mm)"
-                    if fv is not None and cv is not None else "flat run without V_jet",
-                    # no verdict can pass when the curved surface itself gives no upward jet
-                    None if fv is None or cv is None else (cv > 0 and fv < 0.5 * cv)))
-    else:
-        out.append(("a flat granular surface gives no jet", "no flat-surface run", None))
-    # The window behind every granular verdict: the paper's Eq. 2 uses 10 ms.
-    wins = sorted({fnum(r.get("vjet_window_s")) for r in gra if fnum(r.get("vjet_window_s"))})
-    if wins and max(wins) < 9e-3:
-        w = ", ".join(f"{x * 1e3:g} ms" for x in wins)
-        out = [(c, v + (f" [DEM window {w}, not the paper's 10 ms]" if c.startswith(("granular", "I_m", "a flat", "jet faster")) else ""), ok)
-               for c, v, ok in out]
-    return out
+        err, f, src = dem_dt_error(study, gra, converge_dirs)
+        if err is None:
+            gate = f"time-step error unknown: {src}"
+        elif err >= DT_ERROR_MAX:
+            gate = (f"time-step error {err * 100:.1f} % at dt = {f:g} T_R ({src}), above "
+                    f"{DT_ERROR_MAX * 100:.0f} %")
+    groups = granular_groups(gra)
+    return [claim_liquid_alpha(rows),
+            claim_granular_two(groups, gate),
+            claim_granular_falls(groups, gate),
+            claim_grain_size(gra, gate),
+            claim_liquid_rise(rows),
+            claim_impulse_ratio(granular_groups(gra, "impulse_ratio_meniscus_over_bottom"), gate),
+            claim_flat(rows, gra, gate)]
+
+
+def matched_table(rows):
+    """Markdown table: V_jet/U0 over the matched window of both media at every L_G and H."""
+    cols, cells = [], {}
+    for m, H, L, v, _, note in liquid_points(rows):
+        col = ("liquid, cavitating" if m == "liquid_cavitation" else "liquid") + \
+            f" H = {H * 1e3:.0f} mm"
+        cells.setdefault(col, {})[L] = f"{v:.3f}{note}"
+    for (H, d), by in sorted(granular_groups(
+            [r for r in rows if r["medium"] in ("granular",) and r["status"] == "ok"]).items()):
+        col = f"granular H = {H * 1e3:.0f} mm, d = {d * 1e6:.0f} um"
+        for L, st in by.items():
+            if st[0] is not None:
+                cells.setdefault(col, {})[L] = f"{st[0]:.3f} +- {st[1]:.3f} (n = {st[2]})"
+    for r in rows:
+        if r["medium"] == "granular_flat" and r["status"] == "ok" and vjet_matched(r) is not None:
+            col = f"granular flat H = {fnum(r['drop_height_m']) * 1e3:.0f} mm"
+            cells.setdefault(col, {}).setdefault(fnum(r["fill_height_m"]), []).append(
+                vjet_matched(r))
+    for col, by in cells.items():
+        for L, v in by.items():
+            if isinstance(v, list):
+                st = stats(v)
+                by[L] = f"{st[0]:.3f} +- {st[1]:.3f} (n = {st[2]})"
+    cols = sorted(cells)
+    if not cols:
+        return ""
+    Ls = sorted({L for c in cols for L in cells[c]})
+    out = ["| L_G [mm] | " + " | ".join(cols) + " |", "|---" * (len(cols) + 1) + "|"]
+    for L in Ls:
+        out.append(f"| {L * 1e3:.0f} | " + " | ".join(cells[c].get(L, "") for c in cols) + " |")
+    return ("## V_jet/U0 over the matched window\n\nThe paper's Eq. 2 at t U0 / R_T of its 10 ms "
+            "in each run's own tube (10 ms in the 14.2 mm tube, 0.634 ms in the 20-grain DEM "
+            "tube), tube frame; granular: mean +- sample standard deviation over the seeds.\n\n"
+            + "\n".join(out) + "\n\n")
+
+
+def dem_time_step_line(study, rows, converge_dirs):
+    gra = [r for r in rows if r["medium"] == "granular" and r["status"] == "ok" and paper_size(r)]
+    if not gra:
+        return ""
+    err, f, src = dem_dt_error(study, gra, converge_dirs)
+    if err is None:
+        return f"DEM time-step error: unknown ({src}).\n\n"
+    return (f"DEM time-step error of V_jet/U0 at the runs' dt = {f:g} T_R: {err * 100:.2f} % "
+            f"against the finest dt ({src}).\n\n")
 
 
 def main():
@@ -657,6 +960,7 @@ def main():
     summary = load_summary(a.study)
     captions = []
     fig3(rows, a.out, captions)
+    fig_tip_history(a.study, rows, a.out, captions)
     fig5(a.study, a.out, captions)
     fig6(rows, a.out, captions)
     fig7(a.study, rows, a.out, captions)
@@ -692,9 +996,11 @@ def main():
                     f"Runs: {', '.join(runs[:12])}{' ...' if len(runs) > 12 else ''}. "
                     f"Run time of these runs: {t:.1f} s." +
                     (f" FEM error estimate (largest): {max(e):.2g}." if e else "") + "\n\n")
+        f.write(matched_table(rows))
+        f.write(dem_time_step_line(a.study, rows, a.converge))
         f.write("## The paper's claims\n\n| claim | focusjet | verdict |\n|---|---|---|\n")
-        for c, v, ok in claims(rows, summary):
-            f.write(f"| {c} | {v} | {'n/a' if ok is None else ('pass' if ok else 'FAIL')} |\n")
+        for c, v, verdict in claims(a.study, rows, a.converge):
+            f.write(f"| {c} | {v} | {verdict} |\n")
     print(f"figures: {len(captions)} figures and report.md in {a.out}")
     return 0
 

@@ -10,13 +10,76 @@
 #include <cstdlib>
 #include <iostream>
 
-#include "apps/comparison.hpp"
 #include "apps/driver.hpp"
 #include "common/build_info.hpp"
 #include "common/parallel.hpp"
 #include "common/registry.hpp"
+#include "coupling/study.hpp"
 
 namespace fj {
+
+namespace {
+
+void print_estimate(const Case& c, const std::string& mode, const fs::path& case_file,
+                    const fs::path& out, const GlobalOptions& opt) {
+  const int threads = opt.threads > 0 ? opt.threads : omp_get_max_threads();
+  const auto [lo, hi] = coupling::estimate_study_seconds(c, registry(), threads);
+  std::printf(
+      "focusjet figures --%s: %s -> %s\n  expected run time %.0f s to %.0f s (%.1f to %.1f h) "
+      "on %d thread(s), from %.3g particle-steps/s per thread "
+      "(comparison.estimate_particle_steps_per_s) and %.3g s per liquid run\n",
+      mode.c_str(), case_file.string().c_str(), out.string().c_str(), lo, hi, lo / 3600, hi / 3600,
+      threads, c.real("comparison.estimate_particle_steps_per_s"),
+      c.real("comparison.estimate_liquid_run_s"));
+  std::fflush(stdout);
+}
+
+/// The liquid jet against the contact angle (theta = 0 is the hemisphere, 90 flat); a failed run
+/// is reported and left out of the figure. Returns the number of failed runs.
+int run_contact_angle_jobs(const Case& c, const fs::path& dir, const GlobalOptions& opt) {
+  int failed = 0;
+  for (const auto& j : coupling::contact_angle_jobs(c, dir)) {
+    nlohmann::json done;
+    if (finished_ok(j.dir, done)) continue;
+    GlobalOptions o;
+    o.outdir = j.dir;
+    o.sets = j.sets;
+    o.quiet = true;
+    o.threads = opt.threads;
+    std::cout << "figures: contact angle run " << j.name << "\n" << std::flush;
+    if (cmd_run(j.case_file, o) != kOk) {
+      std::cerr << "error: contact-angle run " << j.name << " failed; see "
+                << (j.dir / "log.txt").string() << "\n";
+      ++failed;
+    }
+  }
+  return failed;
+}
+
+/// The convergence studies of [[comparison.converge]] for the error-against-run-time figure;
+/// returns the directories of those that finished; `failed` counts the others.
+std::vector<fs::path> run_converge_studies(const Case& c, const fs::path& out,
+                                           const GlobalOptions& opt, int& failed) {
+  std::vector<fs::path> conv;
+  for (const auto& st : coupling::converge_studies(c)) {
+    GlobalOptions co;
+    co.outdir = out / st.name;
+    co.quiet = true;
+    co.threads = opt.threads;
+    co.sets = st.sets;
+    std::cout << "figures: convergence study " << st.name << "\n" << std::flush;
+    if (cmd_converge(st.case_file, co) == kOk)
+      conv.push_back(co.outdir);
+    else {
+      std::cerr << "error: convergence study " << st.name << " failed; see "
+                << (co.outdir / "log.txt").string() << "\n";
+      ++failed;
+    }
+  }
+  return conv;
+}
+
+}  // namespace
 
 int cmd_figures(const std::string& mode, const fs::path& case_override, const GlobalOptions& opt) {
   if (par::size() > 1) {
@@ -40,17 +103,7 @@ int cmd_figures(const std::string& mode, const fs::path& case_override, const Gl
     std::cerr << "error: " << e.what() << "\n";
     return kCaseError;
   }
-  {
-    const int threads = opt.threads > 0 ? opt.threads : omp_get_max_threads();
-    const auto [lo, hi] = estimate_comparison_seconds(c, 4.0e6, 10.0, threads);
-    std::printf(
-        "focusjet figures --%s: %s -> %s\n  expected run time %.0f s to %.0f s (%.1f to %.1f h) "
-        "on %d thread(s), from 4e6 particle-steps/s per thread (bench/granular) and ~10 s per "
-        "liquid run\n",
-        mode.c_str(), case_file.string().c_str(), out.string().c_str(), lo, hi, lo / 3600,
-        hi / 3600, threads);
-    std::fflush(stdout);
-  }
+  print_estimate(c, mode, case_file, out, opt);
   GlobalOptions study = opt;
   study.outdir = out / "study";
   int rc = cmd_run(case_file, study);
@@ -59,55 +112,8 @@ int cmd_figures(const std::string& mode, const fs::path& case_override, const Gl
               << (study.outdir / "log.txt").string() << "; rerun to resume it\n";
     return rc;
   }
-  // The liquid jet against the contact angle (theta = 0 is the hemisphere, 90 flat).
-  {
-    const auto jobs = contact_angle_jobs(c, out / "contact_angle", {0.0, 30.0, 60.0});
-    for (const auto& j : jobs) {
-      nlohmann::json done;
-      if (finished_ok(j.dir, done)) continue;
-      GlobalOptions o;
-      o.outdir = j.dir;
-      o.sets = j.sets;
-      o.quiet = true;
-      o.threads = opt.threads;
-      std::cout << "figures: contact angle run " << j.name << "\n" << std::flush;
-      if (cmd_run(j.case_file, o) != kOk)
-        std::cerr << "warning: contact-angle run " << j.name << " failed; see "
-                  << (j.dir / "log.txt").string() << "\n";
-    }
-  }
-  // Convergence studies for the error-against-run-time figure (each solver that has one).
-  // The liquid jet's study: --full at the paper case over 10 ms, --quick over 3 ms with
-  // finer-spaced factors (seconds).
-  std::vector<fs::path> conv;
-  const std::vector<std::string> jet_sets =
-      mode == "full" ? std::vector<std::string>{}
-                     : std::vector<std::string>{"jet.measurement_time_s=3e-3",
-                                                "jet.converge_factors=[0.5,0.7071,1,1.4142]"};
-  struct Conv {
-    std::string name;
-    fs::path file;
-    std::vector<std::string> sets;
-  };
-  for (const auto& [name, file, sets] : std::vector<Conv>{
-           {"converge_liquid_fem", src / "cases" / "liquid" / "pressure_impulse.toml", {}},
-           {"converge_liquid_jet", src / "cases" / "liquid" / "jet.toml", jet_sets},
-           {"converge_dem_impact", src / "cases" / "verification" / "chung_ooi_test1.toml", {}}}) {
-    GlobalOptions co;
-    co.outdir = out / name;
-    co.quiet = true;
-    co.threads = opt.threads;
-    co.sets = sets;
-    Case cc;
-    try {
-      cc = load_case(file, sets, registry().schema());
-    } catch (const CaseError&) {
-      continue;
-    }
-    const Runner* r = registry().find(cc.str("run.kind"));
-    if (!r || !r->converge) continue;
-    if (cmd_converge(file, co) == kOk) conv.push_back(co.outdir);
-  }
+  int failed = run_contact_angle_jobs(c, out / "contact_angle", opt);
+  const std::vector<fs::path> conv = run_converge_studies(c, out, opt, failed);
   std::string cmd = "/usr/bin/python3 \"" + (src / "analysis" / "figures.py").string() +
                     "\" --study \"" + study.outdir.string() + "\" --out \"" + out.string() +
                     "\" --mode " + mode + " --theta \"" + (out / "contact_angle").string() + "\"";
@@ -122,6 +128,11 @@ int cmd_figures(const std::string& mode, const fs::path& case_override, const Gl
     return kInternal;
   }
   std::cout << "focusjet figures: " << (out / "report.md").string() << "\n";
+  if (failed) {
+    std::cerr << "error: " << failed
+              << " contact-angle or convergence runs failed (above); rerun to retry them\n";
+    return kRefused;
+  }
   return kOk;
 }
 

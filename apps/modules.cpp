@@ -1,8 +1,8 @@
 // focusjet: the registry of every module in this build. Each module declares its case keys and
 // run kinds in its own register_module(); this is the one place that lists them.
-#include "apps/comparison.hpp"
 #include "apps/sweep.hpp"
 #include "common/scene.hpp"
+#include "coupling/study.hpp"
 #include "granular/module.hpp"
 #include "liquid/module.hpp"
 #if __has_include("liquid/cavitation/module.hpp")
@@ -26,7 +26,7 @@ Registry& registry() {
     register_scene_keys(r.schema());
     register_demo(r);
     register_sweep(r);
-    register_comparison(r);
+    coupling::register_study(r);
     liquid::register_module(r);
 #ifdef FJ_HAVE_CAVITATION
     cav::register_module(r);

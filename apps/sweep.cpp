@@ -9,7 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "apps/batch.hpp"
+#include "common/batch.hpp"
 #include "common/parallel.hpp"
 
 namespace fj {

@@ -21,6 +21,17 @@ struct PhysicsItem {
   std::string why;
 };
 
+/// What one run costs, in the units its solver's throughput is measured in: DEM particle-steps
+/// (grains x steps) and liquid runs (one liquid jet run over the paper's 10 ms window = 1). The
+/// DEM's preparation (the stages before the stop: lower bound every stage at its minimum time,
+/// upper at its time limit) apart from the measurement after the stop, which a run that starts
+/// from a prepared state runs alone.
+struct RunCost {
+  double prepare_particle_steps_lo = 0, prepare_particle_steps_hi = 0;
+  double measure_particle_steps = 0;
+  double liquid_runs = 0;
+};
+
 /// Everything a run writes into: OUTDIR/summary.json, OUTDIR/log.txt and any field files.
 class RunContext {
  public:
@@ -47,6 +58,8 @@ struct Runner {
   /// `focusjet converge CASE`: error against run time under refinement (may be empty). Writes
   /// its table (CSV), plot and summary into ctx.outdir like a run.
   std::function<void(RunContext&)> converge;
+  /// The run's expected cost (for a study's time estimate; may be empty: costs nothing).
+  std::function<RunCost(const Case&)> cost = nullptr;
 };
 
 class Registry {

@@ -9,13 +9,22 @@
 
 namespace fj::coupling {
 
-namespace {
-std::string kv(const std::string& key, double v) {
+Override set_real(const std::string& key, double v) {
   std::ostringstream os;
-  os << key << "=" << std::setprecision(15) << v;
-  return os.str();
+  os << std::setprecision(15) << v;
+  return {key, os.str()};
 }
-}  // namespace
+
+Override set_integer(const std::string& key, std::int64_t v) {
+  return {key, std::to_string(v)};
+}
+
+std::vector<std::string> to_set_arguments(const Overrides& o) {
+  std::vector<std::string> out;
+  out.reserve(o.size());
+  for (const auto& x : o) out.push_back(x.key + "=" + x.value);
+  return out;
+}
 
 DemMapping map_to_dem(const ScenePoint& p, double tube_diameter_grains, double packing_fraction) {
   if (!(p.tube_inner_diameter_m > 0) || !(p.fill_height_m > 0) || !(p.particle_diameter_m > 0) ||
@@ -38,21 +47,21 @@ DemMapping map_to_dem(const ScenePoint& p, double tube_diameter_grains, double p
   return m;
 }
 
-std::vector<std::string> liquid_sets(const ScenePoint& p) {
-  return {kv("scene.tube_inner_diameter_m", p.tube_inner_diameter_m),
-          kv("scene.fill_height_m", p.fill_height_m), kv("scene.drop_height_m", p.drop_height_m),
-          kv("scene.rebound_velocity_m_per_s", p.rebound_velocity_m_per_s)};
+Overrides liquid_sets(const ScenePoint& p) {
+  return {set_real("scene.tube_inner_diameter_m", p.tube_inner_diameter_m),
+          set_real("scene.fill_height_m", p.fill_height_m),
+          set_real("scene.drop_height_m", p.drop_height_m),
+          set_real("scene.rebound_velocity_m_per_s", p.rebound_velocity_m_per_s)};
 }
 
-std::vector<std::string> granular_sets(const ScenePoint& p, const DemMapping& m,
-                                       std::int64_t seed) {
-  return {kv("scene.drop_height_m", p.drop_height_m),
-          kv("scene.rebound_velocity_m_per_s", p.rebound_velocity_m_per_s),
-          kv("granular.particle_diameter_m", p.particle_diameter_m),
-          "granular.n_particles=" + std::to_string(m.n_particles),
-          "granular.seed=" + std::to_string(seed),
-          kv("granular_jet.tube_diameter_m", m.tube_diameter_m),
-          kv("granular_jet.tube_length_m", m.tube_length_m)};
+Overrides granular_sets(const ScenePoint& p, const DemMapping& m, std::int64_t seed) {
+  return {set_real("scene.drop_height_m", p.drop_height_m),
+          set_real("scene.rebound_velocity_m_per_s", p.rebound_velocity_m_per_s),
+          set_real("granular.particle_diameter_m", p.particle_diameter_m),
+          set_integer("granular.n_particles", m.n_particles),
+          set_integer("granular.seed", seed),
+          set_real("granular_jet.tube_diameter_m", m.tube_diameter_m),
+          set_real("granular_jet.tube_length_m", m.tube_length_m)};
 }
 
 }  // namespace fj::coupling

@@ -19,6 +19,23 @@
 
 namespace fj::coupling {
 
+/// One case-key override of a run: `key = value`, the value as it would be written after
+/// `--set key=` (a number, a string, a TOML array). The comparison study builds its runs from
+/// these and renders them as `--set` arguments only where it starts a child run.
+struct Override {
+  std::string key;
+  std::string value;
+  bool operator==(const Override&) const = default;
+};
+using Overrides = std::vector<Override>;
+
+/// An override of a real-valued key, written with 15 significant digits.
+Override set_real(const std::string& key, double v);
+/// An override of an integer key.
+Override set_integer(const std::string& key, std::int64_t v);
+/// The `key=value` arguments of `--set` for these overrides.
+std::vector<std::string> to_set_arguments(const Overrides& o);
+
 /// The real scene of one comparison point.
 struct ScenePoint {
   double tube_inner_diameter_m = 14.2e-3;
@@ -43,9 +60,9 @@ DemMapping map_to_dem(const ScenePoint& p, double tube_diameter_grains, double p
 
 /// `--set` overrides that give a liquid case (liquid.jet, liquid.pressure_impulse,
 /// liquid.cavitation) this point's scene.
-std::vector<std::string> liquid_sets(const ScenePoint& p);
+Overrides liquid_sets(const ScenePoint& p);
 
 /// `--set` overrides that give a granular.jet case this point's scaled scene and random packing.
-std::vector<std::string> granular_sets(const ScenePoint& p, const DemMapping& m, std::int64_t seed);
+Overrides granular_sets(const ScenePoint& p, const DemMapping& m, std::int64_t seed);
 
 }  // namespace fj::coupling

@@ -59,6 +59,37 @@ std::string fmt(double x) {
   return b;
 }
 
+/// The tip displacement relative to the initial apex at time t_s [m], linearly interpolated in
+/// the tip history; NaN when the history does not reach t_s.
+double tip_displacement_at(const std::vector<JetSample>& history, double t_s) {
+  if (history.empty() || history.back().t_s < t_s * (1 - 1e-12)) return NAN;
+  for (std::size_t i = 1; i < history.size(); ++i)
+    if (history[i].t_s >= t_s) {
+      const JetSample &a = history[i - 1], &b = history[i];
+      const double w = b.t_s > a.t_s ? (t_s - a.t_s) / (b.t_s - a.t_s) : 1.0;
+      return a.z_tip_m + w * (b.z_tip_m - a.z_tip_m);
+    }
+  return history.back().z_tip_m;
+}
+
+/// V_jet / U0 over the matched window (common/scene.hpp: the paper's t U0 / R_T in this tube),
+/// tube frame, Eq. 2; over the window reached when the run stopped before it (the reached window
+/// is written beside it).
+void report_matched_window(RunContext& ctx, const JetParams& p, const JetResult& r) {
+  const double tw = matched_window_s(2 * p.R_m);
+  const double z = tip_displacement_at(r.history, tw);
+  ctx.summary.set("matched_window_s", tw);
+  if (std::isfinite(z)) {
+    ctx.summary.set("vjet_over_U0_matched", z / tw / p.U0_m_per_s);
+    ctx.summary.set("matched_window_reached_s", tw);
+  } else if (r.t_end_s > 0) {
+    ctx.summary.set("vjet_over_U0_matched", r.L_jet_m / r.t_end_s / p.U0_m_per_s);
+    ctx.summary.set("matched_window_reached_s", r.t_end_s);
+    ctx.log.warn("the run stopped at " + fmt(r.t_end_s) + " s, before the matched window " +
+                 fmt(tw) + " s: vjet_over_U0_matched is over the window reached");
+  }
+}
+
 /// The bottom forcing of jet.bottom_forcing (issue 5, part 5): impulse (phi = -U0 z at 0+),
 /// impact (the tube's deceleration a(t) of impact.model, rigid incompressible column) or
 /// cavitation (a(t) plus the bottom piston w_b = (dV_cavity/dt) / A of the 1-D column with
@@ -272,16 +303,9 @@ void run(RunContext& ctx) {
     ctx.summary.set("stop_reason_incompressible", ri.stop_reason);
     // The same over the window the forced run reached (when it stopped early): z_tip of the
     // impulsive run at that time, linearly interpolated in its tip history.
-    if (r.t_end_s > 0 && !ri.history.empty()) {
-      double z = ri.history.back().z_tip_m;
-      for (std::size_t i = 1; i < ri.history.size(); ++i)
-        if (ri.history[i].t_s >= r.t_end_s) {
-          const JetSample &a = ri.history[i - 1], &b = ri.history[i];
-          const double w = b.t_s > a.t_s ? (r.t_end_s - a.t_s) / (b.t_s - a.t_s) : 1.0;
-          z = a.z_tip_m + w * (b.z_tip_m - a.z_tip_m);
-          break;
-        }
-      if (ri.history.back().t_s >= r.t_end_s * (1 - 1e-12))
+    if (r.t_end_s > 0) {
+      const double z = tip_displacement_at(ri.history, r.t_end_s);
+      if (std::isfinite(z))
         ctx.summary.set("vjet_over_U0_incompressible_same_window", z / r.t_end_s / q.U0_m_per_s);
     }
     ctx.log.info("reference impulsive run: V_jet/U0 = " +
@@ -291,11 +315,11 @@ void run(RunContext& ctx) {
   xdmf.write(ctx.path("interface.xdmf"));
   if (grid_frames > 0) grid_xdmf.write(ctx.path("velocity_grid.xdmf"));
   atomic_write(ctx.path("tip.csv"), [&](std::ostream& os) {
-    os << "t_s,z_tip_m,u_tip_m_per_s,z_tip_over_R,u_tip_over_U0\n";
+    os << "t_s,z_tip_m,u_tip_m_per_s,z_tip_over_R,u_tip_over_U0,t_U0_over_R\n";
     os.precision(10);
     for (const auto& h : r.history)
       os << h.t_s << "," << h.z_tip_m << "," << h.u_tip_m_per_s << "," << h.z_tip_m / p.R_m << ","
-         << h.u_tip_m_per_s / p.U0_m_per_s << "\n";
+         << h.u_tip_m_per_s / p.U0_m_per_s << "," << h.t_s * p.U0_m_per_s / p.R_m << "\n";
   });
   const double U0 = p.U0_m_per_s;
   const double tt = r.t_end_s > 0 ? r.t_end_s : p.t_end_s;
@@ -325,6 +349,7 @@ void run(RunContext& ctx) {
   ctx.summary.set("velocity_grid_frames", grid_frames);
   ctx.summary.set("contact_angle_limited_steps", r.contact_angle_limited);
   ctx.summary.set("step_retries", r.step_retries);
+  report_matched_window(ctx, p, r);
   ctx.log.info("stop: " + r.stop_reason + " at t = " + fmt(r.t_end_s) + " s after " +
                std::to_string(r.steps) + " steps");
   ctx.log.info("apex jump f = " + fmt(r.apex_jump_over_U0) + ", V_jet/U0 = " + fmt(vjet / U0) +

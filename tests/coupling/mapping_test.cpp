@@ -35,11 +35,11 @@ TEST(Mapping, SetsCarryTheSameScene) {
   p.fill_height_m = 0.06;
   p.drop_height_m = 0.11;
   p.rebound_velocity_m_per_s = 0.05;
-  const auto ls = fj::coupling::liquid_sets(p);
+  const auto ls = fj::coupling::to_set_arguments(fj::coupling::liquid_sets(p));
   EXPECT_NE(std::find(ls.begin(), ls.end(), "scene.fill_height_m=0.06"), ls.end());
   EXPECT_NE(std::find(ls.begin(), ls.end(), "scene.drop_height_m=0.11"), ls.end());
   const auto m = map_to_dem(p, 10, 0.574);
-  const auto gs = fj::coupling::granular_sets(p, m, 7);
+  const auto gs = fj::coupling::to_set_arguments(fj::coupling::granular_sets(p, m, 7));
   EXPECT_NE(std::find(gs.begin(), gs.end(), "scene.drop_height_m=0.11"), gs.end());
   EXPECT_NE(std::find(gs.begin(), gs.end(), "scene.rebound_velocity_m_per_s=0.05"), gs.end());
   EXPECT_NE(std::find(gs.begin(), gs.end(), "granular.seed=7"), gs.end());

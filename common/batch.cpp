@@ -1,5 +1,5 @@
 // focusjet: batches of child runs (see batch.hpp).
-#include "apps/batch.hpp"
+#include "common/batch.hpp"
 
 #include <sys/prctl.h>
 #include <sys/wait.h>
