@@ -1,4 +1,4 @@
-// Cavitation number Ca = (p_r - p_v)/(rho a L_G) of the paper's tube and oil (issue 5, part 9):
+// Cavitation number Ca = (p_r - p_v)/(rho a L_G) of the paper's tube and oil:
 // Ca and St against L_G for H = 110 and 150 mm, for the oil density of the paper (820 kg/m^3) and
 // of standard 10 cSt PDMS (935 kg/m^3), with the case's impact model (default: Hertz contact), and
 // the L_G where Ca crosses 1 (bisection on L_G; the Hertz mass includes the contents).

@@ -1,4 +1,4 @@
-// Work-precision table of the bubble integrators (issue 5, part 7): tolerance vs error vs steps
+// Work-precision table of the bubble integrators: tolerance vs error vs steps
 // vs run time for the implicit (msbdf, rk4imp, bsimp) and explicit (rkf45, rkck, rk8pd) GSL
 // steppers on two problems, each against a reference run (rk8pd, rtol 1e-13):
 //  collapse: 1 mm bubble in water with 100 Pa of gas, Keller-Miksis, to the first minimum

@@ -1,5 +1,5 @@
 // focusjet bench/jet: a diagnostic driver of the jet solver (liquid/jet/jet.hpp), used to find
-// why a run stops (issue 4, item 7: the U0 = 3 m/s case). Paper tube and oil, case defaults;
+// why a run stops (e.g. the U0 = 3 m/s case of docs/jet.md). Paper tube and oil, case defaults;
 // key=value arguments override: H_m, U0, L_m, n, cfl, hmin, ppr, wall, sigma, rho, theta_deg,
 // t_end, g, lagrangian, limit, cl_ur0. Prints V_jet/U0, stop reason, steps and CPU time; writes the
 // last good surface (r, z, phi, u_r, u_z, kappa) of the run to the file `out=` (default

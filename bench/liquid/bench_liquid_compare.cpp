@@ -1,4 +1,4 @@
-// focusjet side of the FreeFEM comparison (issue 3, performance; run by
+// focusjet side of the FreeFEM comparison (run by
 // bench/liquid/run_freefem_compare.sh): P2 pressure-impulse solves of the hemispherical meniscus
 // (theta = 0) at the given mesh sizes, one thread, best of `repeats`. Prints the Bessel
 // collocation reference (liquid/series.hpp, 200 modes) and one machine-readable line per level:

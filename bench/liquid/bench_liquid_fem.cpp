@@ -1,4 +1,4 @@
-// Benchmark of the pressure-impulse FEM (issue 3, performance): P2 solves of a spherical-cap
+// Benchmark of the pressure-impulse FEM: P2 solves of a spherical-cap
 // meniscus at increasing resolution, one thread: dofs, assembly and solve wall seconds (best of
 // `repeats`), error in f against the independent Bessel collocation (200 modes).
 // Usage: bench_liquid_fem [theta_deg=0] [depth_over_R=4.63] [threads=1] [repeats=3]

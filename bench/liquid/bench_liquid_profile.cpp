@@ -1,4 +1,4 @@
-// Diagnostic of the surface-velocity profile error of the pressure-impulse FEM (issue 3, item 3):
+// Diagnostic of the surface-velocity profile error of the pressure-impulse FEM (docs/liquid.md):
 // one solve of a spherical-cap column, the recovered surface velocity du_n / U0 compared with the
 // independent Bessel collocation (liquid/series.hpp, 200 modes) at every surface node, marked
 // vertex / mid-edge node; the maximum nodal error, the maximum error half-way between nodes; and,

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Side-by-side benchmark of the pressure-impulse FEM (issue 3, performance goal: focusjet >= 5x
+# Side-by-side benchmark of the pressure-impulse FEM (the goal: focusjet >= 5x
 # faster than FreeFEM at the same problem and accuracy). Runs, in one go, on one thread each:
 #  - focusjet (build/bench/liquid/bench_liquid_compare): P2 isoparametric, mapped graded mesh,
 #    CHOLMOD, f from the Galerkin boundary flux;

@@ -1,4 +1,4 @@
-# Tests of the cavitation module (issue 5).
+# Tests of the cavitation module (liquid/cavitation/, docs/cavitation.md).
 focusjet_add_gtest(NAME cavitation_bubble_verification SOURCES test_bubble.cpp
                    LABELS verification TIMEOUT 120)
 focusjet_add_gtest(NAME cavitation_gilmore_verification SOURCES test_gilmore.cpp
@@ -6,7 +6,7 @@ focusjet_add_gtest(NAME cavitation_gilmore_verification SOURCES test_gilmore.cpp
 focusjet_add_gtest(NAME cavitation_column_verification SOURCES test_column.cpp
                    LABELS verification TIMEOUT 120)
 focusjet_add_gtest(NAME cavitation_stiff SOURCES test_stiff.cpp LABELS unit TIMEOUT 120)
-# Validation against the paper (issue 5, part 10): the cavitation number of the paper grid (fast)
+# Validation against the paper: the cavitation number of the paper grid (fast)
 # and the coupled cavitating jet against the incompressible one (slow, minutes per run).
 focusjet_add_gtest(NAME cavitation_validation_ca SOURCES test_validation_ca.cpp
                    LABELS validation TIMEOUT 120)

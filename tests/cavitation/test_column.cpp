@@ -203,7 +203,7 @@ TEST(CavitationRun, SummaryHasTheKeysAndNoJetPlaceholders) {
 
 TEST(CavitationRun, JetRunHasAllPart8Keys) {
   // The coupled run (liquid.jet with jet.bottom_forcing = cavitation), shrunk like its smoke test:
-  // the ten summary keys of issue 5, part 8, in one summary.json; peak_pressure_Pa and
+  // the ten summary keys of the coupled run in one summary.json; peak_pressure_Pa and
   // bubble_max_radius_m equal the 1-D column's and the nuclei's own values.
   const std::vector<std::string> sets = {
       "jet.measurement_time_s=5e-4",   "jet.surface_elements=24",  "jet.wall_spacing_over_R=0.2",

@@ -159,7 +159,7 @@ TEST(Gilmore, CollapseTimeTendsToRayleighAsSoundSpeedGrows) {
         "difference %.2e\n",
         cs[k], eg[k], ek[k], dgk[k]);
   }
-  EXPECT_LT(std::abs(eg[2]), 1e-4);  // the 1e-4 of the Rayleigh time
+  EXPECT_LT(std::abs(eg[2]), 1e-4);  // within 1e-4 of the Rayleigh time
   // The correction is of first order in the Mach number (10x less per decade of c) ...
   EXPECT_GT(std::abs(eg[0]), 1e-3);
   EXPECT_NEAR(eg[0] / eg[1], 10.0, 2.0);

@@ -1,4 +1,4 @@
-// Validation of the cavitating jet (issue 5, part 10) against the paper (Kobayashi, Pradipto &
+// Validation of the cavitating jet against the paper (Kobayashi, Pradipto &
 // Tagawa): the paper's tube (14.2 mm) and oil (KF-96L-10cs at the paper's 0.82 g/cm^3) dropped from
 // H = 110 and 150 mm; V_jet/U0 with the compressible bottom history (Hertz impact, 1-D column with
 // separation, cavity piston; cases/liquid/jet_cavitation.toml) against the incompressible impulsive
@@ -8,14 +8,15 @@
 // Impact duration: tau of the Hertz contact of the hemispherical glass bottom on the steel floor,
 // tube + contents as the mass (Johnson, Contact Mechanics, sec. 11.1;
 // liquid/cavitation/impact.hpp), from material data, not fitted: ~70-86 us. With it Ca < 1 at every
-// fill of the paper grid, so the issue's "Ca crosses 1 between 50 and 80 mm" cannot hold; the
+// fill of the paper grid, so "Ca crosses 1 between 50 and 80 mm" cannot hold; the
 // paper's crossing near 60 mm at H = 110 mm would need tau ~ 0.71 ms. What is asserted
-// (docs/cavitation.md, "Part 10"):
+// (docs/cavitation.md, "V_jet/U0 with cavitation against L_G"):
 // * (test_validation_ca.cpp, default suite) Ca from the Hertz tau is below 1 at every fill;
 // * the coupled runs reach the measurement time or stop with a documented reason, never a NaN;
 // * V_jet/U0 with cavitation (over the window the run reached; the impulsive run over the same
 //   window) is within 5 % of the incompressible value at L_G = 25 mm, and clearly
-//   above it (more than 5 %) at L_G >= 80 mm, where the runs give a value (the issue's thresholds);
+//   above it (more than 5 %) at L_G >= 80 mm, where the runs give a value (the thresholds of
+//   the paper's picture);
 // * the excess grows with L_G (Ca falls);
 // * the same with the standard PDMS density 0.935 g/cm^3 at H = 110 mm (the paper lists 0.82).
 // The measured table is printed (and copied into docs/cavitation.md). Slow (minutes per run).

@@ -1,4 +1,4 @@
-// Validation of the cavitation number of the paper's cases (issue 5, part 10; the coupled jet is
+// Validation of the cavitation number of the paper's cases (the coupled jet is
 // in test_validation.cpp, slow). Paper tube (14.2 mm) and oil (KF-96L-10cs, 0.82 g/cm^3 as the
 // paper lists it, and 0.935 g/cm^3, standard 10 cSt PDMS), H = 110 and 150 mm, L_G = 20-100 mm.
 // Ca = (p_r - p_v)/(rho a L_G) (Pan et al. 2017, PNAS 114) with a = U0/tau, tau the Hertz contact
@@ -7,7 +7,7 @@
 // not fitted. Asserted: Ca equals its definition; tau lies in the tens of microseconds of a
 // glass-on-steel Hertz impact; and Ca < 1 at every fill, at both H and both densities. That last
 // one is the documented gap to the paper (docs/cavitation.md): the paper's change near
-// L_G = 60 mm at H = 110 mm would need tau ~ 0.7 ms, so the issue's "Ca crosses 1 between 50 and
+// L_G = 60 mm at H = 110 mm would need tau ~ 0.7 ms, so "Ca crosses 1 between 50 and
 // 80 mm" does not hold with this impact duration. The printed lines give Ca at 60 mm, the fill
 // where Ca = 1 and the tau the paper's crossing would need.
 #include <gtest/gtest.h>

@@ -1,5 +1,5 @@
 // `focusjet figures --quick` end to end (label slow: minutes): the default comparison study, every
-// figure the issue names, and a report whose claims table covers every claim of the paper.
+// figure of docs/comparison.md, and a report whose claims table covers every claim of the paper.
 #include <gtest/gtest.h>
 
 #include "tests/support/run_binary.hpp"

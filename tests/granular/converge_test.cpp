@@ -79,7 +79,7 @@ TEST(GranularConverge, ImpactDtSweepErrorsDecreaseAtSecondOrder) {
 // this bed I_m/I_b converges (the coarser error is the larger), and the energy-balance residual
 // falls with dt within the engine's first-order bound |r| < 0.5 dt / T_R. V_jet/U0 is not yet a
 // jet here (negative: the surface still falls) and is seeded by roundoff: two builds that differ
-// only in the order of the force sums gave values 2-5 % apart at 0.1 ms (session 8), more than
+// only in the order of the force sums give values 2-5 % apart at 0.1 ms, more than
 // the dt errors, and at 0.05 ms errors of 9.8e-4 / 1.7e-4 in one and 8.8e-4 / 8.7e-4 in the
 // other. So for V_jet/U0 the test asserts only that the sweep agrees to 1 %, not an order.
 TEST(GranularConverge, JetDtSweepTableAgainstRunTime) {

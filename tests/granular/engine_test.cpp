@@ -183,8 +183,8 @@ TEST(GranularEnergy, NormalDampingBookkeepingClosesTheBalance) {
 // The gap is the integrator's error: it must shrink with dt (first order: the stiffness-change
 // and Coulomb terms, the contact geometry changing between the evaluations; the dashpots' own
 // work is exact, see GranularDashpot), for ordinary (mu = 0.5) and sticking (mu = 100) friction,
-// with and without rolling friction. Without the stiffness-change bucket the gap stayed at 4 %
-// (mu = 0.5) and 10-12 % (mu = 100) whatever dt (session 2).
+// with and without rolling friction. Without the stiffness-change bucket the gap stays at 4 %
+// (mu = 0.5) and 10-12 % (mu = 100) whatever dt.
 TEST(GranularEnergy, AllBucketsSumToTheLossWithAGapThatShrinksWithDt) {
   struct Case {
     double mu, mur;
@@ -275,7 +275,7 @@ TEST(GranularRestart, TwoNStepsEqualNPlusRestartPlusNBitwise) {
   EXPECT_GT(viscous, 0u);  // (the new fields are live)
 }
 
-// Restart format 1 (session 1/2: no contact radius in the history, five dissipation buckets) still
+// Restart format 1 (FJDEM001: no contact radius in the history, five dissipation buckets) still
 // loads: a file written by that code at step 600 (data/restart_format1_box3.bin, see
 // data/make_restart_format1.cpp), continued 600 steps, matches this code's own 1200-step run: the
 // state to roundoff, the increments of the five old buckets (against this code's state of step
@@ -319,7 +319,7 @@ TEST(GranularRestart, FormatOneFilesStillLoadAndContinue) {
   EXPECT_EQ(b->n_contacts(), 13u);
   EXPECT_EQ(contacts600, 13u);
   EXPECT_EQ(b->dissipated.stiffness_change, 0.0);  // format 1 did not count it
-  // (its sliding and rolling buckets used the Coulomb-work form of session 2: compare increments)
+  // (its sliding and rolling buckets hold the Coulomb-work form of format 1: compare increments)
   const Dissipation b600 = b->dissipated;
   // the file holds the old count gamma_n v_n^2 dt, read back bitwise; this code's exact count of
   // the same 600 steps is 1.4 % lower (dt = 0.05 T_R)
@@ -379,8 +379,8 @@ TEST(GranularRestart, FormatOneFilesStillLoadAndContinue) {
   EXPECT_EQ(std::string(magic, 8), "FJDEM004");
 }
 
-// Restart format 2 (sessions 3-4: no tangential damping force in the history) still loads. The
-// file is made here from this code's own format-3 file of step 600 (the session-4 layout
+// Restart format 2 (FJDEM002: no tangential damping force in the history) still loads. The
+// file is made here from this code's own format-3 file of step 600 (the format-2 layout
 // written field by field) and continued 600 steps: bitwise the continuous run restarted with
 // fdt_prev_N = 0 (what format 2 restores), and the same positions as the continuous run.
 TEST(GranularRestart, FormatTwoFilesStillLoadAndContinue) {
@@ -1338,7 +1338,7 @@ TEST(GranularEnergyTracking, OffGivesBitwiseTheSameTrajectoriesAndSprings) {
 
 // Restarts keep the setting's consequence: an untracked run continues bitwise from its restart;
 // its file cannot be continued with the bookkeeping (its histories carry none: refused with a
-// message naming the key), and a format-3 file (session 5/6: no energy byte) loads as tracked
+// message naming the key), and a format-3 file (FJDEM003: no energy byte) loads as tracked
 // and continues bitwise as the same state written in format 4.
 TEST(GranularEnergyTracking, RestartsUntrackedBitwiseRefuseTrackingAndReadFormatThree) {
   omp_set_num_threads(1);

@@ -1,4 +1,4 @@
-# Tests of the granular jet protocol (granular/protocol/, issue 7).
+# Tests of the granular jet protocol (granular/protocol/, docs/granular_jet.md).
 
 focusjet_add_gtest(NAME granular_jet_observables_test SOURCES observables_test.cpp
                    LABELS unit TIMEOUT 60)

@@ -150,12 +150,12 @@ void rough_flat_bed(double RT, double H, unsigned seed, std::vector<Vec3>& x,
 }
 }  // namespace
 
-// The flat-surface contact angle of session 1 (52.7 deg on a 10 d tube): the "highest grain top per
-// annulus" estimator takes the maximum over an area growing with r, so the outer bins of a flat
-// rough surface are higher by a fraction of d (E[max of n uniform] = 1 - 1/(n+1)) and the surface
-// looks concave; the equal-area cells remove that bias. Measured over 40 beds: the rise from the
-// axis bin to the wall bin is ~0 (within the sampling error) for the cells, clearly positive for
-// the annuli.
+// A flat rough surface measured with the "highest grain top per annulus" estimator looks concave
+// (52.7 deg on a 10 d tube): that estimator takes the maximum over an area growing with r, so the
+// outer bins of a flat rough surface are higher by a fraction of d (E[max of n uniform] = 1 -
+// 1/(n+1)) and the surface looks concave; the equal-area cells remove that bias. Measured over 40
+// beds: the rise from the axis bin to the wall bin is ~0 (within the sampling error) for the cells,
+// clearly positive for the annuli.
 TEST(Meniscus, FlatRoughSurfaceIsFlatWithEqualAreaCells) {
   const double RT = 5 * kD, H = 1e-3;  // the 10 d tube of the small validation runs
   const int n = 40;

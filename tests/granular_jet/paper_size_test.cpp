@@ -4,7 +4,7 @@
 // ../shared/anchors/dem-baseline/data, hemispherical crater of 0.98 R_T carved and held by the cap
 // for 4000 steps, tube frame, H = 30 mm, so U0 = 0.767 m/s is the same for every N).
 //
-// What it asserts and what it only documents (docs/granular_jet.md, "Results (session 3)"):
+// What it asserts and what it only documents (docs/granular_jet.md, "Verification" and "Results"):
 //  * asserted, because the physics gives it: every bed is settled (core packing fraction of the
 //    baseline, 0.568-0.575), the stress wave reaches the meniscus within the first 10 % of the
 //    window, I_m/I_b < 2 for the impulse over the front's passage (2 is the lossless value: the
@@ -14,9 +14,9 @@
 //    flat surface's over the same windows (the focusing the paper reports).
 //  * asserted, because the paper reports it and the measurement shows it: V_jet/U0 over the 1 ms
 //    and 3 ms windows falls from N = 10000 to 20000 to 35000 at fixed U0 (Fig. 3), and so does
-//    I_m/I_b over the front's passage (Fig. 8; 0.875 / 0.592 / 0.506 in session 4). Measured in
-//    session 3 (focusjet-s3 binary, one thread): 1.030 / 0.661 / 0.541 over 1 ms and 0.980 /
-//    0.663 / 0.639 over 3 ms; the 3 ms fall from 20k to 35k is small (0.024 U0).
+//    I_m/I_b over the front's passage (Fig. 8; 0.875 / 0.592 / 0.506). Measured (one thread):
+//    1.030 / 0.661 / 0.541 over 1 ms and 0.980 / 0.663 / 0.639 over 3 ms; the 3 ms fall from 20k
+//    to 35k is small (0.024 U0).
 //  * documented only (printed): V_jet/U0 in both frames, the late slopes, I_m/I_b to the arrival
 //    (0.093 / 0.237 / 0.131 at 0.1 us sampling: not monotonic), the contact angle, the wave speed,
 //    the grains that left the open tube top (the 35k jet reaches the top of the 6.53 mm tube within

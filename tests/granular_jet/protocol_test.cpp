@@ -137,11 +137,11 @@ TEST(JetProtocol, LabFrameAgreesWithTubeFrame) {
   EXPECT_EQ(rl.lost, rt.lost);
   // energy balance (tube frame only): the dissipation buckets against the loss of mechanical
   // energy computed from the state (kinetic, rotational, elastic, gravitational), independently
-  // of the buckets. The dashpot buckets are exact for the scheme (session 5); what is left is
+  // of the buckets. The dashpot buckets are exact for the scheme; what is left is
   // first order: the engine's bound is |gap| < 0.15 dt/T_R of the loss
   // (GranularEnergy.AllBucketsSumToTheLossWithAGapThatShrinksWithDt). The jet_ci bed gives
-  // 0.0038 / 0.0022 / 0.0013 at 0.2 / 0.1 / 0.05 T_R (the old gamma |v|^2 dt count: 0.042 /
-  // 0.020 / 0.010), and the 35k bed at H = 110 mm 0.0019 at 0.2 T_R (old count: +0.51).
+  // 0.0038 / 0.0022 / 0.0013 at 0.2 / 0.1 / 0.05 T_R (a rate count gamma |v|^2 dt would give
+  // 0.042 / 0.020 / 0.010), and the 35k bed at H = 110 mm 0.0019 at 0.2 T_R (rate count: +0.51).
   EXPECT_TRUE(std::isnan(rl.energy_balance_residual));
   ASSERT_TRUE(std::isfinite(rt.energy_balance_residual));
   EXPECT_LT(std::abs(rt.energy_balance_residual), 0.15 * c.dt_rayleigh_fraction);

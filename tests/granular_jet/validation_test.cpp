@@ -10,9 +10,9 @@
 // ../shared/anchors/dem-baseline/data) cut at a height (granular_jet.packing_max_height_m): settled
 // beds of any L_G up to 32 d without a settle stage. The window (0.4 ms) is many stress-wave
 // transit times (measured wave speed ~50-60 m/s: ~12 us through a 16 d bed), so the wave has
-// reached the meniscus and the tip has reached its rise speed (session 1's 0.3 ms on 487-800
-// lattice-settled grains left the beds loose, phi ~0.52, and the impact spent the window compacting
-// them). The numbers are printed for docs/granular_jet.md.
+// reached the meniscus and the tip has reached its rise speed (0.3 ms on 487-800 lattice-settled
+// grains leaves the beds loose, phi ~0.52, and the impact spends the window compacting them).
+// The numbers are printed for docs/granular_jet.md.
 #include <gtest/gtest.h>
 
 #include <cstdio>

@@ -167,7 +167,7 @@ TEST(JetBem, ApexVelocityPressureImpulse) {
       const double f_extrap = prev + prev_d / 3;  // Richardson, O(h^2)
       EXPECT_NEAR(prev, f_extrap, 1e-3) << theta_deg;
       if (theta_deg == 0.0) {
-        // Hemispherical meniscus, deep column: f ~ 1.8 (Antkowiak et al. 2007, issue 4); our
+        // Hemispherical meniscus, deep column: f ~ 1.8 (Antkowiak et al. 2007); our
         // converged value 1.8094 (n = 160 gives 1.809441) is the reference for the FEM.
         EXPECT_NEAR(f_extrap, 1.8094, 5e-4);
       }

@@ -1,4 +1,4 @@
-// `focusjet converge` on a liquid.jet case (liquid/jet/module.cpp: converge_jet; issue 4, item 5):
+// `focusjet converge` on a liquid.jet case (liquid/jet/module.cpp: converge_jet):
 // V_jet/U0 under combined refinement in space and time against the finest level. The errors fall
 // monotonically at the scheme's order (second: piecewise-linear boundary elements, the marker
 // spacing and the CFL step refined together); bad input is refused naming the key.

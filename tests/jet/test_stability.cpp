@@ -1,4 +1,4 @@
-// Stability matrix of the jet solver (issue 4, deliverable 7): U0 = 3 m/s, surface tension zero
+// Stability matrix of the jet solver (docs/jet.md): U0 = 3 m/s, surface tension zero
 // and strong (Bond 0.01), weak (Bond 100), contact angle 80 deg, a very shallow (L_G = 7.5 mm,
 // meniscus depth 7.1 mm) and a very deep (200 mm) column, paper tube and oil otherwise, 10 ms,
 // case defaults. Each must either reach the measurement time or stop with one of the documented

@@ -1,4 +1,4 @@
-// Several-million-dof pressure-impulse solve (issue 3 item 7; label verification+slow): P2 on the
+// Several-million-dof pressure-impulse solve (label verification+slow): P2 on the
 // hemispherical meniscus (theta = 0, 2 R of liquid under the apex), CHOLMOD, within memory. The
 // reference is the independent Bessel collocation (liquid/series.hpp, 200 modes; self-converged to
 // 1e-12 in f: 100 to 400 modes agree to 12 digits). f at h = 0.0025 R (> 2 M dofs) must be closer

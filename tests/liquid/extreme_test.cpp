@@ -1,4 +1,4 @@
-// Stiff and extreme pressure-impulse cases (issue 3, item 7): each converges or is refused.
+// Stiff and extreme pressure-impulse cases: each converges or is refused.
 #include <gtest/gtest.h>
 
 #include <cmath>

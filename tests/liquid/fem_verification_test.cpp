@@ -1,4 +1,4 @@
-// Verification of the axisymmetric pressure-impulse FEM (issue 3, item 4).
+// Verification of the axisymmetric pressure-impulse FEM (docs/liquid.md).
 #include <gtest/gtest.h>
 
 #include <cmath>
