@@ -10,7 +10,8 @@ the error-against-run-time plot of each solver that has a convergence study.
 Reads only run directories (comparison.csv, field_comparison_*.csv, each run's CSV curves and
 summary.json, converge tables); writes PNG + SVG per figure and report.md with captions, the
 run time and error estimate behind every figure, and the paper's claims against focusjet's
-numbers. Debian packages only (python3-matplotlib, python3-numpy).
+numbers. Debian packages only (python3-matplotlib, python3-numpy, python3-h5py): a missing one
+is an error naming it (exit 1), never a figure left out.
 """
 import argparse
 import csv
@@ -19,12 +20,21 @@ import json
 import math
 import os
 import sys
+import tomllib
 
-import matplotlib
+DEBIAN_PACKAGE = {"h5py": "python3-h5py", "matplotlib": "python3-matplotlib",
+                  "numpy": "python3-numpy"}
+try:
+    import h5py
+    import matplotlib
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import numpy as np
+except ImportError as missing:
+    top = (missing.name or "?").split(".")[0]
+    sys.exit(f"figures.py: cannot import {missing.name} ({missing}): install Debian's "
+             f"{DEBIAN_PACKAGE.get(top, 'package of ' + top)} (bash scripts/install-deps.sh)")
 
 ALPHA_PAPER = 1.95
 
@@ -321,12 +331,11 @@ SEQ_MS = (-3, 0, 3, 9, 15, 21, 27)  # the paper's Figs. 2 and 4 [ms]
 def sequence_ms(study):
     """The frame times of the study (comparison.sequence_times_s in its resolved case) [ms]."""
     try:
-        import tomllib
         with open(os.path.join(study, "case.resolved.toml"), "rb") as f:
             t = tomllib.load(f).get("comparison", {}).get("sequence_times_s")
         if t:
             return tuple(sorted(float(v) * 1e3 for v in t))
-    except (ImportError, OSError, ValueError):
+    except (OSError, ValueError):
         pass
     return SEQ_MS
 
@@ -352,10 +361,6 @@ def beyond(ax, t_end, reason):
 
 def fig2_liquid_sequence(study, rows, out, captions):
     """Simulated counterpart of the paper's Fig. 2: the liquid interface at t = -3 ... 27 ms."""
-    try:
-        import h5py
-    except ImportError:
-        return
     runs, dedicated = sequence_rows(rows, "liquid")
     if not runs:
         return
@@ -421,10 +426,6 @@ def fig2_liquid_sequence(study, rows, out, captions):
 
 def fig4_granular_sequence(study, rows, out, captions):
     """Simulated counterpart of the paper's Fig. 4: grains in a slice through the axis."""
-    try:
-        import h5py
-    except ImportError:
-        return
     runs, dedicated = sequence_rows(rows, "granular")
     runs = [r for r in runs if glob.glob(os.path.join(study, "runs", r["run"], "grains_*.h5"))]
     if not runs:

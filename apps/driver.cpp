@@ -7,8 +7,10 @@
 #include <omp.h>
 
 #include <Eigen/Core>
+#include <cstdlib>
 #include <iostream>
 #include <sstream>
+#include <stdexcept>
 
 #include "common/build_info.hpp"
 #include "common/parallel.hpp"
@@ -39,6 +41,23 @@ std::string one_line(std::string s) {
   for (char& ch : s)
     if (ch == '\n' || ch == '\r') ch = ' ';
   return s;
+}
+
+/// focusjet converge: draws the run's converge.csv into converge.png with analysis/plot_converge.py
+/// (Debian's /usr/bin/python3); throws when the table is missing or the plot fails.
+void plot_converge_table(RunContext& ctx) {
+  const fs::path csv = ctx.path("converge.csv"), png = ctx.path("converge.png");
+  if (!fs::exists(csv))
+    throw std::runtime_error("focusjet converge: the study wrote no " + csv.string());
+  const fs::path script = fs::path(FOCUSJET_SOURCE_DIR) / "analysis" / "plot_converge.py";
+  const std::string cmd = "/usr/bin/python3 \"" + script.string() + "\" \"" + csv.string() +
+                          "\" \"" + png.string() + "\"";
+  if (std::system(cmd.c_str()) != 0)
+    throw std::runtime_error("focusjet converge: " + script.string() +
+                             " failed (its message is "
+                             "above; Debian's python3-matplotlib: bash scripts/install-deps.sh); " +
+                             csv.string() + " is kept");
+  ctx.summary.set("converge_plot", "converge.png");
 }
 
 }  // namespace
@@ -135,9 +154,10 @@ int run_with(const fs::path& case_file, const GlobalOptions& opt, bool converge)
     ctx.log.info("focusjet " FOCUSJET_VERSION " (" FOCUSJET_GIT_SHA ") run " + case_file.string() +
                  "  kind " + l->runner->kind + "  threads " + std::to_string(threads) + "  -> " +
                  out.string());
-    if (converge)
+    if (converge) {
       l->runner->converge(ctx);
-    else
+      plot_converge_table(ctx);
+    } else
       l->runner->run(ctx);
   } catch (const CaseError& e) {
     status = "case_error";

@@ -1,8 +1,6 @@
 add_library(focusjet_granular STATIC module.cpp system.cpp forces.cpp pair_batch.cpp
                                      integrate_simd.cpp)
 target_link_libraries(focusjet_granular PUBLIC focusjet_common OpenMP::OpenMP_CXX)
-# focusjet converge runs granular/plot_converge.py from the source tree for its PNG
-target_compile_definitions(focusjet_granular PRIVATE FJ_GRANULAR_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 # Triangle-mesh walls are their own library (granular/mesh/), used by the DEM core.
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/mesh/CMakeLists.txt)
   add_subdirectory(mesh)

@@ -453,24 +453,9 @@ void converge_particles(RunContext& ctx) {
   if (std::isfinite(of)) S.set("order_peak_force", of);
   if (std::isfinite(ot)) S.set("order_contact_time", ot);
   if (std::isfinite(oe)) S.set("order_restitution", oe);
-  if (plot_converge(ctx.path("converge.csv"), ctx.path("converge.png"), "impact"))
-    S.set("converge_plot", "converge.png");
-  else
-    ctx.log.warn(
-        "converge.png not written (python3 with matplotlib unavailable?); converge.csv is");
 }
 
 }  // namespace
-
-bool plot_converge(const std::filesystem::path& csv, const std::filesystem::path& png,
-                   const std::string& kind) {
-  const std::string script = std::string(FJ_GRANULAR_SOURCE_DIR) + "/plot_converge.py";
-  // Debian's interpreter first (it has python3-matplotlib), then whatever python3 is on PATH.
-  const std::string args = " \"" + script + "\" \"" + csv.string() + "\" \"" + png.string() +
-                           "\" " + kind + " > /dev/null 2>&1";
-  const std::string cmd = "/usr/bin/python3" + args + " || python3" + args;
-  return std::system(cmd.c_str()) == 0;
-}
 
 Material material_from(const Record& r, const std::string& pre, const std::string& name) {
   Material m;

@@ -3,7 +3,6 @@ add_library(focusjet_liquid STATIC module.cpp geometry.cpp fem.cpp series.cpp im
             petsc_backend.cpp)
 target_link_libraries(focusjet_liquid PUBLIC focusjet_common GSL::gsl SuiteSparse::CHOLMOD)
 target_include_directories(focusjet_liquid SYSTEM PUBLIC ${EIGEN3_INCLUDE_DIR})
-target_compile_definitions(focusjet_liquid PRIVATE FJ_LIQUID_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 if(FOCUSJET_WITH_PETSC)
   target_link_libraries(focusjet_liquid PUBLIC PkgConfig::PETSC)
 endif()

@@ -188,13 +188,6 @@ int converge(const Case& c, const std::filesystem::path& outdir, Log& log) {
   log.info(head.str());
   log.info(tab.str());
   atomic_write(outdir / "converge.csv", csv.str());
-  const std::string script = std::string(FJ_LIQUID_SOURCE_DIR) + "/plot_converge.py";
-  // Debian's interpreter first (it has python3-matplotlib), then whatever python3 is on PATH.
-  const std::string args = " \"" + script + "\" \"" + (outdir / "converge.csv").string() + "\" \"" +
-                           (outdir / "converge.png").string() + "\" > /dev/null 2>&1";
-  const std::string cmd = "/usr/bin/python3" + args + " || python3" + args;
-  if (std::system(cmd.c_str()) != 0)
-    log.warn("converge.png not written (python3 with matplotlib unavailable?); converge.csv is");
   return 0;
 }
 

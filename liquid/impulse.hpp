@@ -67,9 +67,8 @@ struct ImpulseCase {
 ImpulseCase impulse_case(const Case& c);
 
 /// Mesh-convergence study (item 6 of issue 3): refines P1 and P2 meshes of the case's column,
-/// writes converge.csv and converge.png (via liquid/plot_converge.py, skipped with a warning when
-/// python3/matplotlib is missing) into outdir and prints the table. Returns 0 on success.
-/// Hook for `focusjet converge CASE`.
+/// writes converge.csv into outdir and prints the table. Returns 0 on success.
+/// Hook for `focusjet converge CASE` (which draws converge.png with analysis/plot_converge.py).
 int converge(const Case& c, const std::filesystem::path& outdir, Log& log);
 
 /// One row of the convergence table.

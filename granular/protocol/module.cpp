@@ -320,11 +320,6 @@ void converge(RunContext& ctx) {
   S.set("reference_vjet_over_U0", ref.vjet);
   S.set("reference_impulse_ratio_meniscus_over_bottom", ref.imb);
   S.set("converge_start", start);
-  if (plot_converge(ctx.path("converge.csv"), ctx.path("converge.png"), "jet"))
-    S.set("converge_plot", "converge.png");
-  else
-    ctx.log.warn(
-        "converge.png not written (python3 with matplotlib unavailable?); converge.csv is");
 }
 
 }  // namespace

@@ -1,6 +1,5 @@
 # Free-surface potential-flow jet (axisymmetric boundary-integral method), issue 4.
 add_library(focusjet_jet STATIC bem.cpp surface.cpp jet.cpp module.cpp)
 target_link_libraries(focusjet_jet PUBLIC focusjet_common GSL::gsl Eigen3::Eigen)
-target_compile_definitions(focusjet_jet PRIVATE FJ_JET_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 # Every liquid run kind reports the cavitation check (Ca, St) of its case (issue 5, part 2).
 target_link_libraries(focusjet_jet PUBLIC focusjet_cavitation)

@@ -420,14 +420,6 @@ void converge_jet(RunContext& ctx) {
   if (std::isfinite(order)) ctx.summary.set("order_vjet", order);
   if (rows.size() >= 2 && std::isfinite(rows[rows.size() - 2].err))
     ctx.summary.set("error_vjet_second_finest", rows[rows.size() - 2].err);
-  const std::string script = std::string(FJ_JET_SOURCE_DIR) + "/plot_converge_jet.py";
-  const std::string args = " \"" + script + "\" \"" + ctx.path("converge.csv").string() + "\" \"" +
-                           ctx.path("converge.png").string() + "\" > /dev/null 2>&1";
-  if (std::system(("/usr/bin/python3" + args + " || python3" + args).c_str()) != 0)
-    ctx.log.warn(
-        "converge.png not written (python3 with matplotlib unavailable?); converge.csv is");
-  else
-    ctx.summary.set("converge_plot", "converge.png");
 }
 
 }  // namespace

@@ -5,3 +5,17 @@ focusjet_add_gtest(NAME foundation_bad_cases_test SOURCES bad_cases_test.cpp LAB
 add_dependencies(foundation_bad_cases_test focusjet)
 focusjet_add_gtest(NAME foundation_sweep_test SOURCES sweep_test.cpp LABELS regression TIMEOUT 180)
 add_dependencies(foundation_sweep_test focusjet)
+focusjet_add_gtest(NAME foundation_converge_plot_test SOURCES converge_plot_test.cpp LABELS unit
+                   TIMEOUT 120)
+add_dependencies(foundation_converge_plot_test focusjet)
+# Every module a tracked *.py imports is the standard library's, the repository's or from a Debian
+# package that scripts/install-deps.sh installs (run by Debian's interpreter, as the scripts are).
+add_test(NAME foundation_python_imports
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python_imports_test.py
+                 ${PROJECT_SOURCE_DIR})
+set_tests_properties(foundation_python_imports PROPERTIES LABELS unit TIMEOUT 120)
+# No tracked file outside bench/ names the folder beside the clone or an absolute data path.
+add_test(NAME foundation_no_outside_paths
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/no_outside_paths_test.py
+                 ${PROJECT_SOURCE_DIR})
+set_tests_properties(foundation_no_outside_paths PROPERTIES LABELS unit TIMEOUT 60)
