@@ -4,6 +4,7 @@
 #include <benchmark/benchmark.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <memory>
 #include <random>
@@ -19,9 +20,17 @@ namespace {
 using namespace fj::dem;
 using namespace fj::dem::mesh;
 
+/// The LIGGGHTS baseline folder (meshes/tube.stl, data/settled_N20000.data.gz), given by
+/// FOCUSJET_DEM_BASELINE (not part of the repository); exit 2 saying what to set without it.
 std::string anchor() {
   const char* a = std::getenv("FOCUSJET_DEM_BASELINE");
-  return a ? a : "/work/shared/anchors/dem-baseline";
+  if (a == nullptr || *a == '\0') {
+    std::fprintf(stderr,
+                 "bench_mesh_query: set FOCUSJET_DEM_BASELINE=/path/to/dem-baseline (the LIGGGHTS "
+                 "baseline folder with meshes/tube.stl and data/settled_N20000.data.gz)\n");
+    std::exit(2);
+  }
+  return a;
 }
 
 // arg = cell size in um (0 = automatic)

@@ -2,11 +2,13 @@
 # Tube-scene DEM benchmark: focusjet against Debian's LIGGGHTS 3.8 side by side, same packings,
 # same physics (hertz + tangential history + cohesion sjkr + rolling_friction epsd2, glass
 # E 630 MPa, e 0.2, mu 0.5, mu_r 0.05), same dt (0.2 Rayleigh time) and skin (0.1 d), mesh walls
-# tube.stl + bottom.stl; see ../shared/anchors/dem-baseline/README.md and in.bench.liggghts.
+# tube.stl + bottom.stl; see the baseline's README.md and in.bench.liggghts.
 #
-#   bash bench/granular/run_bench.sh [BUILD_DIR]          (BUILD_DIR default: ./build)
+#   FOCUSJET_DEM_BASELINE=/path/to/dem-baseline bash bench/granular/run_bench.sh [BUILD_DIR]
+#   (BUILD_DIR default: ./build). FOCUSJET_DEM_BASELINE (required; not part of the repository):
+#   the LIGGGHTS baseline folder with in.bench.liggghts, meshes/ and data/settled_N*.data.gz.
 # env: NLIST ("10000 20000 35000"), THREADS ("1 2"), NSTEPS (1000), WARMUP (100), REPS (3),
-#      SCRATCH (BUILD_DIR/bench-granular), ANCHOR (/work/shared/anchors/dem-baseline),
+#      SCRATCH (BUILD_DIR/bench-granular),
 #      PIN (both: in every round the 1-thread / 1-rank runs of both codes run twice, pinned with
 #      taskset to CPU 0 and to CPU 1, the order alternating by round; alt: one of them, CPU 0 in
 #      odd rounds and CPU 1 in even ones; a number: always that CPU; empty: not pinned)
@@ -41,7 +43,12 @@
 set -euo pipefail
 HERE=$(cd "$(dirname "$0")" && pwd)
 BUILD=$(cd "${1:-$HERE/../../build}" && pwd)
-ANCHOR=${ANCHOR:-/work/shared/anchors/dem-baseline}
+ANCHOR=${FOCUSJET_DEM_BASELINE:-}
+if [ -z "$ANCHOR" ] || [ ! -f "$ANCHOR/in.bench.liggghts" ]; then
+  echo "run_bench.sh: set FOCUSJET_DEM_BASELINE=/path/to/dem-baseline (the LIGGGHTS baseline" \
+       "folder with in.bench.liggghts, meshes/ and data/settled_N*.data.gz); got '$ANCHOR'" >&2
+  exit 2
+fi
 NLIST=${NLIST:-"10000 20000 35000"}
 THREADS=${THREADS:-"1 2"}
 NSTEPS=${NSTEPS:-1000}

@@ -1,5 +1,5 @@
 // focusjet granular/mesh: triangulated geometry of the test tube (after the LIGGGHTS baseline
-// generator ../shared/anchors/dem-baseline/gen_geometry.py, which made meshes/tube.stl,
+// generator gen_geometry.py, which made its meshes/tube.stl,
 // bottom.stl and cap.stl of the granular-focused-jet scene of Kobayashi, Pradipto & Tagawa).
 //
 // Polygon convention: the tube is an n-gon CIRCUMSCRIBED about the circle of radius R (every face

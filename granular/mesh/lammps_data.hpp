@@ -1,5 +1,5 @@
 // focusjet granular/mesh: reader of LAMMPS/LIGGGHTS data files of spheres, to start a DEM run from
-// a settled packing (../shared/anchors/dem-baseline/data/settled_N*.data.gz).
+// a settled packing (the LIGGGHTS baseline's data/settled_N*.data.gz).
 //
 // Format: LAMMPS `read_data` (https://docs.lammps.org/read_data.html), atom_style granular
 // (LIGGGHTS) = sphere (LAMMPS): a title line, header lines ("N atoms", "n atom types",

@@ -1,13 +1,14 @@
-# Tests of the granular jet protocol (granular/protocol/, issue 7).
+# Tests of the granular jet protocol (granular/protocol/).
 
 focusjet_add_gtest(NAME granular_jet_observables_test SOURCES observables_test.cpp
                    LABELS unit TIMEOUT 60)
 focusjet_add_gtest(NAME granular_jet_protocol_test SOURCES protocol_test.cpp
                    LABELS verification TIMEOUT 300)
-# ~40 s on one loaded core (settled beds cut from the baseline packing, 0.1-0.4 ms windows)
+# Beds of 2572 to 10000 grains filled and settled by the protocol, 0.1-0.4 ms windows
 focusjet_add_gtest(NAME granular_jet_validation_test SOURCES validation_test.cpp
-                   LABELS validation TIMEOUT 600)
-# The paper's size (N = 10000, 20000, 35000 from the baseline packings, 3 ms windows): ~5e9
-# particle-steps, 20-40 min on one core; not in the default suite.
+                   LABELS validation TIMEOUT 900)
+# The paper's size from the LIGGGHTS baseline's packings (N = 10000, 20000, 35000, 3 ms windows;
+# FOCUSJET_DEM_BASELINE): ~5e9 particle-steps, 20-40 min on one core; label `anchor` keeps it out
+# of the default suite (ctest --preset anchor runs it).
 focusjet_add_gtest(NAME granular_jet_paper_size_test SOURCES paper_size_test.cpp
-                   LABELS validation slow TIMEOUT 7200)
+                   LABELS validation anchor TIMEOUT 7200)

@@ -1,8 +1,11 @@
-// Validation of the granular jet protocol at the paper's size (label validation+slow): Kobayashi,
-// Pradipto & Tagawa, "Granular focused jet" (Eq. 2, Figs. 3 and 8), on the committed cases
-// cases/granular/jet_N{10000,20000,35000}_H30.toml (the LIGGGHTS baseline's settled packings in
-// ../shared/anchors/dem-baseline/data, hemispherical crater of 0.98 R_T carved and held by the cap
-// for 4000 steps, tube frame, H = 30 mm, so U0 = 0.767 m/s is the same for every N).
+// Comparison of the granular jet protocol with the LIGGGHTS baseline at the paper's size (label
+// validation+anchor, outside the default suite; FOCUSJET_DEM_BASELINE names the baseline folder,
+// tests/support/dem_baseline.hpp): Kobayashi, Pradipto & Tagawa, "Granular focused jet" (Eq. 2,
+// Figs. 3 and 8), on the committed cases cases/granular/jet_N{10000,20000,35000}_H30.toml started
+// from the baseline's settled packings (data/settled_N*.data.gz, in the 6.533 mm tube of the
+// circumscribed cylinder 0.90109 mm of its 64-gon mesh), hemispherical crater of 0.98 R_T carved
+// and held by the cap for 4000 steps, tube frame, H = 30 mm, so U0 = 0.767 m/s is the same for
+// every N. Run it with `FOCUSJET_DEM_BASELINE=/path/to/dem-baseline ctest --preset anchor`.
 //
 // What it asserts and what it only documents (docs/granular_jet.md, "Results (session 3)"):
 //  * asserted, because the physics gives it: every bed is settled (core packing fraction of the
@@ -23,8 +26,8 @@
 //    3 ms) and the wall time per run. The paper's V_jet/U0 ~ 2 relative to the tube is not reached
 //    (1.0 at 10k; 2.0 in the pre-impact frame), so nothing is asserted about the magnitude.
 //
-// Cost: ~5e9 particle-steps (10-40 min on one core, depending on the engine and the load). Skips
-// when the packings are absent.
+// Cost: ~5e9 particle-steps (10-40 min on one core, depending on the engine and the load). Fails,
+// saying what to set, when FOCUSJET_DEM_BASELINE is unset or lacks a packing.
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -37,14 +40,13 @@
 #include "common/schema.hpp"
 #include "granular/protocol/jet.hpp"
 #include "granular/protocol/observables.hpp"
+#include "tests/support/dem_baseline.hpp"
 
 using namespace fj::dem;
 using namespace fj::dem::protocol;
 namespace fs = std::filesystem;
 
 namespace {
-
-const fs::path kAnchors = fs::path(FOCUSJET_SOURCE_DIR) / "../shared/anchors/dem-baseline/data";
 
 fs::path case_file(int n) {
   return fs::path(FOCUSJET_SOURCE_DIR) / "cases" / "granular" /
@@ -58,8 +60,16 @@ fs::path scratch(const std::string& name) {
   return p;
 }
 
-/// The committed paper-size case for N grains (3 ms window), with overrides.
-JetConfig paper_case(int n, const std::vector<std::string>& sets = {}) {
+std::string packing_name(int n) {
+  return "data/settled_N" + std::to_string(n) + ".data.gz";
+}
+
+/// The committed paper-size case for N grains (3 ms window) from the baseline's packing, with
+/// overrides.
+JetConfig paper_case(const fs::path& baseline, int n, std::vector<std::string> sets = {}) {
+  sets.push_back("granular_jet.packing_file=" + (baseline / packing_name(n)).string());
+  sets.push_back("granular_jet.tube_diameter_m=0.90109e-3");
+  sets.push_back("granular_jet.tube_length_m=6.533e-3");
   const fj::Case c = fj::load_case(case_file(n), sets, fj::registry().schema());
   JetConfig j = jet_config_from(c);
   j.snapshot_interval_s = 0;
@@ -109,22 +119,18 @@ void expect_sound(const Measured& m, double window_s) {
   EXPECT_GT(m.v3, 0.0);  // the tip has risen above its pre-impact height within 3 ms
 }
 
-bool have_packings() {
-  for (int n : {10000, 20000, 35000})
-    if (!fs::exists(kAnchors / ("settled_N" + std::to_string(n) + ".data.gz"))) return false;
-  return true;
-}
-
 }  // namespace
 
 // One test (one ctest entry, one process) for the four runs, so the 20k curved run serves both
 // the N trend and the curved-flat contrast.
 TEST(JetPaperSize, VjetFallsWithNAndCurvedBeatsFlat) {
-  if (!have_packings()) GTEST_SKIP() << "baseline packings not found in " << kAnchors;
+  const fs::path base =
+      fj::test::dem_baseline({packing_name(10000), packing_name(20000), packing_name(35000)});
+  if (base.empty()) return;
   std::vector<Measured> m;
   for (int n : {10000, 20000, 35000})
-    m.push_back(run(paper_case(n), "curved_N" + std::to_string(n)));
-  JetConfig fc = paper_case(20000, {"granular.meniscus=flat"});
+    m.push_back(run(paper_case(base, n), "curved_N" + std::to_string(n)));
+  JetConfig fc = paper_case(base, 20000, {"granular.meniscus=flat"});
   fc.from_checkpoint = m[1].r.stages[0].checkpoint.string();  // the same loaded packing
   const Measured f = run(fc, "flat_N20000");
   for (const auto& x : m) expect_sound(x, 3e-3);

@@ -6,18 +6,19 @@
 // at the free surface doubles the particle velocity there, dv = 2 U0, so I_m/I_b = 2 without
 // dissipation) and below 1 for the older impulse to the arrival at the meniscus.
 //
-// Beds: the LIGGGHTS baseline's settled N = 10000 packing (20 d tube, core packing fraction 0.57,
-// ../shared/anchors/dem-baseline/data) cut at a height (granular_jet.packing_max_height_m): settled
-// beds of any L_G up to 32 d without a settle stage. The window (0.4 ms) is many stress-wave
-// transit times (measured wave speed ~50-60 m/s: ~12 us through a 16 d bed), so the wave has
-// reached the meniscus and the tip has reached its rise speed (session 1's 0.3 ms on 487-800
-// lattice-settled grains left the beds loose, phi ~0.52, and the impact spent the window compacting
-// them). The numbers are printed for docs/granular_jet.md.
+// Beds: prepared by the protocol as cases/granular/jet_cut16d.toml (20 d tube, 45 um): a jittered
+// lattice fill of N grains poured soft (E = 5 MPa during the settle), so a bed of any L_G needs
+// only its grain count (N = 5145 is a 16 d bed at packing fraction 0.57). The window (0.4 ms) is
+// many stress-wave transit times (measured wave speed ~50-60 m/s: ~12 us through a 16 d bed), so
+// the wave has reached the meniscus and the tip has reached its rise speed. The numbers are
+// printed for docs/granular_jet.md.
 #include <gtest/gtest.h>
 
 #include <cstdio>
 #include <filesystem>
 
+#include "common/registry.hpp"
+#include "common/schema.hpp"
 #include "granular/protocol/jet.hpp"
 
 using namespace fj::dem;
@@ -26,8 +27,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-const fs::path kPacking =
-    fs::path(FOCUSJET_SOURCE_DIR) / "../shared/anchors/dem-baseline/data/settled_N10000.data.gz";
+const fs::path kCase = fs::path(FOCUSJET_SOURCE_DIR) / "cases" / "granular" / "jet_cut16d.toml";
 
 fs::path scratch(const std::string& name) {
   const fs::path p = fs::path(FOCUSJET_BINARY_DIR) / "test-scratch" / "granular_jet_val" / name;
@@ -36,20 +36,12 @@ fs::path scratch(const std::string& name) {
   return p;
 }
 
-/// The cut baseline bed: 20 d tube, bed of height cut_d grain diameters, tube frame, H = 30 mm.
-JetConfig cut_bed(double cut_d) {
-  JetConfig c;
-  c.packing_file = kPacking.string();
-  c.packing_max_height_m = cut_d * c.diameter_m;
-  // the cylinder circumscribing the baseline's 64-gon tube mesh: the packing's wall grains reach
-  // 0.52 um past 450 um and would overlap a 0.9 mm cylinder (docs/granular_jet.md)
-  c.tube_diameter_m = 0.90109e-3;
-  c.relax_min_time_s = 1e-4;
-  c.relax_max_time_s = 1e-4;
-  c.relax_rms_speed_m_per_s = 0;  // fixed time, as the baseline's 4000-step hold
-  c.measurement_time_s = 4e-4;
-  c.vjet_window_s = 4e-4;
-  c.sample_interval_s = 2e-6;
+/// The bed of cases/granular/jet_cut16d.toml with n grains (fill and soft settle), H = 30 mm.
+JetConfig own_bed(int n) {
+  JetConfig c = jet_config_from(fj::load_case(kCase, {}, fj::registry().schema()));
+  c.n_particles = n;
+  c.snapshot_interval_s = 0;
+  c.slice_times_s.clear();
   return c;
 }
 
@@ -61,8 +53,7 @@ JetResults run(JetConfig c, const std::string& name) {
 }  // namespace
 
 TEST(JetValidation, ConcaveMeniscusJetsFasterThanFlat) {
-  if (!fs::exists(kPacking)) GTEST_SKIP() << "baseline packing not found: " << kPacking;
-  JetConfig c = cut_bed(16);
+  JetConfig c = own_bed(5145);
   c.meniscus = "hemisphere";
   c.crater_contact_angle_deg = 30;  // the paper's meniscus: meets the wall at ~30 deg
   const JetResults h = run(c, "curved");
@@ -80,8 +71,8 @@ TEST(JetValidation, ConcaveMeniscusJetsFasterThanFlat) {
       fl.bed_mean_vz_end_m_per_s / U0, h.meniscus.contact_angle_deg, fl.meniscus.contact_angle_deg,
       h.wave_speed_m_per_s, fl.wave_speed_m_per_s, h.wave_speed_estimate_m_per_s, h.t_arrival_s,
       fl.t_arrival_s, fl.packing_fraction);
-  // the prepared surfaces: the crater meets the wall near its imposed 30 deg, the cut bed is flat
-  // (90 deg for a smooth plane; a rough surface of 20 d scatters by ~10 deg)
+  // the prepared surfaces: the crater meets the wall near its imposed 30 deg, the settled bed is
+  // flat (90 deg for a smooth plane; a rough surface of 20 d scatters by ~10 deg)
   EXPECT_NEAR(h.meniscus.contact_angle_deg, 30.0, 10.0);
   EXPECT_GT(fl.meniscus.contact_angle_deg, 70.0);
   // a settled bed (the baseline's core packing fraction 0.568-0.572)
@@ -102,20 +93,19 @@ TEST(JetValidation, ConcaveMeniscusJetsFasterThanFlat) {
 }
 
 TEST(JetValidation, ImpulseRatioBelowTheLosslessBoundAndFallingWithFillHeight) {
-  if (!fs::exists(kPacking)) GTEST_SKIP() << "baseline packing not found: " << kPacking;
-  // flat beds of 8, 16 and 40 d (40 d keeps the whole 31 d packing) cut from one settled packing;
+  // flat beds of about 8, 16 and 31 d (2572, 5145 and 10000 grains, each filled and settled);
   // the front reaches the surface within 25 us even at 31 d and the impulse window is 20 us, so
   // 0.1 ms suffice. The older impulse to the arrival at the meniscus is only checked to lie in
   // (0, 1): its trend with L_G is a sampling artefact (falling at 2 us samples, 0.024 / 0.019 /
   // 0.012; rising at 0.1 us, 0.037 / 0.072 / 0.096; docs/granular_jet.md, "Impulse")
   std::vector<double> LG, ratio, ratio_old;
-  for (double cut : {8.0, 16.0, 40.0}) {
-    JetConfig c = cut_bed(cut);
+  for (int n : {2572, 5145, 10000}) {
+    JetConfig c = own_bed(n);
     c.meniscus = "flat";
     c.relax_min_time_s = c.relax_max_time_s = 5e-5;
     c.measurement_time_s = c.vjet_window_s = 1e-4;
     c.write_checkpoints = false;
-    const JetResults r = run(c, "flat_" + std::to_string(static_cast<int>(cut)) + "d");
+    const JetResults r = run(c, "flat_N" + std::to_string(n));
     std::printf(
         "flat bed L_G %.3e m (%.1f d, N %zu): I_m/I_b %.4f over the front's passage (%.0f us), "
         "%.4f to the arrival at the meniscus; arrival %.2e s, wave %.1f m/s\n",

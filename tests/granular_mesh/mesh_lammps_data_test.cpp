@@ -1,6 +1,6 @@
 // LAMMPS data reader: a small hand-written file (plain and gzip) read back exactly; bad files
-// refused with file and line; the baseline's settled packing read whole and checked against its
-// own physics (diameter, density, inside the tube, above the floor).
+// refused with file and line. The LIGGGHTS baseline's settled packing, read whole and checked
+// against its own physics, is the optional `anchor` test (mesh_anchor_test.cpp).
 #include <gtest/gtest.h>
 #include <zlib.h>
 
@@ -89,36 +89,6 @@ TEST(MeshLammpsData, BadFilesAreRefused) {
   expect_refused("bonds.data", s + "\nBonds\n\n1 1 7 3\n", "unsupported section 'Bonds'");
   expect_refused("nobox.data", "title\n\n3 atoms\n\nAtoms\n\n", "missing box bounds");
   EXPECT_THROW((void)read_lammps_data((scratch() / "nope.data.gz").string()), DataFileError);
-}
-
-TEST(MeshLammpsData, BaselineSettledPacking) {
-  const std::filesystem::path f = "/work/shared/anchors/dem-baseline/data/settled_N10000.data.gz";
-  if (!std::filesystem::exists(f)) GTEST_SKIP() << "baseline packing not present";
-  const Packing p = read_lammps_data(f.string());
-  ASSERT_EQ(p.size(), 10000u);
-  ASSERT_TRUE(p.has_velocities);
-  const double R_T = 450e-6;
-  double zmax = 0, vmax = 0;
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    EXPECT_NEAR(p.diameter_m[i], 45e-6, 1e-12);
-    EXPECT_EQ(p.density_kg_per_m3[i], 2500.0);
-    // settled grains: inside the tube (a 64-gon whose faces are tangent to R_T, tube.stl) and
-    // above the floor, overlaps far below a micron
-    double wall_gap = 1.0;
-    for (int k = 0; k < 64; ++k) {
-      const double th = 2 * 3.14159265358979323846 * k / 64;
-      wall_gap = std::min(
-          wall_gap, R_T - (p.position_m[i].x * std::cos(th) + p.position_m[i].y * std::sin(th)));
-    }
-    EXPECT_GT(wall_gap, 0.5 * p.diameter_m[i] - 1e-7);
-    EXPECT_GT(p.position_m[i].z, 0.5 * p.diameter_m[i] - 1e-7);
-    zmax = std::max(zmax, p.position_m[i].z);
-    vmax = std::max(vmax, norm(p.velocity_m_per_s[i]));
-  }
-  // bed height about 0.22 L_T (README of the baseline); its top grain a bit above
-  EXPECT_GT(zmax, 0.2 * 6.533e-3);
-  EXPECT_LT(zmax, 0.3 * 6.533e-3);
-  std::printf("[data] N=%zu top z=%.4e m, max |v|=%.3e m/s\n", p.size(), zmax, vmax);
 }
 
 }  // namespace

@@ -5,7 +5,9 @@
 // the cylinder overlap exceeds the deepest mesh overlap by r (1 - cos dphi), between 0 (face
 // centre) and the sagitta r (1 - cos(pi/n)) (vertical edge). Near a vertical edge (concave seen
 // from inside) the sphere touches both neighbouring facets: both face contacts are real and kept;
-// the edge itself never adds a contact. Also: the builders reproduce the baseline's STL files.
+// the edge itself never adds a contact. Also: the builders' tube, bottom and cap survive an STL
+// round trip with their patch and edge structure (the comparison with the LIGGGHTS baseline's own
+// STL files is the optional `anchor` test, mesh_anchor_test.cpp).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -27,7 +29,6 @@ constexpr double kD = 45e-6, kA = 0.5 * kD, kSkin = 0.1 * kD;
 constexpr double kRT = 10 * kD;         // tube radius [m]
 constexpr double kLT = 6.533101045e-3;  // tube length [m]
 constexpr int kNseg = 64, kNz = 36;
-const std::filesystem::path kAnchor = "/work/shared/anchors/dem-baseline/meshes";
 
 TEST(MeshTube, FaceContactsAreTheExactPolygonAndWithinTheSagittaOfTheCylinder) {
   TriangleMeshWall wall(tube(kRT, 0.0, kLT, kNseg, kNz));
@@ -116,20 +117,25 @@ void expect_same_triangles(const TriangleList& a, const TriangleList& b, double 
   EXPECT_LE(worst, tol);
 }
 
-TEST(MeshTube, BuildersReproduceTheBaselineStlFiles) {
-  if (!std::filesystem::exists(kAnchor / "tube.stl")) GTEST_SKIP() << "anchor meshes not present";
-  // 9 significant digits in the files: ~5e-13 m at these sizes
-  expect_same_triangles(read_stl(kAnchor / "tube.stl"), tube(kRT, 0.0, kLT, kNseg, kNz), 2e-12);
-  expect_same_triangles(read_stl(kAnchor / "bottom.stl"),
-                        disk(kRT / std::cos(kPi / kNseg) * 1.02, 0.0, kNseg, 4), 2e-12);
-  expect_same_triangles(read_stl(kAnchor / "cap.stl"),
-                        hemispherical_cap({0, 0, 0}, 0.98 * kRT, kNseg, 16), 2e-12);
-  TriangleMeshWall t(read_stl(kAnchor / "tube.stl"));
-  EXPECT_EQ(t.info().n_triangles, 4608u);
-  EXPECT_EQ(t.info().n_patches, 64u);
-  TriangleMeshWall b(read_stl(kAnchor / "bottom.stl"));
+TEST(MeshTube, BuiltMeshesSurviveAnStlRoundTripWithTheirPatchesAndEdges) {
+  // the scene's meshes as the baseline generator makes them (tube.stl, bottom.stl, cap.stl),
+  // written as ASCII STL (17 significant digits) and read back bitwise
+  const auto dir = std::filesystem::path(FOCUSJET_BINARY_DIR) / "test-scratch" / "mesh_tube_stl";
+  std::filesystem::create_directories(dir);
+  const TriangleList tb = tube(kRT, 0.0, kLT, kNseg, kNz);
+  const TriangleList bt = disk(kRT / std::cos(kPi / kNseg) * 1.02, 0.0, kNseg, 4);
+  const TriangleList cp = hemispherical_cap({0, 0, 0}, 0.98 * kRT, kNseg, 16);
+  for (const auto& [name, tris] : {std::pair{"tube", &tb}, {"bottom", &bt}, {"cap", &cp}}) {
+    const std::string f = (dir / (std::string(name) + ".stl")).string();
+    write_stl_ascii(f, *tris, name);
+    expect_same_triangles(read_stl(f), *tris, 0.0);
+  }
+  TriangleMeshWall t(read_stl((dir / "tube.stl").string()));
+  EXPECT_EQ(t.info().n_triangles, 2u * kNseg * kNz);               // 4608, as tube.stl
+  EXPECT_EQ(t.info().n_patches, static_cast<std::size_t>(kNseg));  // one patch per facet strip
+  TriangleMeshWall b(read_stl((dir / "bottom.stl").string()));
   EXPECT_EQ(b.info().n_patches, 1u);
-  EXPECT_EQ(b.info().n_active_edges, 64u);  // only the rim
+  EXPECT_EQ(b.info().n_active_edges, static_cast<std::size_t>(kNseg));  // only the rim
 }
 
 TEST(MeshTube, RoundBottomIsWithinItsFacetSagittaOfTheSphere) {
