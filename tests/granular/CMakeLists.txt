@@ -11,3 +11,6 @@ if(TARGET focusjet)
   add_dependencies(granular_chung_ooi_tests focusjet)
   add_dependencies(granular_converge_tests focusjet)
 endif()
+# Golden trajectory hashes of a small bench scene (recorded constants, 1 and 2 threads).
+focusjet_add_gtest(NAME granular_golden_tests SOURCES golden_test.cpp LABELS regression
+                   TIMEOUT 120)
