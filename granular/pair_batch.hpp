@@ -87,6 +87,10 @@ struct Batch {
 /// sjkr cohesion; kE: with the energy bookkeeping (elastic energy, the dissipation increments
 /// and the history they need; false: only what the forces and springs need, which are bitwise
 /// the same either way, since no force depends on the bookkeeping). dt_s: time step.
+/// One function of about 170 lines, longer than the others on purpose: its body is the single
+/// `omp simd` lane loop, and a split into several loops or calls would spill every lane's
+/// intermediate values (geometry, normal, tangential, rolling and cohesion parts) to memory
+/// between them.
 template <bool kRoll, bool kCoh, bool kE = true>
 [[gnu::always_inline]] inline void batch_lanes_impl(Batch& b, double dt_s) {
   const int n = b.n;
