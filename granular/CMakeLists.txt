@@ -1,4 +1,4 @@
-add_library(focusjet_granular STATIC module.cpp system.cpp forces.cpp pair_batch.cpp
+add_library(focusjet_granular STATIC module.cpp build.cpp system.cpp restart.cpp forces.cpp pair_batch.cpp
                                      integrate_simd.cpp)
 target_link_libraries(focusjet_granular PUBLIC focusjet_common OpenMP::OpenMP_CXX)
 # focusjet converge runs granular/plot_converge.py from the source tree for its PNG

@@ -234,9 +234,6 @@ class System {
   }
   double range_ext_m = 0;  ///< how far beyond touch a contact may hold (JKR neck)
   double wall_skin_m = 0;
-  // per-thread force buffers (unused since session 2: the pair loop writes forces directly and
-  // queues cross-block reactions in `pending`; kept for source compatibility)
-  std::vector<std::vector<Vec3>> buf_f, buf_t;
   /// reactions queued by thread u for the block of thread b: pending[u * threads + b]
   std::vector<std::vector<PendingForce>> pending;
   /// per thread, the wall forces and torques of its grains that an earlier block may hold a

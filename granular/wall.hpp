@@ -7,9 +7,9 @@
 // step to step for the same geometric feature. Coplanar triangles of one flat patch share one id,
 // so history carries across them (a sphere rolling over a split plane feels an analytic plane).
 //
-// FROZEN interface (do not change after 20:00 UTC): granular/mesh codes against it. Session 2
-// added one virtual with a default (translation_m), session 3 two (the candidate cache), so every
-// existing wall keeps compiling.
+// Stable interface: granular/mesh codes against it. Every virtual beyond contacts() and name()
+// has a default (a fixed wall without a candidate cache or distance bound), so a wall implements
+// only what it can offer.
 //
 // Near-wall list: the engine queries a wall only for the grains found within reach of it at the
 // last list build (built with the neighbour list, same skin). A wall that reports its rigid
@@ -60,7 +60,7 @@ class Wall {
   /// (the default): unknown motion, the wall is queried by every grain on every step.
   virtual std::optional<Vec3> translation_m() const { return std::nullopt; }
 
-  /// Candidate cache (session 3; optional, for walls with many features such as meshes).
+  /// Candidate cache (optional, for walls with many features such as meshes).
   /// candidates() appends opaque feature-candidate ids (a mesh: triangles) that can touch a
   /// sphere of radius_m whose centre lies within reach_skin_m - skin_m of centre_m, and returns
   /// true; contacts_cached() with those ids then returns exactly what contacts() would (same hits,
@@ -81,7 +81,7 @@ class Wall {
     (void)n_cand;
     contacts(centre_m, radius_m, skin_m, out);
   }
-  /// Distance bound of a candidate cache (session 6; optional): B [m] such that, for the wall in
+  /// Distance bound of a candidate cache (optional): B [m] such that, for the wall in
   /// its current position and any centre c, every hit of contacts_cached(c, ...) with these
   /// candidates lies at distance radius - overlap >= B - |c - centre_m - dT| from c, dT the
   /// wall's translation from now until then (B is a lower bound of a 1-Lipschitz distance). The
