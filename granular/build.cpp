@@ -115,9 +115,9 @@ std::unique_ptr<System> build_system(const Record& cfg) {
 void check_initial_overlaps(const Record& cfg, const System& s) {
   const double lim = cfg.real("granular.max_initial_overlap_fraction");
   if (s.steps > 0) return;  // a restart continues from a valid state
-  for (std::size_t i = 0; i + 1 < s.nb_start.size(); ++i)
-    for (std::size_t k = s.nb_start[i]; k < s.nb_start[i + 1]; ++k) {
-      const std::size_t j = s.nb_j[k];
+  for (std::size_t i = 0; i + 1 < s.nb.start.size(); ++i)
+    for (std::size_t k = s.nb.start[i]; k < s.nb.start[i + 1]; ++k) {
+      const std::size_t j = s.nb.j[k];
       const double d = s.p.r_m[i] + s.p.r_m[j] - norm(s.p.x_m[i] - s.p.x_m[j]);
       const double R = s.p.r_m[i] * s.p.r_m[j] / (s.p.r_m[i] + s.p.r_m[j]);
       if (d > lim * R)

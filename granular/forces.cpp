@@ -99,7 +99,7 @@ constexpr std::size_t kGroupShift = 6, kGroupRows = std::size_t{1} << kGroupShif
 // entries, active contacts (~17 entries: ~20 with the energy bookkeeping, ~15 without),
 // near-wall entries (~2: most are skipped by the wall-gap test) and grains with wall history
 // (~120: queries, kernel and slots); thread t's block ends at the group boundary nearest to
-// the share s_0 + ... + s_t of the total (System::balance_share; equal shares when it is
+// the share s_0 + ... + s_t of the total (ThreadBlocks::balance_share; equal shares when it is
 // empty). Balance::time sets the shares from each thread's measured speed (weight per busy
 // second, smoothed over steps), as LAMMPS's `balance ... weight time` does for domains: the
 // two vCPUs of a shared machine can run at speeds that differ by up to 30 % and drift. The
@@ -139,7 +139,7 @@ struct ForceEval {
   const bool by_time, clocked;
   Clock::time_point t_mark;  ///< (section times: thread 0 after each phase)
   /// this evaluation's group weights (those the threads took after their loops in the last one,
-  /// System::group_weight, or weighed in cut_blocks if there are none) and the next one's
+  /// ThreadBlocks::group_weight, or weighed in cut_blocks if there are none) and the next one's
   std::vector<std::uint64_t>& gw;
   std::vector<std::uint64_t>& gw_next;
   const bool weighed;
@@ -149,16 +149,16 @@ struct ForceEval {
   /// The estimated work of group q from its rows, list entries, active contacts, near-wall
   /// entries and grains with wall contacts.
   std::uint64_t weigh(std::size_t q) const {
-    const std::uint8_t* const on_c = s.nb_on.data();
+    const std::uint8_t* const on_c = s.nb.on.data();
     const std::uint8_t* const won_c = s.wall_on.data();
-    const std::size_t* const nbs = s.nb_start.data();
+    const std::size_t* const nbs = s.nb.start.data();
     const std::size_t r0 = q * kGroupRows, r1 = std::min(n, r0 + kGroupRows);
     std::uint64_t c = 0;
     for (std::size_t k = nbs[r0]; k < nbs[r1]; ++k) c += on_c[k];
     std::uint64_t wc = 0;
     for (std::size_t k = r0; k < r1; ++k) wc += won_c[k];
     return kRowWeight * (r1 - r0) + (nbs[r1] - nbs[r0]) + kContactWeight * c +
-           kWallWeight * (s.near_start[r1] - s.near_start[r0]) + kWallContactWeight * wc;
+           kWallWeight * (s.near.start[r1] - s.near.start[r0]) + kWallContactWeight * wc;
   }
   /// Thread 0 adds the time since the last mark to a timer section.
   void mark(int t, const char* section) {
@@ -179,7 +179,7 @@ ForceEval::ForceEval(System& sys, bool kick_after)
       T(sys.force_threads()),
       TS(static_cast<std::size_t>(T)),
       dt(sys.prm.dt_s),
-      ext(sys.range_ext_m),
+      ext(sys.nb.range_ext_m),
       track(sys.prm.energy_tracking || !kick_after),
       ng((n + kGroupRows - 1) / kGroupRows),
       gdis(track ? ng : 0),
@@ -187,26 +187,26 @@ ForceEval::ForceEval(System& sys, bool kick_after)
       lanes(TS, 0),
       skips(TS, 0),
       use_cand(sys.candidates_valid()),
-      gap_skip(sys.prm.wall_gap_skip && sys.near_gap_m.size() == sys.near_w.size() &&
-               sys.x_gap.size() == n && sys.wall_ref_m.size() == sys.walls.size()),
+      gap_skip(sys.prm.wall_gap_skip && sys.near.gap_m.size() == sys.near.w.size() &&
+               sys.near.x_gap.size() == n && sys.near.wall_ref_m.size() == sys.walls.size()),
       wall_move(sys.walls.size(), std::numeric_limits<double>::infinity()),
       busy(TS, 0.0),
       block_work(TS, 0),
       by_time(sys.prm.balance == Balance::time && T > 1),
       clocked(sys.timers != nullptr || by_time),
       t_mark(Clock::now()),
-      gw(sys.group_weight[sys.weight_buf]),
-      gw_next(sys.group_weight[sys.weight_buf ^ 1]),
+      gw(sys.team.group_weight[sys.team.weight_buf]),
+      gw_next(sys.team.group_weight[sys.team.weight_buf ^ 1]),
       weighed(gw.size() == ng),
       share_prefix(TS + 1, 0.0),
       loops_done(TS) {
   if (gap_skip)
     for (std::size_t w = 0; w < s.walls.size(); ++w)
-      if (s.wall_ref_m[w])
+      if (s.near.wall_ref_m[w])
         if (const std::optional<Vec3> tr = s.walls[w]->translation_m())
-          wall_move[w] = norm(*tr - *s.wall_ref_m[w]);
-  if (s.pending.size() < TS * TS) s.pending.resize(TS * TS);
-  if (s.wall_forces.size() < TS) s.wall_forces.resize(TS);
+          wall_move[w] = norm(*tr - *s.near.wall_ref_m[w]);
+  if (s.team.pending.size() < TS * TS) s.team.pending.resize(TS * TS);
+  if (s.team.wall_forces.size() < TS) s.team.wall_forces.resize(TS);
   if (T > 1) {
     if (!weighed) gw.assign(ng, 0);
     gw_next.resize(ng);
@@ -214,21 +214,21 @@ ForceEval::ForceEval(System& sys, bool kick_after)
     gw.clear();
     gw_next.clear();
   }
-  const bool shares_set = s.balance_share.size() == TS;
+  const bool shares_set = s.team.balance_share.size() == TS;
   for (std::size_t b = 0; b < TS; ++b)
     share_prefix[b + 1] =
-        share_prefix[b] + (shares_set ? s.balance_share[b] : 1.0 / static_cast<double>(TS));
-  s.blocks.assign(TS + 1, 0);
-  s.n_blocks = 0;
+        share_prefix[b] + (shares_set ? s.team.balance_share[b] : 1.0 / static_cast<double>(TS));
+  s.team.blocks.assign(TS + 1, 0);
+  s.team.n_blocks = 0;
   for (auto& f : loops_done) f.store(0, std::memory_order_relaxed);
 }
 
 void ForceEval::merge_into_system() {
-  if (T > 1) s.weight_buf ^= 1;
+  if (T > 1) s.team.weight_buf ^= 1;
   if (by_time) s.update_balance(busy, block_work);
   if (s.timers) {
-    if (s.thread_busy_s.size() < busy.size()) s.thread_busy_s.resize(busy.size(), 0.0);
-    for (std::size_t t = 0; t < busy.size(); ++t) s.thread_busy_s[t] += busy[t];
+    if (s.team.busy_s.size() < busy.size()) s.team.busy_s.resize(busy.size(), 0.0);
+    for (std::size_t t = 0; t < busy.size(); ++t) s.team.busy_s[t] += busy[t];
   }
   if (track) {
     for (const auto& d : gdis) s.dissipated += d;
@@ -237,7 +237,7 @@ void ForceEval::merge_into_system() {
     s.energy_exact = false;
   }
   for (std::int64_t c : lanes) s.batched_lanes += c;
-  for (std::int64_t c : skips) s.wall_skips += c;
+  for (std::int64_t c : skips) s.near.skips += c;
   if (overflow)
     throw RunRefused("a grain touches more than " + std::to_string(WallSlots::kCapacity) +
                      " wall features at once (WallSlots::kCapacity); the wall mesh is too fine "
@@ -264,8 +264,8 @@ class BlockPass {
         TT(omp_get_num_threads()),  // (<= T if the runtime gives fewer)
         tt(static_cast<std::size_t>(t)),
         TTs(static_cast<std::size_t>(TT)),
-        pend(s.pending.data() + tt * e.TS),
-        on(s.nb_on.data()),
+        pend(s.team.pending.data() + tt * e.TS),
+        on(s.nb.on.data()),
         rc(TTs + 1, e.n) {
     for (std::size_t u = 0; u < TTs; ++u) pend[u].clear();
     rc[0] = 0;
@@ -331,7 +331,7 @@ class BlockPass {
 
   /// Walls: the grains of the near-wall list in this block. A grain's wall forces are summed
   /// apart and added after all its pair reactions: now, unless an earlier block may hold a
-  /// reaction on it (its slot is within System::nb_reach of the block's first row); then after
+  /// reaction on it (its slot is within NeighbourList::reach of the block's first row); then after
   /// those, in merge_reactions.
   void wall_pass() {
     d_ = Dissipation{};
@@ -339,10 +339,10 @@ class BlockPass {
     gd_ = e_.gwdis.data();
     std::vector<WallHit> hits;
     std::vector<WallContact> old;
-    std::vector<PendingForce>& wadd = s.wall_forces[tt];
+    std::vector<PendingForce>& wadd = s.team.wall_forces[tt];
     wadd.clear();
-    const auto ngrains = static_cast<std::ptrdiff_t>(s.near_grains.size());
-    const std::uint32_t* const ngr = s.near_grains.data();
+    const auto ngrains = static_cast<std::ptrdiff_t>(s.near.grains.size());
+    const std::uint32_t* const ngr = s.near.grains.data();
     const std::ptrdiff_t g0 =
         std::lower_bound(ngr, ngr + ngrains, static_cast<std::uint32_t>(i0)) - ngr;
     const std::ptrdiff_t g1 =
@@ -383,8 +383,8 @@ class BlockPass {
     const auto add_queued = [&](const std::vector<PendingForce>& queue) {
       for (const PendingForce& q : queue) add_force(q.j, q.f_N, q.t_Nm);
     };
-    for (std::size_t u = tt; u-- > 0;) add_queued(s.pending[u * e_.TS + tt]);
-    add_queued(s.wall_forces[tt]);
+    for (std::size_t u = tt; u-- > 0;) add_queued(s.team.pending[u * e_.TS + tt]);
+    add_queued(s.team.wall_forces[tt]);
     e_.mark(t, "pair reactions");
   }
 
@@ -401,9 +401,9 @@ class BlockPass {
   void record_block() {
     if (!e_.gw_next.empty())
       for (std::size_t q = i0 >> kGroupShift; q * kGroupRows < i1; ++q) e_.gw_next[q] = e_.weigh(q);
-    s.blocks[tt] = i0;
-    if (t == TT - 1) s.blocks[TTs] = i1;
-    if (t == 0) s.n_blocks = TT;
+    s.team.blocks[tt] = i0;
+    if (t == TT - 1) s.team.blocks[TTs] = i1;
+    if (t == 0) s.team.n_blocks = TT;
     if (e_.clocked)  // this thread's busy time (without the waits at the barrier and the end)
       e_.busy[tt] = std::chrono::duration<double>(t_work_ - t_enter).count() +
                     std::chrono::duration<double>(Clock::now() - t_resume_).count();
@@ -441,8 +441,8 @@ class BlockPass {
   FJ_DEM_INLINE void scalar_entry(std::size_t i, std::size_t k) {
     const double dt = e_.dt;
     dis_row(i);
-    const std::size_t j = s.nb_j[k];
-    ContactState& st = s.nb_hist[k];
+    const std::size_t j = s.nb.j[k];
+    ContactState& st = s.nb.hist[k];
     const Vec3 xi = P.x_m[i];
     const double ri = P.r_m[i];
     const Vec3 dx = xi - P.x_m[j];
@@ -483,12 +483,12 @@ class BlockPass {
   // skipped without reading their history), visit(k, j, dx, d2, rj) in reverse list order.
   template <class Visit>
   FJ_DEM_INLINE void row_entries(std::size_t i, Visit&& visit) {
-    const std::size_t* const nbs = s.nb_start.data();
+    const std::size_t* const nbs = s.nb.start.data();
     const double ext = e_.ext;
     const Vec3 xi = P.x_m[i];
     const double ri = P.r_m[i];
     for (std::size_t k = nbs[i + 1]; k-- > nbs[i];) {
-      const std::size_t j = s.nb_j[k];
+      const std::size_t j = s.nb.j[k];
       const Vec3 dx = xi - P.x_m[j];
       const double rj = P.r_m[j];
       const double cut = ri + rj + ext;
@@ -523,9 +523,9 @@ class BlockPass {
   FJ_DEM_INLINE void candidate_entries(Visit& visit) {
     const double ext = e_.ext;
     const bool track = e_.track;
-    const std::uint32_t* const ck = s.cand_k.data();
-    const std::uint32_t* const ci = s.cand_i.data();
-    const std::uint32_t* const ce = ci + s.cand_i.size();
+    const std::uint32_t* const ck = s.nb.cand_k.data();
+    const std::uint32_t* const ci = s.nb.cand_i.data();
+    const std::uint32_t* const ce = ci + s.nb.cand_i.size();
     const std::size_t c0 =
         static_cast<std::size_t>(std::lower_bound(ci, ce, static_cast<std::uint32_t>(i0)) - ci);
     const std::size_t c1 =
@@ -537,7 +537,7 @@ class BlockPass {
       const std::size_t m = std::min(kChunk, c_end - c0), cb = c_end - m;
       c_end = cb;
       for (std::size_t q = 0; q < m; ++q) {
-        const std::size_t c = cb + q, i = ci[c], k = ck[c], j = s.nb_j[k];
+        const std::size_t c = cb + q, i = ci[c], k = ck[c], j = s.nb.j[k];
         const Vec3 dx = P.x_m[i] - P.x_m[j];
         const double cut = P.r_m[i] + P.r_m[j] + ext;
         pass[q] = static_cast<std::uint8_t>((norm2(dx) >= cut * cut ? 0 : 1) | on[k]);
@@ -556,14 +556,14 @@ class BlockPass {
       for (std::size_t q = ns; q-- > 0;) {
         if (q >= kAhead) {
           const char* h =
-              reinterpret_cast<const char*>(s.nb_hist.data() + ck[cb + sel[q - kAhead]]);
+              reinterpret_cast<const char*>(s.nb.hist.data() + ck[cb + sel[q - kAhead]]);
           __builtin_prefetch(h);  // (the springs: the first cache line)
           if (track) __builtin_prefetch(h + sizeof(ContactState) - 1);
         }
         const std::size_t c = cb + sel[q];
         const std::size_t i = ci[c], k = ck[c];
         if (P.lost[i]) continue;
-        const std::size_t j = s.nb_j[k];
+        const std::size_t j = s.nb.j[k];
         const Vec3 dx = P.x_m[i] - P.x_m[j];
         const double rj = P.r_m[j];
         visit(i, k, j, dx, norm2(dx), rj);
@@ -580,7 +580,7 @@ class BlockPass {
   // The vectorised path: the filter fills a structure-of-arrays batch, evaluated by the
   // vectorised kernel (pair_batch.hpp) and committed in list order (bitwise the scalar loop).
   // kE: with the energy bookkeeping; without it only the springs and the active flag are read
-  // and written (the first cache line of the history and nb_on), the forces bitwise the same.
+  // and written (the first cache line of the history and nb.on), the forces bitwise the same.
   template <bool kE>
   void batched_rows() {
     static thread_local Batch b;  // (a few kB per thread, kept)
@@ -611,7 +611,7 @@ class BlockPass {
     b.k[l] = static_cast<std::uint32_t>(k);
     b.i[l] = static_cast<std::uint32_t>(i);
     b.j[l] = static_cast<std::uint32_t>(j);
-    const ContactState& st = s.nb_hist[k];
+    const ContactState& st = s.nb.hist[k];
     // (a radius unknown since a format-1 restart matters only to the bookkeeping)
     if constexpr (kE)
       b.special[l] = (P.lost[j] || (st.flags & ContactState::kRadiusUnknown)) ? 1 : 0;
@@ -637,7 +637,7 @@ class BlockPass {
     b.wjy[l] = wj.y;
     b.wjz[l] = wj.z;
     if (!single_mat) b.set_material(l, s.material_pair(mati, P.mat[j]));
-    // (nb_on[k] is the active flag: System::sync_active)
+    // (nb.on[k] is the active flag: System::sync_active)
     if constexpr (kE)
       b.act[l] = (st.flags & ContactState::kActive) ? 1.0 : 0.0;
     else
@@ -672,7 +672,7 @@ class BlockPass {
         scalar_entry(i, k);
         continue;
       }
-      ContactState& st = s.nb_hist[k];
+      ContactState& st = s.nb.hist[k];
       if constexpr (kE) dis_row(i);
       st.shear_m = {b.sx[l], b.sy[l], b.sz[l]};
       if constexpr (kRoll<M>) st.roll_torque_Nm = {b.rx[l], b.ry[l], b.rz[l]};
@@ -707,14 +707,14 @@ class BlockPass {
   }
 
   // The wall-gap skip of grain i (no wall history): no listed wall's candidate can reach it
-  // (near_gap_m), so the queries would find no overlapping hit and its forces and (empty) slots
+  // (near.gap_m), so the queries would find no overlapping hit and its forces and (empty) slots
   // stay as they are.
   bool walls_out_of_reach(std::size_t i) const {
-    const std::uint32_t q0 = s.near_start[i], q1 = s.near_start[i + 1];
-    const double disp = norm(P.x_m[i] - s.x_gap[i]), lim = P.r_m[i] + s.cand_eps_m();
+    const std::uint32_t q0 = s.near.start[i], q1 = s.near.start[i + 1];
+    const double disp = norm(P.x_m[i] - s.near.x_gap[i]), lim = P.r_m[i] + s.cand_eps_m();
     bool far = true;
     for (std::uint32_t q = q0; q < q1 && far; ++q)
-      far = s.near_gap_m[q] - e_.wall_move[s.near_w[q]] - disp >= lim;
+      far = s.near.gap_m[q] - e_.wall_move[s.near.w[q]] - disp >= lim;
     return far;
   }
 
@@ -724,7 +724,7 @@ class BlockPass {
   void wall_grain(std::size_t i, std::vector<WallHit>& hits, std::vector<WallContact>& old,
                   std::vector<PendingForce>& wadd) {
     const double dt = e_.dt;
-    const std::uint32_t q0 = s.near_start[i], q1 = s.near_start[i + 1];
+    const std::uint32_t q0 = s.near.start[i], q1 = s.near.start[i + 1];
     Vec3 f{}, tq{};  // (this grain's wall forces and torques)
     bool touched = false;
     // the old contacts (usually none or one) are copied out; the new ones are written in place
@@ -735,14 +735,14 @@ class BlockPass {
     const Vec3 xi = P.x_m[i];
     const double ri = P.r_m[i];
     for (std::uint32_t q = q0; q < q1; ++q) {
-      const std::uint32_t w = s.near_w[q];
+      const std::uint32_t w = s.near.w[q];
       hits.clear();
-      if (s.near_cached[q])
-        s.walls[w]->contacts_cached(xi, ri, s.wall_skin_m,
-                                    s.near_cand.data() + s.near_cand_start[q],
-                                    s.near_cand_start[q + 1] - s.near_cand_start[q], hits);
+      if (s.near.cached[q])
+        s.walls[w]->contacts_cached(xi, ri, s.near.skin_m,
+                                    s.near.cand.data() + s.near.cand_start[q],
+                                    s.near.cand_start[q + 1] - s.near.cand_start[q], hits);
       else
-        s.walls[w]->contacts(xi, ri, s.wall_skin_m, hits);
+        s.walls[w]->contacts(xi, ri, s.near.skin_m, hits);
       for (const WallHit& hit : hits) {
         ContactState st;
         for (std::size_t k = 0; k < old.size(); ++k)
@@ -782,19 +782,19 @@ class BlockPass {
     if (e_.gap_skip && n_now == 0) {
       // no contact now: the distance bounds from here, for the skip of the next steps
       for (std::uint32_t q = q0; q < q1; ++q)
-        if (s.near_cached[q])
-          s.near_gap_m[q] = s.walls[s.near_w[q]]->candidates_distance_bound(
-                                xi, s.near_cand.data() + s.near_cand_start[q],
-                                s.near_cand_start[q + 1] - s.near_cand_start[q]) -
-                            e_.wall_move[s.near_w[q]];
-      s.x_gap[i] = xi;
+        if (s.near.cached[q])
+          s.near.gap_m[q] = s.walls[s.near.w[q]]->candidates_distance_bound(
+                                xi, s.near.cand.data() + s.near.cand_start[q],
+                                s.near.cand_start[q + 1] - s.near.cand_start[q]) -
+                            e_.wall_move[s.near.w[q]];
+      s.near.x_gap[i] = xi;
     }
     // clear the slots that were freed (a restart file and readers see zeros past n)
     for (int k = n_now; k < slots.n; ++k) slots.c[k] = WallContact{};
     slots.n = n_now;
     s.wall_on[i] = n_now > 0 ? 1 : 0;
     if (touched) {
-      if (i0 > 0 && i < i0 + s.nb_reach) {  // (an earlier block may hold a reaction on i)
+      if (i0 > 0 && i < i0 + s.nb.reach) {  // (an earlier block may hold a reaction on i)
         wadd.push_back({static_cast<std::uint32_t>(i), f, tq});
       } else {
         add_force(i, f, tq);
@@ -810,7 +810,7 @@ class BlockPass {
   const int TT;
   const std::size_t tt, TTs;
   std::vector<PendingForce>* const pend;  ///< this thread's queues, one per block
-  std::uint8_t* const on;                 ///< System::nb_on
+  std::uint8_t* const on;                 ///< NeighbourList::on
   std::vector<std::size_t> rc;            ///< rc[b]: the first row of block b (rc[TT] = n)
   std::size_t i0 = 0, i1 = 0;
   std::uint64_t my_work_ = 0;
@@ -864,12 +864,6 @@ const std::map<std::string, ForceFn>& table() {
 ForceFn find_model(const std::string& name) {
   auto it = table().find(name);
   return it == table().end() ? nullptr : it->second;
-}
-
-std::vector<std::string> model_names() {
-  std::vector<std::string> v;
-  for (const auto& [k, f] : table()) v.push_back(k);
-  return v;
 }
 
 }  // namespace fj::dem

@@ -96,11 +96,11 @@ class ImpactProbe {
 
  private:
   bool find_first(const System& s) {
-    for (std::size_t i = 0; i + 1 < s.nb_start.size(); ++i)
-      for (std::size_t k = s.nb_start[i]; k < s.nb_start[i + 1]; ++k)
-        if (s.nb_hist[k].flags & ContactState::kActive) {
-          a_ = std::min(s.p.id[i], s.p.id[s.nb_j[k]]);
-          b_ = std::max(s.p.id[i], s.p.id[s.nb_j[k]]);
+    for (std::size_t i = 0; i + 1 < s.nb.start.size(); ++i)
+      for (std::size_t k = s.nb.start[i]; k < s.nb.start[i + 1]; ++k)
+        if (s.nb.hist[k].flags & ContactState::kActive) {
+          a_ = std::min(s.p.id[i], s.p.id[s.nb.j[k]]);
+          b_ = std::max(s.p.id[i], s.p.id[s.nb.j[k]]);
           wall_ = -1;
           const Vec3 d = s.p.x_m[s.index_of(a_)] - s.p.x_m[s.index_of(b_)];
           n_ = d / norm(d);

@@ -139,10 +139,10 @@ void System::save(const std::filesystem::path& file) const {
     put_vec(os, p.I_kg_m2);
     put_vec(os, p.mat);
     put_vec(os, p.lost);
-    put_vec(os, nb_start);
-    put_vec(os, nb_j);
-    put_vec(os, nb_hist);
-    put_vec(os, x_ref);
+    put_vec(os, nb.start);
+    put_vec(os, nb.j);
+    put_vec(os, nb.hist);
+    put_vec(os, nb.x_ref);
     put_vec(os, wall_hist);
     put_vec(os, lost_ids);
   });
@@ -205,22 +205,22 @@ void System::load(const std::filesystem::path& file) {
   get_vec(is, p.I_kg_m2);
   get_vec(is, p.mat);
   get_vec(is, p.lost);
-  get_vec(is, nb_start);
-  get_vec(is, nb_j);
+  get_vec(is, nb.start);
+  get_vec(is, nb.j);
   if (v1) {
     std::vector<ContactStateV1> h1;
     get_vec(is, h1);
-    nb_hist.resize(h1.size());
-    for (std::size_t k = 0; k < h1.size(); ++k) nb_hist[k] = from_v1(h1[k]);
+    nb.hist.resize(h1.size());
+    for (std::size_t k = 0; k < h1.size(); ++k) nb.hist[k] = from_v1(h1[k]);
   } else if (v2) {
     std::vector<ContactStateV2> h2;
     get_vec(is, h2);
-    nb_hist.resize(h2.size());
-    for (std::size_t k = 0; k < h2.size(); ++k) nb_hist[k] = from_v2(h2[k]);
+    nb.hist.resize(h2.size());
+    for (std::size_t k = 0; k < h2.size(); ++k) nb.hist[k] = from_v2(h2[k]);
   } else {
-    get_vec(is, nb_hist);
+    get_vec(is, nb.hist);
   }
-  get_vec(is, x_ref);
+  get_vec(is, nb.x_ref);
   if (v1) {
     std::vector<WallSlotsV1> w1;
     get_vec(is, w1);
@@ -244,7 +244,7 @@ void System::load(const std::filesystem::path& file) {
   }
   get_vec(is, lost_ids);
   sync_active();
-  near_valid = false;
+  near.valid = false;
   restored_ = true;
 }
 

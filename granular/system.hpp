@@ -97,7 +97,7 @@ struct SystemParams {
   /// touch before the grains have moved by more than a sixteenth of the skin (false: it tests
   /// every entry every step; the forces are the same bitwise either way).
   bool candidate_list = true;
-  /// Wall-gap skip (System::near_gap_m): a grain without wall history skips the wall queries while
+  /// Wall-gap skip (NearWallList::gap_m): a grain without wall history skips the wall queries while
   /// its listed walls' candidates are provably out of reach (false: it queries them every step;
   /// the forces are the same bitwise either way).
   bool wall_gap_skip = true;
@@ -129,6 +129,90 @@ struct PendingForce {
   Vec3 f_N, t_Nm;
 };
 
+/// The half neighbour list (CSR over rows i, entries j > i in slot order), the pair history
+/// aligned with its entries, and the candidate entries of the pair loop.
+struct NeighbourList {
+  std::vector<std::size_t> start;  ///< row i: entries [start[i], start[i + 1])
+  std::vector<std::uint32_t> j;    ///< per entry: the other grain's slot
+  std::vector<ContactState> hist;  ///< per entry: the pair's contact history
+  /// per entry: 1 if hist is active (a compact mirror, so the force loops skip far pairs without
+  /// reading their history; re-synced by System::sync_active on rebuilds, restarts and whenever
+  /// the sizes disagree)
+  std::vector<std::uint8_t> on;
+  std::vector<Vec3> x_ref;  ///< positions at the last build [m]
+  std::size_t reach = 0;    ///< the largest j - i of the entries (i, j) [slots] (by sync_active)
+  double range_ext_m = 0;   ///< how far beyond touch a contact may hold (JKR neck) [m]
+  // Candidate entries of the pair loop: the entries (k, in list order, with their rows i) whose
+  // gap at the list build, |x_ref_i - x_ref_j| - (r_i + r_j + range_ext), is at most
+  // cand_tau_m, plus the entries active when the candidates were taken. Since a gap shrinks by
+  // at most twice the largest displacement since the build (dmax), an entry left out cannot
+  // touch (nor become active) while 2 dmax + System::cand_eps_m() <= cand_tau_m: the pair loop
+  // then visits only the candidates and skips the rest without reading their positions. These
+  // are entries the distance filter rejects anyway, so the forces are bitwise those of the full
+  // list.
+  std::vector<std::uint32_t> cand_k, cand_i;
+  double cand_tau_m = -1;   ///< < 0: no candidate list (the pair loop filters every entry) [m]
+  double cand_bound_m = 0;  ///< dmax when the candidates were taken [m]
+  std::int64_t cand_builds = 0;
+};
+
+/// The near-wall list (CSR over slots: the walls, in increasing index, each grain queries); a
+/// superset of the walls a grain can touch until the next refresh, so it never changes a force.
+struct NearWallList {
+  std::vector<std::uint32_t> start,
+      w;                    ///< grain i: entries q in [start[i], start[i + 1]), wall w[q]
+  std::vector<Vec3> x_ref;  ///< positions at the build [m]
+  std::vector<std::optional<Vec3>> wall_ref_m;  ///< wall translations at the build [m]
+  std::vector<std::uint32_t> grains;            ///< slots that list a wall or hold wall history
+  // candidate cache of the entries q (aligned with w): cached[q] = 1 if the wall gave candidates
+  // (Wall::candidates), which are cand[cand_start[q] .. cand_start[q + 1]); queried by
+  // Wall::contacts_cached (the same hits as contacts())
+  std::vector<std::uint8_t> cached;
+  std::vector<std::uint32_t> cand_start, cand;
+  /// per entry q of grain i: Wall::candidates_distance_bound of its candidates at x_gap[i], less
+  /// the wall's translation since the build (wall_ref_m) then [m] (-inf: no bound). Every hit of
+  /// the entry's wall with those candidates lies at least gap_m[q] - |x - x_gap[i]| - |wall
+  /// translation since the build| from the centre x, so while that exceeds the radius (by
+  /// System::cand_eps_m()) none overlaps. Taken at the build and again after each query of a
+  /// grain that found no contact (the grains the skip can apply to).
+  std::vector<double> gap_m;
+  std::vector<Vec3> x_gap;  ///< positions where gap_m was taken [m]
+  double skin_m = 0;        ///< the skin of the wall queries [m]
+  bool valid = false;
+  std::int64_t builds = 0;  ///< builds (with rebuilds and on wall motion)
+  std::int64_t skips = 0;   ///< grain wall queries skipped by the wall-gap bound
+};
+
+/// The threads' row blocks of the force loop, their queues and their balance (forces.cpp).
+struct ThreadBlocks {
+  /// reactions queued by thread u for the block of thread b: pending[u * threads + b]
+  std::vector<std::vector<PendingForce>> pending;
+  /// per thread, the wall forces and torques of its grains that an earlier block may hold a
+  /// reaction on (NeighbourList::reach), added after those reactions
+  std::vector<std::vector<PendingForce>> wall_forces;
+  /// Per thread, its share of the estimated work of the row blocks (sum 1; empty: equal shares).
+  /// Balance::time updates it after every force evaluation of a step (System::update_balance);
+  /// Balance::work leaves it as set. Where it cuts the blocks changes no result.
+  std::vector<double> balance_share;
+  /// The row blocks of the last force evaluation, thread t: [blocks[t], blocks[t + 1]) for t <
+  /// n_blocks; System::step gives each thread the same grains (no cache line changes core).
+  std::vector<std::size_t> blocks;
+  int n_blocks = 0;
+  /// The estimated work of each 64-row group (the weights that cut the row blocks), double
+  /// buffered: each force evaluation cuts by group_weight[weight_buf] and has every thread weigh
+  /// its own groups into the other buffer after its loops (from the contacts and wall contacts it
+  /// has just found), so the next one needs no pass and no barrier to weigh them. The list
+  /// builds clear both: the lists changed, and they are weighed afresh. (Weights cut the blocks
+  /// only; they change no result.)
+  std::vector<std::uint64_t> group_weight[2];
+  int weight_buf = 0;
+  /// with timers: per thread, the time spent in the force regions up to its end barrier [s] (the
+  /// load balance of the row blocks: max / mean)
+  std::vector<double> busy_s;
+  /// per thread: the slots of the grains that left the domain in this step (System::step)
+  std::vector<std::vector<std::uint32_t>> leaving;
+};
+
 class System;
 /// Pair and wall forces; kick: then the second half kick of velocity Verlet, in the same
 /// parallel region (System::step).
@@ -136,7 +220,6 @@ using ForceFn = void (*)(System&, bool kick);
 /// The registry of instantiated contact models: name -> force routine. Names:
 /// "hertz/mindlin/<none|epsd2|epsd>/<none|sjkr|jkr>".
 ForceFn find_model(const std::string& name);
-std::vector<std::string> model_names();
 
 class System {
  public:
@@ -179,7 +262,9 @@ class System {
   ContactProps props(std::size_t i, std::size_t j) const;
   ContactProps wall_props(std::size_t i, int wall_material) const;
 
-  // --- data (public for the templated force routines and probes)
+  // --- state. What probes, protocols and run kinds read (protocols also set prm, the walls'
+  // motion and the clock between stages): parameters, materials, grains, walls, clock, counters
+  // and energy sums.
   SystemParams prm;
   std::vector<Material> materials;
   Particles p;
@@ -192,103 +277,37 @@ class System {
   /// kept by restarts: a restart without it cannot be continued with it)
   bool energy_exact = true;
   Timers* timers = nullptr;  ///< optional section timers
-  /// with timers: per thread, the time spent in the force regions up to its end barrier [s] (the
-  /// load balance of the row blocks: max / mean)
-  std::vector<double> thread_busy_s;
-  int threads = 1;  ///< OpenMP threads used (fixed at init)
+  int threads = 1;           ///< OpenMP threads used (fixed at init)
 
-  // neighbour list (half list, CSR over rows i, j > i in slot order) and aligned pair history
-  std::vector<std::size_t> nb_start;
-  std::vector<std::uint32_t> nb_j;
-  std::vector<ContactState> nb_hist;
-  std::vector<Vec3> x_ref;  ///< positions at the last build
-  std::vector<WallSlots> wall_hist;
-  // compact mirrors of the active flags, so the force loops skip far pairs and wall-free grains
-  // without reading their (large) history: nb_on[k] = nb_hist[k] active, wall_on[i] = 1 if
-  // wall_hist[i] may hold a contact (conservative). Re-synced from the histories by
-  // sync_active(), called on rebuilds, restarts and whenever the sizes disagree.
-  std::vector<std::uint8_t> nb_on, wall_on;
-  /// the largest j - i of the list's entries (i, j) [slots] (by sync_active)
-  std::size_t nb_reach = 0;
-  /// Re-syncs nb_on / wall_on from the histories (and drops the candidate list below).
+  // --- the engine's working state: written by the list builds (system.cpp), the force routines
+  // (forces.cpp) and restarts (restart.cpp); read by the contact probes (probe.hpp) and by
+  // diagnostics
+  NeighbourList nb;                  ///< the pair contacts' list and history
+  std::vector<WallSlots> wall_hist;  ///< per slot: its wall contacts' history
+  /// per slot: 1 if wall_hist may hold a contact (conservative; a compact mirror, so the force
+  /// loops skip wall-free grains without reading their history; sync_active)
+  std::vector<std::uint8_t> wall_on;
+  NearWallList near;               ///< the walls each grain queries
+  ThreadBlocks team;               ///< the threads' row blocks and queues
+  std::int64_t batched_lanes = 0;  ///< pair contacts evaluated by the vectorised kernel
+  int grain_material = -1;  ///< the material of every grain, -1 if mixed (set by sync_active)
+
+  /// Re-syncs nb.on / wall_on from the histories (and drops the candidate list).
   void sync_active();
-  // Candidate entries of the pair loop: the list entries (k, in list order, with their rows i)
-  // whose gap at the list build, |x_ref_i - x_ref_j| - (r_i + r_j + range_ext), is at most
-  // cand_tau_m, plus the entries active when the candidates were taken. Since a gap shrinks by
-  // at most twice the largest displacement since the build (dmax), an entry left out cannot
-  // touch (nor become active) while 2 dmax + cand_eps_m() <= cand_tau_m: the pair loop then
-  // visits only the candidates and skips the rest without reading their positions. These are
-  // entries the distance filter rejects anyway, so the forces are bitwise those of the full list.
-  std::vector<std::uint32_t> cand_k, cand_i;
-  double cand_tau_m = -1;    ///< < 0: no candidate list (the pair loop filters every entry)
-  double disp_bound_m = -1;  ///< dmax [m] of the current force evaluation (step()); < 0: unknown
-  std::int64_t cand_builds = 0;
-  double cand_bound_m = 0;  ///< dmax when the candidates were taken
   /// Safety margin of the candidate test [m], far above the roundoff of the gaps.
   double cand_eps_m() const { return 1e-6 * prm.skin_m; }
-  /// Takes the candidates for threshold tau_m from x_ref and the active flags.
+  /// Takes the candidates for threshold tau_m from nb.x_ref and the active flags.
   void build_candidates(double tau_m);
   /// True if the current force evaluation may visit only the candidates.
   bool candidates_valid() const {
-    return disp_bound_m >= 0 && cand_tau_m >= 2.0 * disp_bound_m + cand_eps_m();
+    return disp_bound_m_ >= 0 && nb.cand_tau_m >= 2.0 * disp_bound_m_ + cand_eps_m();
   }
-  double range_ext_m = 0;  ///< how far beyond touch a contact may hold (JKR neck)
-  double wall_skin_m = 0;
-  /// reactions queued by thread u for the block of thread b: pending[u * threads + b]
-  std::vector<std::vector<PendingForce>> pending;
-  /// per thread, the wall forces and torques of its grains that an earlier block may hold a
-  /// reaction on (System::nb_reach), added after those reactions
-  std::vector<std::vector<PendingForce>> wall_forces;
-  /// Per thread, its share of the estimated work of the row blocks (sum 1; empty: equal shares).
-  /// Balance::time updates it after every force evaluation of a step; Balance::work leaves it as
-  /// set. Where it cuts the blocks changes no result.
-  std::vector<double> balance_share;
-  /// Balance::time: moves balance_share a tenth of the way toward the shares that would have
-  /// given the threads equal busy times in the force region (busy_s, without its waits), each
-  /// thread's speed taken as its block's weight per busy second. (The step's first region, kick
-  /// and drift, is left out: its work goes with the rows, not the weights, and the force region
-  /// is four to five times longer, so balancing it alone wastes least.)
+  /// Balance::time: moves team.balance_share a tenth of the way toward the shares that would
+  /// have given the threads equal busy times in the force region (busy_s, without its waits),
+  /// each thread's speed taken as its block's weight per busy second. (The step's first region,
+  /// kick and drift, is left out: its work goes with the rows, not the weights, and the force
+  /// region is four to five times longer, so balancing it alone wastes least.)
   void update_balance(const std::vector<double>& busy_s, const std::vector<std::uint64_t>& work);
-  /// The row blocks of the last force evaluation, thread t: [blocks[t], blocks[t + 1]) for t <
-  /// n_blocks; System::step gives each thread the same grains (no cache line changes core).
-  std::vector<std::size_t> blocks;
-  int n_blocks = 0;
-  /// The estimated work of each 64-row group (the weights that cut the row blocks), double
-  /// buffered: each force evaluation cuts by group_weight[weight_buf] and has every thread weigh
-  /// its own groups into the other buffer after its loops (from the contacts and wall contacts it
-  /// has just found), so the next one needs no pass and no barrier to weigh them. rebuild() and
-  /// build_near_walls() clear both: the lists changed, and they are weighed afresh. (Weights cut
-  /// the blocks only; they change no result.)
-  std::vector<std::uint64_t> group_weight[2];
-  int weight_buf = 0;
-  ForceFn forces = nullptr;
-  // near-wall list (CSR over slots: the walls, in increasing index, each grain queries); a
-  // superset of the walls a grain can touch until the next refresh, so it never changes a force
-  std::vector<std::uint32_t> near_start, near_w;
-  std::vector<Vec3> x_near;                     ///< positions at the near-wall list build
-  std::vector<std::optional<Vec3>> wall_ref_m;  ///< wall translations at that build
-  std::vector<std::uint32_t> near_grains;       ///< slots that list a wall or hold wall history
-  // candidate cache of the near-wall list entries q (aligned with near_w): near_cached[q] = 1 if
-  // the wall gave candidates (Wall::candidates), which are near_cand[near_cand_start[q] ..
-  // near_cand_start[q + 1]); queried by Wall::contacts_cached (the same hits as contacts())
-  std::vector<std::uint8_t> near_cached;
-  std::vector<std::uint32_t> near_cand_start, near_cand;
-  /// per near-wall entry q of grain i: Wall::candidates_distance_bound of its candidates at
-  /// x_gap[i], less the wall's translation since the near-wall build (wall_ref_m) then [m] (-inf:
-  /// no bound). Every hit of the entry's wall with those candidates lies at least near_gap_m[q] -
-  /// |x - x_gap[i]| - |wall translation since the build| from the centre x, so while that exceeds
-  /// the radius (by cand_eps_m()) none overlaps. Taken at the build and again after each query of
-  /// a grain that found no contact (the grains the skip can apply to).
-  std::vector<double> near_gap_m;
-  std::vector<Vec3> x_gap;      ///< positions where near_gap_m was taken [m]
-  std::int64_t wall_skips = 0;  ///< grain wall queries skipped by the wall-gap bound
-  bool near_valid = false;
-  std::int64_t near_builds = 0;    ///< near-wall list builds (with rebuilds and on wall motion)
-  std::int64_t batched_lanes = 0;  ///< pair contacts evaluated by the vectorised kernel
-  int grain_material = -1;  ///< the material of every grain, -1 if mixed (set by sync_active)
-  /// per thread: the slots of the grains that left the domain in this step (System::step)
-  std::vector<std::vector<std::uint32_t>> leaving;
-
   void rebuild();
   /// Builds the near-wall list from the current positions and wall translations.
   void build_near_walls();
@@ -308,6 +327,8 @@ class System {
   void replay_walls();
   bool restored_ = false, replayed_ = false;
   double loaded_dt_s_ = 0;
+  ForceFn forces_ = nullptr;  ///< the force routine of prm.model
+  double disp_bound_m_ = -1;  ///< dmax [m] of the current force evaluation (step()); < 0: unknown
   std::vector<MaterialPair> table_;
   int nmat_ = 0;
 };

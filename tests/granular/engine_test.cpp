@@ -259,11 +259,11 @@ TEST(GranularRestart, TwoNStepsEqualNPlusRestartPlusNBitwise) {
     return std::memcmp(vx, vy, sizeof(vx)) == 0 && std::memcmp(sx, sy, sizeof(sx)) == 0 &&
            x.flags == y.flags;
   };
-  ASSERT_EQ(a->nb_hist.size(), b->nb_hist.size());
+  ASSERT_EQ(a->nb.hist.size(), b->nb.hist.size());
   std::size_t differ = 0, viscous = 0;
-  for (std::size_t k = 0; k < a->nb_hist.size(); ++k) {
-    differ += same_state(a->nb_hist[k], b->nb_hist[k]) ? 0 : 1;
-    viscous += norm2(a->nb_hist[k].fdt_prev_N) > 0 ? 1 : 0;
+  for (std::size_t k = 0; k < a->nb.hist.size(); ++k) {
+    differ += same_state(a->nb.hist[k], b->nb.hist[k]) ? 0 : 1;
+    viscous += norm2(a->nb.hist[k].fdt_prev_N) > 0 ? 1 : 0;
   }
   ASSERT_EQ(a->wall_hist.size(), b->wall_hist.size());
   for (std::size_t i = 0; i < a->wall_hist.size(); ++i) {
@@ -306,7 +306,7 @@ TEST(GranularRestart, FormatOneFilesStillLoadAndContinue) {
   a2->p = Particles{};
   a2->wall_hist.clear();
   a2->load(file_a);
-  for (auto& h : a2->nb_hist) h.fdt_prev_N = Vec3{};
+  for (auto& h : a2->nb.hist) h.fdt_prev_N = Vec3{};
   for (auto& w : a2->wall_hist)
     for (auto& c : w.c) c.s.fdt_prev_N = Vec3{};
   a2->init();
@@ -482,7 +482,7 @@ TEST(GranularRestart, FormatTwoFilesStillLoadAndContinue) {
     s->wall_hist.clear();
     s->load(f);
     if (zero_fdt) {
-      for (auto& h : s->nb_hist) h.fdt_prev_N = Vec3{};
+      for (auto& h : s->nb.hist) h.fdt_prev_N = Vec3{};
       for (auto& w : s->wall_hist)
         for (auto& c : w.c) c.s.fdt_prev_N = Vec3{};
     }
@@ -909,7 +909,7 @@ TEST(GranularThreads, BitwiseForAnyBlockCut) {
       omp_set_num_threads(threads);
       auto s = mixed_box(model, 2);
       s->prm.balance = bal;
-      s->balance_share = std::move(shares);
+      s->team.balance_share = std::move(shares);
       s->init();
       s->run(300);
       return s;
@@ -922,15 +922,15 @@ TEST(GranularThreads, BitwiseForAnyBlockCut) {
     // reactions from both earlier blocks
     const auto n3 = run(3, Balance::work, {0.45, 0.05, 0.5});
     SCOPED_TRACE(model);
-    ASSERT_EQ(lo->blocks.size(), 3u);
-    ASSERT_EQ(hi->blocks.size(), 3u);
-    ASSERT_EQ(n3->blocks.size(), 4u);
-    EXPECT_GT(n3->blocks[2], n3->blocks[1]);
-    EXPECT_LE(n3->blocks[2] - n3->blocks[1], 128u);
-    EXPECT_LT(lo->blocks[1] + ref->p.size() / 4, hi->blocks[1]);  // (the cuts differ)
+    ASSERT_EQ(lo->team.blocks.size(), 3u);
+    ASSERT_EQ(hi->team.blocks.size(), 3u);
+    ASSERT_EQ(n3->team.blocks.size(), 4u);
+    EXPECT_GT(n3->team.blocks[2], n3->team.blocks[1]);
+    EXPECT_LE(n3->team.blocks[2] - n3->team.blocks[1], 128u);
+    EXPECT_LT(lo->team.blocks[1] + ref->p.size() / 4, hi->team.blocks[1]);  // (the cuts differ)
     EXPECT_EQ(t3->threads, 3);
-    ASSERT_EQ(tm->balance_share.size(), 2u);  // (the measured shares were taken)
-    EXPECT_NEAR(tm->balance_share[0] + tm->balance_share[1], 1.0, 1e-12);
+    ASSERT_EQ(tm->team.balance_share.size(), 2u);  // (the measured shares were taken)
+    EXPECT_NEAR(tm->team.balance_share[0] + tm->team.balance_share[1], 1.0, 1e-12);
     EXPECT_GT(ref->rebuilds, 0);
     EXPECT_GT(ref->dissipated.sliding, 0.0);
     EXPECT_GT(ref->dissipated.cohesion + ref->dissipated.normal_damping, 0.0);
@@ -944,7 +944,7 @@ TEST(GranularThreads, BitwiseForAnyBlockCut) {
 }
 
 // The group weights a force evaluation leaves for the next one (each thread weighs its own
-// groups after its loops, System::group_weight) are those a fresh weighing of the same state
+// groups after its loops, ThreadBlocks::group_weight) are those a fresh weighing of the same state
 // gives: 2 and 3 threads, after steps with rebuilds and contacts that form and end; and a rebuild
 // clears them.
 TEST(GranularThreads, CarriedGroupWeightsEqualAFreshWeighing) {
@@ -956,21 +956,21 @@ TEST(GranularThreads, CarriedGroupWeightsEqualAFreshWeighing) {
     s->run(150);
     SCOPED_TRACE(threads);
     ASSERT_GT(s->rebuilds, 0);
-    const std::vector<std::uint64_t> carried = s->group_weight[s->weight_buf];
+    const std::vector<std::uint64_t> carried = s->team.group_weight[s->team.weight_buf];
     ASSERT_EQ(carried.size(), (s->p.size() + 63) / 64);
     // the same state weighed afresh: the next evaluation (no step between) finds no weights,
     // weighs every group before its loops into the buffer it cuts by, then swaps the buffers
-    for (auto& gw : s->group_weight) gw.clear();
-    const int buf = s->weight_buf;
+    for (auto& gw : s->team.group_weight) gw.clear();
+    const int buf = s->team.weight_buf;
     s->compute_forces();
-    EXPECT_EQ(s->weight_buf, buf ^ 1);
-    EXPECT_EQ(s->group_weight[buf], carried);
-    EXPECT_EQ(s->group_weight[buf ^ 1], carried);  // (what it left: its contacts are the same)
+    EXPECT_EQ(s->team.weight_buf, buf ^ 1);
+    EXPECT_EQ(s->team.group_weight[buf], carried);
+    EXPECT_EQ(s->team.group_weight[buf ^ 1], carried);  // (what it left: its contacts are the same)
     std::uint64_t total = 0;
     for (std::uint64_t w : carried) total += w;
     EXPECT_GT(total, 6u * s->p.size());  // (more than the rows: list entries and contacts)
     s->rebuild();
-    EXPECT_TRUE(s->group_weight[0].empty() && s->group_weight[1].empty());
+    EXPECT_TRUE(s->team.group_weight[0].empty() && s->team.group_weight[1].empty());
   }
   omp_set_num_threads(nmax);
 }
@@ -980,18 +980,18 @@ TEST(GranularThreads, CarriedGroupWeightsEqualAFreshWeighing) {
 TEST(GranularThreads, TimeBalanceMovesTheSharesTowardEqualBusyTimes) {
   System s(SystemParams{});
   s.update_balance({1.0, 0.5}, {100, 100});  // thread 1 twice as fast: shares -> 1/3, 2/3
-  ASSERT_EQ(s.balance_share.size(), 2u);
-  EXPECT_DOUBLE_EQ(s.balance_share[0], 0.5 + 0.1 * (1.0 / 3.0 - 0.5));
-  EXPECT_DOUBLE_EQ(s.balance_share[1], 0.5 + 0.1 * (2.0 / 3.0 - 0.5));
+  ASSERT_EQ(s.team.balance_share.size(), 2u);
+  EXPECT_DOUBLE_EQ(s.team.balance_share[0], 0.5 + 0.1 * (1.0 / 3.0 - 0.5));
+  EXPECT_DOUBLE_EQ(s.team.balance_share[1], 0.5 + 0.1 * (2.0 / 3.0 - 0.5));
   for (int k = 0; k < 200; ++k) s.update_balance({1.0, 0.5}, {100, 100});
-  EXPECT_NEAR(s.balance_share[0], 1.0 / 3.0, 1e-9);
+  EXPECT_NEAR(s.team.balance_share[0], 1.0 / 3.0, 1e-9);
   // with those shares the blocks hold 50 and 100 weight units in equal times: they stay
   for (int k = 0; k < 50; ++k) s.update_balance({1.0, 1.0}, {50, 100});
-  EXPECT_NEAR(s.balance_share[0], 1.0 / 3.0, 1e-9);
-  const std::vector<double> before = s.balance_share;
+  EXPECT_NEAR(s.team.balance_share[0], 1.0 / 3.0, 1e-9);
+  const std::vector<double> before = s.team.balance_share;
   s.update_balance({1.0, 0.0}, {100, 100});  // no time measured: nothing learnt
   s.update_balance({1.0, 1.0}, {100, 0});    // an empty block: nothing learnt
-  EXPECT_EQ(s.balance_share, before);
+  EXPECT_EQ(s.team.balance_share, before);
 }
 
 TEST(GranularBatched, BitwiseTheScalarKernel) {
@@ -1007,10 +1007,10 @@ TEST(GranularBatched, BitwiseTheScalarKernel) {
       const auto a = run(true), b = run(false);
       SCOPED_TRACE(std::string(model) + " threads " + std::to_string(threads));
       expect_same_motion(*a, *b);
-      ASSERT_EQ(a->nb_hist.size(), b->nb_hist.size());
+      ASSERT_EQ(a->nb.hist.size(), b->nb.hist.size());
       std::size_t differ = 0;  // field by field (the padding after flags is not state)
-      for (std::size_t k = 0; k < a->nb_hist.size(); ++k) {
-        const ContactState &x = a->nb_hist[k], &y = b->nb_hist[k];
+      for (std::size_t k = 0; k < a->nb.hist.size(); ++k) {
+        const ContactState &x = a->nb.hist[k], &y = b->nb.hist[k];
         const double fx[] = {
             x.shear_m.x,        x.shear_m.y,        x.shear_m.z,   x.roll_torque_Nm.x,
             x.roll_torque_Nm.y, x.roll_torque_Nm.z, x.u_coh_J,     x.f_coh_prev_N,
@@ -1061,9 +1061,9 @@ TEST(GranularCandidates, BitwiseTheFullListFilter) {
         s->init();
         for (int k = 0; k < 1500; ++k) {
           s->step();
-          if (cand && s->cand_tau_m >= 0 && !s->nb_j.empty())
-            least_fraction = std::min(least_fraction, static_cast<double>(s->cand_k.size()) /
-                                                          static_cast<double>(s->nb_j.size()));
+          if (cand && s->nb.cand_tau_m >= 0 && !s->nb.j.empty())
+            least_fraction = std::min(least_fraction, static_cast<double>(s->nb.cand_k.size()) /
+                                                          static_cast<double>(s->nb.j.size()));
         }
         return s;
       };
@@ -1072,8 +1072,8 @@ TEST(GranularCandidates, BitwiseTheFullListFilter) {
       expect_same_motion(*a, *b);
       EXPECT_EQ(std::memcmp(&a->dissipated, &b->dissipated, sizeof(Dissipation)), 0);
       EXPECT_GT(a->rebuilds, 2);
-      EXPECT_GT(a->cand_builds, a->rebuilds);  // retaken between list builds
-      EXPECT_EQ(b->cand_builds, 0);
+      EXPECT_GT(a->nb.cand_builds, a->rebuilds);  // retaken between list builds
+      EXPECT_EQ(b->nb.cand_builds, 0);
       EXPECT_LT(least_fraction, 0.8);  // entries were skipped
       EXPECT_GT(a->n_contacts(), 0u);
     }
@@ -1296,13 +1296,13 @@ TEST(GranularEnergyTracking, OffGivesBitwiseTheSameTrajectoriesAndSprings) {
       const auto a = run(true), b = run(false);
       SCOPED_TRACE(std::string(model) + " threads " + std::to_string(threads));
       expect_same_motion(*a, *b);
-      ASSERT_EQ(a->nb_hist.size(), b->nb_hist.size());
+      ASSERT_EQ(a->nb.hist.size(), b->nb.hist.size());
       std::size_t differ = 0, active = 0;
-      for (std::size_t k = 0; k < a->nb_hist.size(); ++k) {
-        const ContactState &x = a->nb_hist[k], &y = b->nb_hist[k];
+      for (std::size_t k = 0; k < a->nb.hist.size(); ++k) {
+        const ContactState &x = a->nb.hist[k], &y = b->nb.hist[k];
         const bool on_x = x.flags & ContactState::kActive, on_y = y.flags & ContactState::kActive;
         active += on_x ? 1 : 0;
-        if (on_x != on_y || a->nb_on[k] != b->nb_on[k] ||
+        if (on_x != on_y || a->nb.on[k] != b->nb.on[k] ||
             std::memcmp(&x.shear_m, &y.shear_m, sizeof(Vec3)) != 0 ||
             std::memcmp(&x.roll_torque_Nm, &y.roll_torque_Nm, sizeof(Vec3)) != 0)
           ++differ;

@@ -156,7 +156,7 @@ TEST(GranularGolden, BenchSceneHashesAtOneAndTwoThreads) {
       ASSERT_GE(s->p.size(), System::kMinParallel);
       s->run(kSteps);
       EXPECT_EQ(s->threads, threads);
-      EXPECT_EQ(s->n_blocks, threads);
+      EXPECT_EQ(s->team.n_blocks, threads);
       // the run exercised what the hashes are to guard
       EXPECT_GT(s->rebuilds, 0);
       EXPECT_GT(s->n_contacts(), s->p.size() / 4);

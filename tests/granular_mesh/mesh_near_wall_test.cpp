@@ -73,7 +73,7 @@ BoxRun run_box(bool mesh_walls, bool near, double lid_v_m_per_s, int steps, doub
   }
   s.init();
   BoxRun r;
-  r.listed = s.near_w.size();
+  r.listed = s.near.w.size();
   for (int k = 0; k < steps; ++k) {
     s.step();
     std::size_t c = 0;
@@ -84,8 +84,8 @@ BoxRun run_box(bool mesh_walls, bool near, double lid_v_m_per_s, int steps, doub
   r.v = s.p.v_m_per_s;
   r.w = s.p.w_rad_s;
   r.rebuilds = s.rebuilds;
-  r.near_builds = s.near_builds;
-  r.wall_skips = s.wall_skips;
+  r.near_builds = s.near.builds;
+  r.wall_skips = s.near.skips;
   r.n = s.p.size();
   r.n_walls = s.walls.size();
   return r;
