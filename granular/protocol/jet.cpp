@@ -14,6 +14,8 @@
 
 #include "common/error.hpp"
 #include "granular/mesh/lammps_data.hpp"
+#include "granular/module.hpp"
+#include "granular/protocol/lattice_fill.hpp"
 #include "granular/protocol/util.hpp"
 #include "granular/walls.hpp"
 
@@ -41,7 +43,119 @@ void from_json_sched(const json& a, MotionSchedule& s) {
                           g[7].get<bool>()});
 }
 
+/// Refuses a fill that cannot settle below the rim even at random close packing.
+void check_fits_below_rim(const JetConfig& C) {
+  const double h = densest_bed_height_m(C.n_particles, C.diameter_m, C.tube_diameter_m);
+  if (h > C.tube_length_m)
+    throw RunRefused(std::to_string(C.n_particles) + " grains of " + fmt(C.diameter_m) +
+                     " m fill the tube to at least " + fmt(h) +
+                     " m even at random close packing (0.64), above its rim at " +
+                     fmt(C.tube_length_m) + " m (granular_jet.tube_length_m): raise it");
+}
+
+/// tip_trajectory.csv: the tip history relative to the tube (the figures read it): t, z_tip, the
+/// fastest axial grain, t U0 / R_T, the tip's velocity / U0 and Eq. 2's V_jet over [0, t] / U0.
+void write_tip_history(const std::filesystem::path& file, const JetResults& res, double R_T,
+                       double U0) {
+  atomic_write(file, [&](std::ostream& os) {
+    os << std::setprecision(10)
+       << "# jet tip relative to the tube (see docs/granular_jet.md), t from the stop; "
+          "tip_velocity_tube_frame_over_U0: mean v_z of the tip's grains / U0; "
+          "vjet_to_t_over_U0: (z_tip(t) - z_tip(0)) / t / U0 (Eq. 2 over [0, t])\n"
+          "t_s,z_tip_m,axial_max_vz_m_per_s,t_U0_over_R,tip_velocity_tube_frame_over_U0,"
+          "vjet_to_t_over_U0\n";
+    for (std::size_t k = 0; k < res.t_s.size(); ++k) {
+      os << res.t_s[k] << ',' << res.tip_z_m[k] << ',' << res.tip_vz_max_m_per_s[k] << ','
+         << res.t_s[k] * U0 / R_T << ',' << res.tip_vz_m_per_s[k] / U0 << ',';
+      if (res.t_s[k] > 0) os << (res.tip_z_m[k] - res.tip_z_m[0]) / res.t_s[k] / U0;
+      os << '\n';
+    }
+  });
+}
+
 }  // namespace
+
+double densest_bed_height_m(int n, double d, double D_T) {
+  return static_cast<double>(n) * d * d * d / (6 * 0.64 * 0.25 * D_T * D_T);
+}
+
+double JetConfig::impact_time_s() const {
+  return std::max(measurement_time_s, matched_window_s());
+}
+
+std::string stage_checkpoint_name(const std::string& stage) {
+  const auto& n = JetProtocol::stage_names();
+  const auto it = std::find(n.begin(), n.end(), stage);
+  if (it == n.end()) throw std::invalid_argument("no jet protocol stage named '" + stage + "'");
+  return std::to_string(it - n.begin() + 1) + "_" + stage + ".restart";
+}
+
+std::filesystem::path stage_checkpoint(const std::filesystem::path& run_dir,
+                                       const std::string& stage) {
+  return run_dir / "checkpoints" / stage_checkpoint_name(stage);
+}
+
+std::filesystem::path prepared_checkpoint(const std::filesystem::path& run_dir) {
+  return stage_checkpoint(run_dir, "withdraw");
+}
+
+double jet_rayleigh_time_s(const JetConfig& c, double E) {
+  Material m = c.material;
+  if (E > 0) m.youngs_modulus_Pa = E;
+  return rayleigh_time_s(m, 0.5 * c.diameter_m);
+}
+
+double jet_rayleigh_time_s(const Case& c) {
+  return rayleigh_time_s(material_from(c, "granular.", "glass"),
+                         0.5 * c.real("granular.particle_diameter_m"));
+}
+
+std::vector<StageCost> jet_cost_estimate(const JetConfig& c) {
+  int done = 0;  // stages a checkpoint start skips
+  if (!c.from_checkpoint.empty()) {
+    std::filesystem::path side = c.from_checkpoint;
+    side.replace_extension(".json");
+    std::ifstream is(side);
+    const json j = is ? json::parse(is, nullptr, false) : json();
+    done = j.is_object() && j.contains("stages_done") ? j["stages_done"].get<int>() : 4;
+  }
+  const double dt = c.dt_rayleigh_fraction * jet_rayleigh_time_s(c);
+  const double r = 0.5 * c.diameter_m, Rc = c.cap_radius_over_RT * 0.5 * c.tube_diameter_m;
+  const bool curved = c.meniscus != "flat";
+  auto stage = [&](const std::string& name, double step, double t_min, double t_max) {
+    StageCost s;
+    s.stage = name;
+    s.dt_s = step;
+    s.steps_min = std::ceil(t_min / step);
+    s.steps_max = std::ceil(std::max(t_min, t_max) / step);
+    s.particle_steps_min = s.steps_min * c.n_particles;
+    s.particle_steps_max = s.steps_max * c.n_particles;
+    return s;
+  };
+  std::vector<StageCost> out;
+  if (done < 1) {
+    const double dts = c.dt_rayleigh_fraction * jet_rayleigh_time_s(c, c.settle_youngs_modulus_Pa);
+    out.push_back(c.packing_file.empty()
+                      ? stage("settle", dts, c.settle_min_time_s, c.settle_max_time_s)
+                      : stage("settle", dts, 0, 0));
+  }
+  if (done < 2) {
+    // press: the cap's pole travels about R_c + 2 d from above the bed to the crater's depth
+    const double tp = curved && c.meniscus_method == "press"
+                          ? (Rc + 2 * c.diameter_m) / c.press_speed_m_per_s
+                          : 0.0;
+    out.push_back(stage("meniscus", dt, 0, tp));
+  }
+  if (done < 3) out.push_back(stage("relax", dt, c.relax_min_time_s, c.relax_max_time_s));
+  if (done < 4) {
+    const double tw = curved && c.cap_release == "withdraw"
+                          ? (Rc + 2 * r) / c.withdraw_speed_m_per_s + c.stabilise_time_s
+                          : 0.0;
+    out.push_back(stage("withdraw", dt, tw, tw));
+  }
+  out.push_back(stage("impact", dt, c.impact_time_s(), c.impact_time_s()));
+  return out;
+}
 
 const std::vector<std::string>& JetProtocol::stage_names() {
   static const std::vector<std::string> n = {"settle", "meniscus", "relax", "withdraw", "impact"};
@@ -56,6 +170,12 @@ struct JetProtocol::Impl {
   std::shared_ptr<MotionSchedule> tube_sched = std::make_shared<MotionSchedule>();
   std::shared_ptr<MotionSchedule> cap_sched = std::make_shared<MotionSchedule>();
   double R_T = 0, r = 0, Rc = 0, dt = 0;
+  /// the tube wall of the present system (its rim moves when the settle stage ends)
+  OpenTubeWall* tube_wall = nullptr;
+  /// while a fill settles, the tube extends upward without a rim (a sleeve holding a lattice
+  /// taller than the tube); afterwards its rim is at tube_length_m
+  bool sleeve = false;
+  double fill_top_m = 0;  ///< highest centre of the initial lattice (0: no fill) [m]
   // protocol state (saved in the checkpoint sidecar)
   int stages_done = 0;
   double z_top_m = 0;  // bed top before the meniscus stage
@@ -84,16 +204,23 @@ struct JetProtocol::Impl {
     prm.dt_s = cfg.dt_rayleigh_fraction * rayleigh_time_s(m, r);
     prm.gravity_m_per_s2 = {0, 0, -cfg.gravity_m_per_s2};
     prm.model = model();
+    // the leak detector's box: the tube open at the top, grains in free flight above its rim for
+    // the whole impact stage at up to 20 U0 (in the lab frame the tube itself rises at U0)
     prm.domain_check = true;
-    const double lab_margin =
-        cfg.frame == "lab" ? cfg.U0_m_per_s * cfg.measurement_time_s * 1.5 : 0.0;
-    prm.domain_min_m = {-R_T - 2 * r, -R_T - 2 * r, -4 * r};
-    prm.domain_max_m = {R_T + 2 * r, R_T + 2 * r, cfg.tube_length_m + lab_margin};
+    const double T = cfg.impact_time_s();
+    const double lab_margin = cfg.frame == "lab" ? cfg.U0_m_per_s * T * 1.5 : 0.0;
+    const double flight = 20 * cfg.U0_m_per_s * T + cfg.tube_diameter_m;
+    const double side = R_T + 2 * r + flight;
+    prm.domain_min_m = {-side, -side, -4 * r};
+    prm.domain_max_m = {side, side,
+                        std::max(cfg.tube_length_m, fill_top_m + r) + lab_margin + flight};
     auto s = std::make_unique<System>(prm);
     s->add_material(m);  // 0: grains
     s->add_material(m);  // 1: walls (the baseline gives the walls the grains' material)
-    s->add_wall(std::make_unique<ScheduledWall>(
-        std::make_unique<CylinderWall>(Vec3{0, 0, 0}, Vec3{0, 0, 1}, R_T, Vec3{}, 1), tube_sched));
+    auto tube = std::make_unique<OpenTubeWall>(
+        R_T, sleeve ? std::numeric_limits<double>::infinity() : cfg.tube_length_m, 1);
+    tube_wall = tube.get();
+    s->add_wall(std::make_unique<ScheduledWall>(std::move(tube), tube_sched));
     s->add_wall(std::make_unique<ScheduledWall>(
         std::make_unique<PlaneWall>(Vec3{0, 0, 0}, Vec3{0, 0, 1}, Vec3{}, 1), tube_sched));
     s->add_wall(std::make_unique<ScheduledWall>(
@@ -157,7 +284,7 @@ struct JetProtocol::Impl {
     ScopedTimerOpt t(timers, "checkpoint");
     const auto dir = outdir / "checkpoints";
     std::filesystem::create_directories(dir);
-    const auto f = dir / (std::to_string(stages_done) + "_" + rec.name + ".restart");
+    const auto f = dir / stage_checkpoint_name(rec.name);
     s.save(f);
     auto sidecar = f;
     sidecar.replace_extension(".json");
@@ -207,6 +334,17 @@ struct JetProtocol::Impl {
   /// maximum over all grains, used before, put the crater up to 3 d too high).
   double bed_top(const System& s) const {
     return surface_height_median(s.p.x_m, s.p.r_m, s.p.lost, cfg.diameter_m, R_T) - r;
+  }
+
+  /// Refuses a bed with a grain centre above the tube's rim (it would spill over the open top).
+  void check_below_rim(const System& s, const std::string& what) const {
+    double zmax = -std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < s.p.size(); ++i)
+      if (!s.p.lost[i]) zmax = std::max(zmax, s.p.x_m[i].z);
+    if (zmax > cfg.tube_length_m)
+      throw RunRefused(what + " reaches z = " + fmt(zmax) +
+                       " m (a grain centre), above the tube's open rim at " +
+                       fmt(cfg.tube_length_m) + " m (granular_jet.tube_length_m): raise it");
   }
 
   /// Max overlap of any grain with the cap.
@@ -326,6 +464,7 @@ JetResults JetProtocol::run() {
       if (kept == 0)
         throw RunRefused("no grain of " + C.packing_file + " lies below packing_max_height_m = " +
                          fmt(C.packing_max_height_m) + " m");
+      M.check_below_rim(*sys_, "packing " + C.packing_file);
       sys_->init();
       StageRecord rec;
       rec.name = "settle";
@@ -336,42 +475,31 @@ JetResults JetProtocol::run() {
              " m, scale " + fmt(sc) + ")" + " (rms speed " + fmt(rec.rms_speed_m_per_s) + " m/s)");
       finish_stage(rec);
     } else {
-      sys_ = M.make_system(C.settle_youngs_modulus_Pa);
       // jittered square lattice, layer by layer, inside R_T - r - jitter
-      std::mt19937_64 rng(C.seed);
-      std::uniform_real_distribution<double> u(-1.0, 1.0);
       const double a = C.lattice_spacing_d * C.diameter_m, jit = C.lattice_jitter_d * C.diameter_m;
-      const double rmax = M.R_T - M.r - jit - 1e-3 * M.r;
-      std::vector<std::pair<double, double>> layer;
-      const int nside = static_cast<int>(std::floor(rmax / a));
-      for (int i = -nside; i <= nside; ++i)
-        for (int j = -nside; j <= nside; ++j)
-          if (std::hypot(i * a, j * a) <= rmax) layer.emplace_back(i * a, j * a);
-      if (layer.empty())
+      const LatticeFill fill = lattice_fill(C.n_particles, M.R_T - M.r - jit - 1e-3 * M.r, a, jit,
+                                            M.r + jit + 1e-3 * M.r, C.seed);
+      if (fill.per_layer == 0)
         throw RunRefused("tube of diameter " + fmt(C.tube_diameter_m) +
                          " m is too narrow for grains of " + fmt(C.diameter_m) + " m");
-      for (int n = 0; n < C.n_particles; ++n) {
-        const auto lyr = static_cast<std::size_t>(n) / layer.size();
-        const auto& q = layer[static_cast<std::size_t>(n) % layer.size()];
-        const double z = M.r + jit + 1e-3 * M.r + static_cast<double>(lyr) * a;
-        const double dx = jit * u(rng), dy = jit * u(rng);
-        sys_->add_particle(static_cast<std::uint64_t>(n + 1), {q.first + dx, q.second + dy, z}, {},
-                           {}, M.r, 0);
-      }
-      const double top =
-          M.r + static_cast<double>(C.n_particles / static_cast<int>(layer.size())) * a;
-      if (top > C.tube_length_m)
-        throw RunRefused("the initial lattice of " + std::to_string(C.n_particles) + " grains is " +
-                         fmt(top) + " m tall, above the tube length " + fmt(C.tube_length_m) +
-                         " m");
+      check_fits_below_rim(C);
+      M.fill_top_m = fill.top_centre_m;
+      M.sleeve = true;  // the lattice may stand above the rim until it has settled
+      sys_ = M.make_system(C.settle_youngs_modulus_Pa);
+      for (std::size_t n = 0; n < fill.x_m.size(); ++n)
+        sys_->add_particle(static_cast<std::uint64_t>(n + 1), fill.x_m[n], {}, {}, M.r, 0);
       sys_->init();
       M.info("settle: " + std::to_string(C.n_particles) + " grains on a lattice of " +
-             std::to_string(layer.size()) + " per layer, dt = " + fmt(sys_->prm.dt_s) + " s" +
+             std::to_string(fill.per_layer) + " per layer (" + fmt(fill.top_centre_m) +
+             " m tall), dt = " + fmt(sys_->prm.dt_s) + " s" +
              (C.settle_youngs_modulus_Pa > 0
                   ? " (soft E = " + fmt(C.settle_youngs_modulus_Pa) + " Pa)"
                   : std::string()));
       StageRecord rec = M.run_stage(*sys_, "settle", C.settle_min_time_s, C.settle_max_time_s,
                                     C.settle_rms_speed_m_per_s);
+      M.sleeve = false;  // the tube ends at its rim from now on
+      M.tube_wall->set_rim_height_m(C.tube_length_m);
+      M.check_below_rim(*sys_, "the settled bed");
       if (C.settle_youngs_modulus_Pa > 0 &&
           C.settle_youngs_modulus_Pa != C.material.youngs_modulus_Pa)
         sys_ = M.transfer(*sys_, 0, nullptr);
@@ -582,9 +710,11 @@ JetResults JetProtocol::run() {
     ScopedTimerOpt t(M.timers, "observables");
     relative(S.t_s);
     const Vec3 vw = M.tube_sched->velocity(S.t_s);
-    const TipResult tip = jet_tip(xrel, S.p.lost, C.tip);
+    const TipResult tip = jet_tip(xrel, S.p.lost, C.tip, &S.p.v_m_per_s);
     res.t_s.push_back(static_cast<double>(k) * S.prm.dt_s);
     res.tip_z_m.push_back(tip.found ? tip.z_m : std::numeric_limits<double>::quiet_NaN());
+    res.tip_vz_m_per_s.push_back(tip.found ? tip.vz_m_per_s - vw.z
+                                           : std::numeric_limits<double>::quiet_NaN());
     double vmax = -1e300;
     const double ra2 = C.tip.axis_radius_m * C.tip.axis_radius_m;
     for (std::size_t i = 0; i < S.p.size(); ++i)
@@ -652,13 +782,19 @@ JetResults JetProtocol::run() {
            << '\n';
     });
   };
-  const auto n_imp = static_cast<std::int64_t>(std::ceil(C.measurement_time_s / S.prm.dt_s - 1e-9));
+  // the measurement runs at least to the matched window (the paper's t U0 / R_T)
+  const double t_meas = C.impact_time_s();
+  if (t_meas > C.measurement_time_s)
+    M.info("impact: measuring to the matched window " + fmt(t_meas) + " s (the paper's " +
+           fmt(C.paper_window_s) + " s in its " + fmt(C.paper_tube_diameter_m) +
+           " m tube), past granular_jet.measurement_time_s = " + fmt(C.measurement_time_s) + " s");
+  const auto n_imp = static_cast<std::int64_t>(std::ceil(t_meas / S.prm.dt_s - 1e-9));
   {
     StageRecord rec;
     rec.name = "impact";
     const auto w0 = std::chrono::steady_clock::now();
     std::unique_ptr<Progress> prog;
-    if (M.log) prog = std::make_unique<Progress>(*M.log, "impact", C.measurement_time_s, n_imp);
+    if (M.log) prog = std::make_unique<Progress>(*M.log, "impact", t_meas, n_imp);
     ScopedTimerOpt timer(M.timers, "stage impact");
     for (std::int64_t k = 0; k <= n_imp; ++k) {
       if (k % every == 0 || k == n_imp || (k <= n_early && k % every_early == 0)) sample(k);
@@ -670,7 +806,7 @@ JetResults JetProtocol::run() {
       S.step();
       if (prog) prog->update(k + 1, static_cast<double>(k + 1) * S.prm.dt_s);
     }
-    if (prog) prog->finish(n_imp, C.measurement_time_s);
+    if (prog) prog->finish(n_imp, t_meas);
     rec.ended_by = "time";
     rec.steps = n_imp;
     rec.time_s = static_cast<double>(n_imp) * S.prm.dt_s;
@@ -683,13 +819,7 @@ JetResults JetProtocol::run() {
   res.impact_steps = n_imp;
   // the tip trajectory is written before the derived observables, which may refuse the run (no
   // stress-wave arrival): a refused run keeps the trajectory it measured
-  atomic_write(M.outdir / "tip_trajectory.csv", [&](std::ostream& os) {
-    os << std::setprecision(10)
-       << "# jet tip relative to the tube (see docs/granular_jet.md), t from the stop\n"
-          "t_s,z_tip_m,axial_max_vz_m_per_s\n";
-    for (std::size_t k = 0; k < res.t_s.size(); ++k)
-      os << res.t_s[k] << ',' << res.tip_z_m[k] << ',' << res.tip_vz_max_m_per_s[k] << '\n';
-  });
+  write_tip_history(M.outdir / "tip_trajectory.csv", res, M.R_T, C.U0_m_per_s);
   // ------------------------------------------------------------ derived observables
   // tip: drop samples without a tip (NaN) -- there are none unless every axial grain was lost
   std::vector<double> tt, zz;
@@ -699,6 +829,8 @@ JetResults JetProtocol::run() {
       zz.push_back(res.tip_z_m[k]);
     }
   if (tt.size() < 2) throw RunRefused("the jet tip was not found (no grain near the axis)");
+  res.matched_window_s = C.matched_window_s();
+  res.vjet_matched_m_per_s = vjet_displacement(tt, zz, 0.0, res.matched_window_s);
   res.vjet_m_per_s = vjet_displacement(tt, zz, C.vjet_window_start_s, C.vjet_window_s);
   res.vjet_slope_m_per_s = slope_fit(tt, zz, C.vjet_window_start_s + 0.5 * C.vjet_window_s,
                                      C.vjet_window_start_s + C.vjet_window_s);
@@ -717,7 +849,7 @@ JetResults JetProtocol::run() {
   res.t_arrival_s = first_crossing(res.t_s, top, C.arrival_fraction * bmax);
   if (!(res.t_arrival_s > 0))
     throw RunRefused("the stress wave did not reach the meniscus within the measurement time " +
-                     fmt(C.measurement_time_s) + " s (or the bottom force never rose): run longer");
+                     fmt(t_meas) + " s (or the bottom force never rose): run longer");
   res.slab_arrival_s.assign(static_cast<std::size_t>(res.slabs.n),
                             std::numeric_limits<double>::quiet_NaN());
   std::vector<std::vector<double>> rises(static_cast<std::size_t>(res.slabs.n));

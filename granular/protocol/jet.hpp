@@ -49,6 +49,9 @@ struct JetConfig {
   double dt_rayleigh_fraction = 0.2;
   // geometry
   double tube_diameter_m = 0.9e-3;
+  /// height of the tube's rim above its bottom: the tube is open at the top and grains above the
+  /// rim fly free (schedule_wall.hpp, OpenTubeWall); a lattice fill taller than the tube settles in
+  /// a sleeve that extends the tube upward until the settle stage ends [m]
   double tube_length_m = 6.533e-3;
   double gravity_m_per_s2 = 9.81;
   double U0_m_per_s = 0.767;
@@ -83,6 +86,16 @@ struct JetConfig {
   /// exactly at rest in the falling frame, as the LIGGGHTS deck's `set ... vx 0 vy 0 vz -U0`)
   bool reset_velocities_at_stop = false;
   double measurement_time_s = 3e-3, vjet_window_s = 3e-3, vjet_window_start_s = 0;
+  /// The paper's Eq. 2 window in its real tube of inner diameter paper_tube_diameter_m (the
+  /// case's scene.tube_inner_diameter_m). U0 is the same in both tubes, so the same t U0 / R_T
+  /// is matched_window_s() = paper_window_s x tube_diameter_m / paper_tube_diameter_m in the DEM
+  /// tube; the impact stage runs at least that long (impact_time_s()).
+  double paper_tube_diameter_m = 14.2e-3, paper_window_s = 10e-3;
+  double matched_window_s() const {
+    return paper_window_s * tube_diameter_m / paper_tube_diameter_m;
+  }
+  /// Time the impact stage runs after the stop: max(measurement_time_s, matched_window_s()) [s].
+  double impact_time_s() const;
   TipParams tip;
   double sample_interval_s = 1e-5;
   /// finer sampling over the first early_sampling_time_s after the stop: the bottom slab's force
@@ -104,6 +117,38 @@ struct JetConfig {
 /// Reads the granular.* and granular_jet.* keys (relative paths against the case file's folder).
 JetConfig jet_config_from(const Case& c);
 
+/// The file name of a stage's checkpoint, in <run directory>/checkpoints/.
+std::string stage_checkpoint_name(const std::string& stage);
+/// <run_dir>/checkpoints/<stage_checkpoint_name(stage)>.
+std::filesystem::path stage_checkpoint(const std::filesystem::path& run_dir,
+                                       const std::string& stage);
+/// The prepared bed of a run directory: the checkpoint after the last preparation stage
+/// (withdraw), the state just before the stop; another impact (another H, frame or dt) starts
+/// from it with granular_jet.from_checkpoint.
+std::filesystem::path prepared_checkpoint(const std::filesystem::path& run_dir);
+
+/// Height of n grains of diameter d in a tube of diameter D_T at random close packing (0.64),
+/// a lower bound of the height of any bed they settle into [m].
+double densest_bed_height_m(int n, double diameter_m, double tube_diameter_m);
+
+/// The Rayleigh time of the case's grains (granular.* material, granular.particle_diameter_m);
+/// the impact's step is granular_jet.dt_rayleigh_fraction of it [s].
+double jet_rayleigh_time_s(const Case& c);
+/// The same for a configuration; E > 0 replaces the Young's modulus (the soft settle) [s].
+double jet_rayleigh_time_s(const JetConfig& c, double youngs_modulus_Pa = 0);
+
+/// Estimated cost of one stage of a jet run: its step dt_s and the range of its steps (an
+/// end criterion may stop it anywhere between its minimum and maximum time), and the same in
+/// particle-steps (n_particles x steps; the carved grains are not subtracted).
+struct StageCost {
+  std::string stage;
+  double dt_s = 0, steps_min = 0, steps_max = 0, particle_steps_min = 0, particle_steps_max = 0;
+};
+/// The five stages' costs of a run of c from its start (a packing file: no settle steps; a
+/// from_checkpoint: the stages it skips are left out). n_particles is c.n_particles (the case's
+/// granular.n_particles, also for a packing file).
+std::vector<StageCost> jet_cost_estimate(const JetConfig& c);
+
 /// One finished stage.
 struct StageRecord {
   std::string name, ended_by;  ///< "criterion", "time", "skipped", "loaded", "jammed"...
@@ -115,6 +160,12 @@ struct StageRecord {
 /// Results of the impact stage.
 struct JetResults {
   std::vector<double> t_s, tip_z_m;  ///< tip trajectory relative to the tube, t from the impact
+  /// the tip's velocity relative to the tube: the mean v_z of the grains that form the tip (the
+  /// top_count highest of the connected axial column; NaN where no tip) [m/s]
+  std::vector<double> tip_vz_m_per_s;
+  /// V_jet (Eq. 2, tube frame) over [0, matched_window_s] (JetConfig::matched_window_s) [m/s]
+  double vjet_matched_m_per_s = std::numeric_limits<double>::quiet_NaN();
+  double matched_window_s = 0;
   std::vector<double> tip_vz_max_m_per_s;  ///< fastest axial grain relative to the tube
   Slabs slabs;
   std::vector<std::vector<double>> slab_force_N;  ///< [sample][slab] mean |F_contact|

@@ -56,6 +56,16 @@ void validate(const Case& c) {
       throw c.error("granular_jet.slice_times_s", "a slice time is after the measurement time");
   if (c.real("granular.particle_diameter_m") * 2 > c.real("granular_jet.tube_diameter_m"))
     throw c.error("granular.particle_diameter_m", "grains wider than the tube radius");
+  if (pf.empty() && ck.empty()) {
+    const double h = densest_bed_height_m(static_cast<int>(c.integer("granular.n_particles")),
+                                          c.real("granular.particle_diameter_m"),
+                                          c.real("granular_jet.tube_diameter_m"));
+    if (h > c.real("granular_jet.tube_length_m"))
+      throw c.error("granular_jet.tube_length_m",
+                    "granular.n_particles grains fill the tube to at least " + fmt(h) +
+                        " m even at random close packing (0.64), above this rim: raise it to > " +
+                        fmt(h) + " m");
+  }
 }
 
 std::vector<PhysicsItem> physics(const Case& c) {
@@ -106,6 +116,11 @@ void run(RunContext& ctx) {
   S.set("vjet_over_U0", r.vjet_m_per_s / U0);
   S.set("vjet_preimpact_frame_over_U0", (r.vjet_m_per_s + U0) / U0);
   S.set("vjet_window_s", cfg.vjet_window_s);
+  S.set("vjet_over_U0_matched", r.vjet_matched_m_per_s / U0);
+  S.set("matched_window_s", r.matched_window_s);
+  S.set("matched_window_t_U0_over_R", r.matched_window_s * U0 / (0.5 * cfg.tube_diameter_m));
+  S.set("paper_window_s", cfg.paper_window_s);
+  S.set("impact_time_s", cfg.impact_time_s());
   S.set("vjet_late_slope_over_U0", r.vjet_slope_m_per_s / U0);
   double vmax = -1e300;
   for (double v : r.tip_vz_max_m_per_s) vmax = std::max(vmax, v);
@@ -208,6 +223,10 @@ void run(RunContext& ctx) {
          << ',' << d.rolling << ',' << d.cohesion << ',' << d.stiffness_change << '\n';
     }
   });
+  ctx.log.info("V_jet/U0 = " + fmt(r.vjet_matched_m_per_s / U0) +
+               " relative to the tube over the matched window " + fmt(r.matched_window_s) +
+               " s (t U0 / R_T = " + fmt(r.matched_window_s * U0 / (0.5 * cfg.tube_diameter_m)) +
+               ", the paper's " + fmt(cfg.paper_window_s) + " s in its tube)");
   ctx.log.info("V_jet/U0 = " + std::to_string(r.vjet_m_per_s / U0) + " relative to the tube, " +
                std::to_string((r.vjet_m_per_s + U0) / U0) + " in the pre-impact frame (window " +
                std::to_string(cfg.vjet_window_s) + " s); I_m/I_b = " +
@@ -259,7 +278,7 @@ void converge(RunContext& ctx) {
       throw RunRefused("focusjet converge: the preparation run ended without its withdraw stage");
     } catch (const PreparationDone&) {
     }
-    start = (dir / "checkpoints" / "4_withdraw.restart").string();
+    start = prepared_checkpoint(dir).string();
     ctx.log.info("preparation done at dt = " + fmt(base.dt_rayleigh_fraction) +
                  " T_R; the impact levels start from " + start);
   }
@@ -371,6 +390,8 @@ JetConfig jet_config_from(const Case& c) {
   j.measurement_time_s = c.real(g + "measurement_time_s");
   j.vjet_window_s = c.real(g + "vjet_window_s");
   j.vjet_window_start_s = c.real(g + "vjet_window_start_s");
+  j.paper_tube_diameter_m = sc.tube_inner_diameter_m;
+  j.paper_window_s = c.real(g + "paper_window_s");
   j.tip.axis_radius_m = c.real(g + "tip_axis_radius_d") * j.diameter_m;
   j.tip.max_gap_m = c.real(g + "tip_max_gap_d") * j.diameter_m;
   j.tip.top_count = static_cast<int>(c.integer(g + "tip_top_count"));
@@ -405,7 +426,8 @@ void register_jet(Registry& r) {
   s.real(g + "tube_diameter_m", 0.9e-3, Range::positive(),
          "inner diameter of the DEM tube D_T [m] (baseline: 20 d = 0.9 mm)");
   s.real(g + "tube_length_m", 6.533e-3, Range::positive(),
-         "tube length L_T [m]; grains above it are lost");
+         "tube length L_T: the height of its open rim; grains above it fly free (a lattice fill "
+         "taller than the tube settles in a sleeve that extends it) [m]");
   s.string(
       g + "packing_file", std::string(""), {},
       "settled packing (LAMMPS data file, .gz allowed; relative to the case file); empty: fill "
@@ -463,6 +485,11 @@ void register_jet(Registry& r) {
   s.real(g + "vjet_window_s", 10e-3, Range::positive(),
          "Eq. 2 window dt: V_jet = tip displacement relative to the tube over dt [s]");
   s.real(g + "vjet_window_start_s", 0.0, Range::nonnegative(), "start of the V_jet window [s]");
+  s.real(g + "paper_window_s", 10e-3, Range::positive(),
+         "the paper's Eq. 2 window in the real tube (scene.tube_inner_diameter_m); the DEM tube's "
+         "matched window, of the same t U0 / R_T, is this x tube_diameter_m / "
+         "scene.tube_inner_diameter_m (vjet_over_U0_matched); the impact runs at least that long "
+         "[s]");
   s.real(g + "tip_axis_radius_d", 3.0, Range::positive(),
          "tip: column radius about the axis [grain diameters]");
   s.real(g + "tip_max_gap_d", 2.0, Range::positive(),

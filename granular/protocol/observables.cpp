@@ -17,26 +17,30 @@ constexpr double kPiObs = 3.14159265358979323846;
 }  // namespace
 
 TipResult jet_tip(const std::vector<Vec3>& x, const std::vector<std::uint8_t>& lost,
-                  const TipParams& prm) {
-  std::vector<double> z;
+                  const TipParams& prm, const std::vector<Vec3>* v) {
+  std::vector<std::pair<double, std::size_t>> z;  // (height, grain) of the axial grains
   const double r2 = prm.axis_radius_m * prm.axis_radius_m;
   for (std::size_t i = 0; i < x.size(); ++i) {
     if (is_lost(lost, i)) continue;
-    if (x[i].x * x[i].x + x[i].y * x[i].y < r2) z.push_back(x[i].z);
+    if (x[i].x * x[i].x + x[i].y * x[i].y < r2) z.emplace_back(x[i].z, i);
   }
   TipResult res;
   if (z.empty()) return res;
   std::sort(z.begin(), z.end());
   std::size_t top = 0;  // last index of the connected column
-  while (top + 1 < z.size() && z[top + 1] - z[top] <= prm.max_gap_m) ++top;
+  while (top + 1 < z.size() && z[top + 1].first - z[top].first <= prm.max_gap_m) ++top;
   res.found = true;
   res.column = top + 1;
   res.ejecta = z.size() - res.column;
   const std::size_t k =
       std::min<std::size_t>(res.column, static_cast<std::size_t>(std::max(1, prm.top_count)));
-  double s = 0;
-  for (std::size_t j = 0; j < k; ++j) s += z[top - j];
+  double s = 0, sv = 0;
+  for (std::size_t j = 0; j < k; ++j) {
+    s += z[top - j].first;
+    if (v) sv += (*v)[z[top - j].second].z;
+  }
   res.z_m = s / static_cast<double>(k);
+  res.vz_m_per_s = sv / static_cast<double>(k);
   return res;
 }
 

@@ -48,13 +48,15 @@ struct TipParams {
 struct TipResult {
   bool found = false;
   double z_m = 0;          ///< tip height (mean centre height of the top grains) [m]
+  double vz_m_per_s = 0;   ///< mean v_z of the same top grains (when velocities are given) [m/s]
   std::size_t column = 0;  ///< grains in the connected axial column
   std::size_t ejecta = 0;  ///< axial grains above the first large gap (ignored)
 };
 
 /// The jet tip of grains at x (skipping lost[i] != 0; lost may be empty). Axis: x = y = 0.
+/// With velocities v (same indexing), also the mean v_z of the grains that form the tip.
 TipResult jet_tip(const std::vector<Vec3>& x, const std::vector<std::uint8_t>& lost,
-                  const TipParams& prm);
+                  const TipParams& prm, const std::vector<Vec3>* v = nullptr);
 
 /// Linear interpolation of a sampled series y(t) (t increasing) at time tq; throws
 /// std::out_of_range if tq is outside [t.front(), t.back()].

@@ -66,4 +66,19 @@ void HemisphereCap::contacts(const Vec3& c, double r, double skin,
   out.push_back({1, e / dist, r - dist, q, {}});
 }
 
+void OpenTubeWall::contacts(const Vec3& c, double r, double skin, std::vector<WallHit>& out) const {
+  if (!(c.z > rim_)) {  // below the rim (and NaN-safe): the cylinder's side, bitwise
+    side_.contacts(c, r, skin, out);
+    return;
+  }
+  // above the rim: the rim circle (radius R in the plane z = rim), from any side
+  const double rho = std::hypot(c.x, c.y);
+  if (!(rho > 0)) return;
+  const Vec3 q{c.x / rho * R_, c.y / rho * R_, rim_};
+  const Vec3 e = c - q;
+  const double dist = norm(e);
+  if (!(dist > 0) || dist >= r + skin) return;
+  out.push_back({kRimFeature, e / dist, r - dist, q, {}});
+}
+
 }  // namespace fj::dem::protocol

@@ -7,6 +7,14 @@
 // the paper's concave-surface runs (the LIGGGHTS baseline's cap.stl, a hemisphere of 0.98 R_T).
 // A grain below the equator plane touches it when |x - c| < R + r; above the equator only the rim
 // circle (a torus edge of zero thickness) can be touched.
+//
+// OpenTubeWall: the tube of the jet protocol, open at the top. Below its rim (z <= rim height in
+// its own frame) it is the inside of the circular cylinder of radius R about the z axis (exactly
+// granular/walls.hpp's CylinderWall); above the rim only the rim circle (an edge of zero
+// thickness) can be touched, so grains thrown above the rim fly free. The distance to the wall is
+// the distance to the closed set {side, z <= rim}, continuous and 1-Lipschitz across the rim, as
+// the engine's near-wall list needs (granular/wall.hpp). The rim height may be infinite (a sleeve
+// that extends the tube upward, used while a lattice taller than the tube settles).
 #pragma once
 
 #include <memory>
@@ -15,6 +23,7 @@
 #include <vector>
 
 #include "granular/wall.hpp"
+#include "granular/walls.hpp"
 
 namespace fj::dem::protocol {
 
@@ -91,6 +100,33 @@ class HemisphereCap final : public Wall {
  private:
   Vec3 c_;
   double R_;
+  int mat_;
+};
+
+/// The tube open at the top (see the header comment): radius R about the z axis, rim at
+/// rim_height_m (its own frame; +infinity = no rim).
+class OpenTubeWall final : public Wall {
+ public:
+  OpenTubeWall(double radius_m, double rim_height_m, int material = 0)
+      : side_(Vec3{0, 0, 0}, Vec3{0, 0, 1}, radius_m, Vec3{}, material),
+        R_(radius_m),
+        rim_(rim_height_m),
+        mat_(material) {}
+  void contacts(const Vec3& centre_m, double radius_m, double skin_m,
+                std::vector<WallHit>& out) const override;
+  int material() const override { return mat_; }
+  std::string name() const override { return "open_tube"; }
+  std::optional<Vec3> translation_m() const override { return Vec3{}; }  // never moves itself
+  double rim_height_m() const { return rim_; }
+  /// Moves the rim (between steps only: the engine's near-wall list was built for the old one;
+  /// lowering it from infinity removes contacts only, which the list tolerates).
+  void set_rim_height_m(double z) { rim_ = z; }
+  /// Feature id of a rim contact (the side is feature 0).
+  static constexpr std::uint64_t kRimFeature = 1;
+
+ private:
+  CylinderWall side_;
+  double R_, rim_;
   int mat_;
 };
 

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <random>
 
 #include "granular/protocol/schedule_wall.hpp"
@@ -35,6 +36,12 @@ TEST(JetTip, ColumnCutAtGapIgnoresEjecta) {
   std::vector<std::uint8_t> lost(x.size(), 0);
   lost[20] = 1;
   EXPECT_NEAR(jet_tip(x, lost, p).z_m, 0.5 * (19 + 18) * kD, 1e-15);
+  // with velocities: the mean v_z of the same top grains (the tip's velocity)
+  std::vector<Vec3> v(x.size());
+  for (std::size_t i = 0; i < v.size(); ++i) v[i] = {0, 0, 0.01 * static_cast<double>(i)};
+  EXPECT_NEAR(jet_tip(x, {}, p, &v).vz_m_per_s, 0.5 * (0.20 + 0.19), 1e-15);
+  EXPECT_NEAR(jet_tip(x, lost, p, &v).vz_m_per_s, 0.5 * (0.19 + 0.18), 1e-15);
+  EXPECT_EQ(jet_tip(x, {}, p, &v).z_m, t.z_m);  // the height does not depend on them
 }
 
 TEST(Vjet, DisplacementOverWindowOfLinearMotion) {
@@ -236,4 +243,50 @@ TEST(ScheduledWall, PiecewiseMotionAndCap) {
   hits.clear();
   w.contacts({0, 0, 0.9e-3 - 400e-6 - 22.5e-6 + 1e-6}, 22.5e-6, 0, hits);
   EXPECT_TRUE(hits.empty());
+}
+
+// The open-top tube: exactly the cylinder below its rim, only the rim edge above it (grains over
+// the rim fly free), continuous across the rim; an infinite rim is the cylinder everywhere.
+TEST(OpenTubeWall, CylinderBelowTheRimAndOnlyTheRimEdgeAboveIt) {
+  const double R = 180e-6, r = 22.5e-6, rim = 250e-6;
+  const OpenTubeWall tube(R, rim, 1);
+  const CylinderWall cyl(Vec3{0, 0, 0}, Vec3{0, 0, 1}, R, Vec3{}, 1);
+  auto hits_of = [&](const Wall& w, Vec3 c, double skin) {
+    std::vector<WallHit> h;
+    w.contacts(c, r, skin, h);
+    return h;
+  };
+  // below the rim: bitwise the cylinder's hits
+  for (const Vec3 c : {Vec3{R - 0.5 * r, 0, 100e-6}, Vec3{0.3 * R, -(R - 0.9 * r), rim},
+                       Vec3{-(R - 0.2 * r) / std::sqrt(2.0), (R - 0.2 * r) / std::sqrt(2.0), 0}}) {
+    const auto a = hits_of(tube, c, 0.1 * r), b = hits_of(cyl, c, 0.1 * r);
+    ASSERT_EQ(a.size(), 1u);
+    ASSERT_EQ(b.size(), 1u);
+    EXPECT_EQ(a[0].overlap_m, b[0].overlap_m);
+    EXPECT_EQ(a[0].normal.x, b[0].normal.x);
+    EXPECT_EQ(a[0].normal.y, b[0].normal.y);
+    EXPECT_EQ(a[0].point_m.z, b[0].point_m.z);
+    EXPECT_EQ(a[0].feature_id, b[0].feature_id);
+  }
+  // above the rim, against the wall's line: free (the cylinder would push it)
+  const Vec3 high{R - 0.5 * r, 0, rim + 2 * r};
+  EXPECT_TRUE(hits_of(tube, high, 0).empty());
+  EXPECT_EQ(hits_of(cyl, high, 0).size(), 1u);
+  // just above the rim: the rim edge, overlap r - distance to the rim circle
+  const Vec3 edge{R - 0.3 * r, 0, rim + 0.4 * r};
+  const auto h = hits_of(tube, edge, 0);
+  ASSERT_EQ(h.size(), 1u);
+  EXPECT_EQ(h[0].feature_id, OpenTubeWall::kRimFeature);
+  EXPECT_NEAR(h[0].overlap_m, r - 0.5 * r, 1e-15);
+  EXPECT_NEAR(h[0].normal.x, -0.6, 1e-12);
+  EXPECT_NEAR(h[0].normal.z, 0.8, 1e-12);
+  EXPECT_NEAR(h[0].point_m.z, rim, 1e-18);
+  // continuous across the rim
+  const Vec3 below{R - 0.3 * r, 0, rim}, above{R - 0.3 * r, 0, rim + 1e-12};
+  EXPECT_NEAR(hits_of(tube, below, 0)[0].overlap_m, hits_of(tube, above, 0)[0].overlap_m, 1e-11);
+  // an infinite rim (the sleeve of a tall fill) is the cylinder at any height
+  OpenTubeWall sleeve(R, std::numeric_limits<double>::infinity(), 1);
+  EXPECT_EQ(hits_of(sleeve, high, 0).size(), 1u);
+  sleeve.set_rim_height_m(rim);
+  EXPECT_TRUE(hits_of(sleeve, high, 0).empty());
 }

@@ -4,12 +4,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <string>
 
 #include "common/error.hpp"
 #include "granular/protocol/jet.hpp"
+#include "granular/protocol/lattice_fill.hpp"
 
 using namespace fj::dem;
 using namespace fj::dem::protocol;
@@ -22,6 +24,11 @@ fs::path scratch(const std::string& name) {
   fs::remove_all(p);
   fs::create_directories(p);
   return p;
+}
+
+/// The matched window (the paper's t U0 / R_T) set to the measurement time.
+void match_window_to_measurement(JetConfig& c) {
+  c.paper_window_s = c.measurement_time_s * c.paper_tube_diameter_m / c.tube_diameter_m;
 }
 
 JetConfig tiny() {
@@ -37,6 +44,7 @@ JetConfig tiny() {
   c.vjet_window_s = 5e-5;
   c.sample_interval_s = 5e-6;
   c.check_every_steps = 50;
+  match_window_to_measurement(c);
   return c;
 }
 
@@ -174,6 +182,7 @@ TEST(JetProtocol, RefusedRunKeepsItsTipTrajectory) {
   c.measurement_time_s = 1.5e-7;
   c.vjet_window_s = 1.5e-7;
   c.sample_interval_s = 5e-8;
+  match_window_to_measurement(c);
   const fs::path out = scratch("refused");
   JetProtocol p(c, out);
   EXPECT_THROW(p.run(), fj::RunRefused);
@@ -215,5 +224,103 @@ TEST(JetProtocol, CheckpointRestartedAtAnotherDtKeepsTheClock) {
     SCOPED_TRACE(frac);
     EXPECT_GT(t_restored, 0.0);
     EXPECT_GE(t_end, t_restored + c.measurement_time_s * (1 - 1e-9));
+  }
+}
+
+// The matched window: the impact stage runs at least to the paper's t U0 / R_T (its 10 ms in the
+// 14.2 mm tube, scaled by D_T / D), and V_jet over it is Eq. 2's tip displacement / window.
+TEST(JetProtocol, MeasuresToTheMatchedWindowAndReportsVjetOverIt) {
+  JetConfig c = tiny();
+  c.meniscus = "flat";
+  c.measurement_time_s = 2e-5;
+  c.vjet_window_s = 2e-5;
+  c.paper_window_s = 10e-3;
+  c.paper_tube_diameter_m = c.tube_diameter_m * 10e-3 / 6e-5;  // matched window 60 us
+  ASSERT_NEAR(c.matched_window_s(), 6e-5, 1e-18);
+  const fs::path out = scratch("matched");
+  JetProtocol p(c, out);
+  const JetResults r = p.run();
+  const double dt = p.system().prm.dt_s;
+  EXPECT_GE(static_cast<double>(r.impact_steps) * dt, 6e-5 * (1 - 1e-9));
+  EXPECT_LT(static_cast<double>(r.impact_steps) * dt, 6e-5 + dt * (1 + 1e-9));
+  EXPECT_DOUBLE_EQ(r.matched_window_s, 6e-5);
+  ASSERT_GE(r.t_s.back(), 6e-5 * (1 - 1e-9));
+  const double want = (interpolate(r.t_s, r.tip_z_m, 6e-5) - r.tip_z_m.front()) / 6e-5;
+  EXPECT_DOUBLE_EQ(r.vjet_matched_m_per_s, want);
+  EXPECT_NE(r.vjet_matched_m_per_s, r.vjet_m_per_s);  // the 20 us window is another number
+  // the cost estimate of the impact stage is the stage's own step count
+  const auto cost = jet_cost_estimate(c);
+  ASSERT_EQ(cost.size(), 5u);
+  EXPECT_EQ(cost.back().stage, "impact");
+  EXPECT_DOUBLE_EQ(cost.back().steps_min, static_cast<double>(r.impact_steps));
+  EXPECT_DOUBLE_EQ(cost.back().particle_steps_max, static_cast<double>(r.impact_steps) * 200);
+  EXPECT_DOUBLE_EQ(cost.back().dt_s, dt);
+  // the settle stage ended by its criterion or limit within the estimated range
+  EXPECT_LE(cost.front().steps_min, static_cast<double>(r.stages[0].steps));
+  EXPECT_GE(cost.front().steps_max, static_cast<double>(r.stages[0].steps));
+  // the tip history: t U0 / R_T and the tip's velocity / U0 beside the trajectory
+  std::ifstream f(out / "tip_trajectory.csv");
+  std::string line;
+  std::getline(f, line);
+  std::getline(f, line);
+  EXPECT_EQ(line,
+            "t_s,z_tip_m,axial_max_vz_m_per_s,t_U0_over_R,tip_velocity_tube_frame_over_U0,"
+            "vjet_to_t_over_U0");
+  std::size_t rows = 0;
+  double last_tau = -1;
+  while (std::getline(f, line)) {
+    double t = 0, z = 0, vmax = 0, tau = 0, v = 0;
+    ASSERT_EQ(std::sscanf(line.c_str(), "%lf,%lf,%lf,%lf,%lf", &t, &z, &vmax, &tau, &v), 5) << line;
+    EXPECT_NEAR(tau, t * c.U0_m_per_s / (0.5 * c.tube_diameter_m), 1e-9 * (1 + tau));
+    EXPECT_NEAR(v, r.tip_vz_m_per_s[rows] / c.U0_m_per_s, 1e-9);
+    EXPECT_TRUE(std::isfinite(v));
+    last_tau = tau;
+    ++rows;
+  }
+  EXPECT_EQ(rows, r.t_s.size());
+  EXPECT_NEAR(last_tau, r.t_s.back() * c.U0_m_per_s / (0.5 * c.tube_diameter_m), 1e-6);
+  // the prepared bed's checkpoint under the exported name
+  EXPECT_TRUE(fs::exists(prepared_checkpoint(out)));
+  EXPECT_EQ(prepared_checkpoint(out), r.stages[3].checkpoint);
+}
+
+// The open top: a lattice fill taller than the tube settles (a sleeve holds it), the rim then
+// ends the tube, and the grains thrown above it fly free: none is lost before the window ends.
+TEST(JetProtocol, OpenTopLetsGrainsFlyAboveTheRimAndAcceptsATallFill) {
+  JetConfig c = tiny();
+  c.meniscus = "flat";
+  c.tube_length_m = 5.2 * c.diameter_m;  // the lattice stands 5.8 d tall, the bed settles to ~4 d
+  c.settle_min_time_s = 6e-3;            // long enough for the square lattice to collapse
+  c.settle_max_time_s = 1e-2;
+  c.measurement_time_s = 3e-4;
+  c.vjet_window_s = 3e-4;
+  match_window_to_measurement(c);
+  // the premise: the initial lattice stands above the rim
+  const double jit = c.lattice_jitter_d * c.diameter_m, r0 = 0.5 * c.diameter_m;
+  const LatticeFill fill =
+      lattice_fill(c.n_particles, 0.5 * c.tube_diameter_m - r0 - jit - 1e-3 * r0,
+                   c.lattice_spacing_d * c.diameter_m, jit, r0 + jit + 1e-3 * r0, c.seed);
+  ASSERT_GT(fill.top_centre_m, c.tube_length_m);
+  JetProtocol p(c, scratch("open_top"));
+  const JetResults r = p.run();
+  const System& s = p.system();
+  double zmax = 0;
+  for (std::size_t i = 0; i < s.p.size(); ++i)
+    if (!s.p.lost[i]) zmax = std::max(zmax, s.p.x_m[i].z);
+  EXPECT_EQ(r.lost, 0);
+  EXPECT_GT(zmax, c.tube_length_m + c.diameter_m) << "no grain flew above the rim";
+}
+
+// A fill that cannot settle below the rim even at random close packing is refused at once.
+TEST(JetProtocol, FillThatCannotFitBelowTheRimIsRefused) {
+  JetConfig c = tiny();
+  c.tube_length_m = 0.9 * densest_bed_height_m(c.n_particles, c.diameter_m, c.tube_diameter_m);
+  JetProtocol p(c, scratch("too_tall"));
+  try {
+    p.run();
+    FAIL() << "not refused";
+  } catch (const fj::RunRefused& e) {
+    EXPECT_NE(std::string(e.what()).find("granular_jet.tube_length_m"), std::string::npos)
+        << e.what();
   }
 }
