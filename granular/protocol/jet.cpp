@@ -73,7 +73,130 @@ void write_tip_history(const std::filesystem::path& file, const JetResults& res,
   });
 }
 
+/// V_jet (Eq. 2 over the case's window and over the matched window) from the tip trajectory.
+void derive_vjet(JetResults& res, const JetConfig& C) {
+  // drop samples without a tip (NaN): there are none unless every axial grain was lost
+  std::vector<double> tt, zz;
+  for (std::size_t k = 0; k < res.t_s.size(); ++k)
+    if (std::isfinite(res.tip_z_m[k])) {
+      tt.push_back(res.t_s[k]);
+      zz.push_back(res.tip_z_m[k]);
+    }
+  res.matched_window_s = C.matched_window_s();
+  res.vjet_matched_m_per_s = res.vjet_m_per_s = res.vjet_slope_m_per_s =
+      std::numeric_limits<double>::quiet_NaN();
+  const double t_end = tt.empty() ? 0.0 : tt.back();
+  if (tt.size() < 2 || !(tt.front() <= 0) ||
+      t_end <
+          std::max(res.matched_window_s, C.vjet_window_start_s + C.vjet_window_s) * (1 - 1e-9)) {
+    res.missing["vjet_over_U0"] = tt.size() < 2
+                                      ? "the jet tip was not found (no grain near the axis)"
+                                      : "the jet tip was found only until " + fmt(t_end) +
+                                            " s after the stop (every axial grain lost)";
+    return;
+  }
+  res.vjet_matched_m_per_s = vjet_displacement(tt, zz, 0.0, res.matched_window_s);
+  res.vjet_m_per_s = vjet_displacement(tt, zz, C.vjet_window_start_s, C.vjet_window_s);
+  res.vjet_slope_m_per_s = slope_fit(tt, zz, C.vjet_window_start_s + 0.5 * C.vjet_window_s,
+                                     C.vjet_window_start_s + C.vjet_window_s);
+}
+
+/// The stress front: each slab's arrival (front_arrivals), the arrival at the meniscus slab and
+/// the wave speed; what cannot be measured goes to res.missing with its reason.
+void derive_front(JetResults& res, const JetConfig& C, double t_meas) {
+  const std::size_t ns = res.t_s.size();
+  const auto nslab = static_cast<std::size_t>(res.slabs.n);
+  res.slab_rise_N.assign(nslab, std::vector<double>(ns));
+  for (std::size_t s = 0; s < nslab; ++s)
+    for (std::size_t k = 0; k < ns; ++k)
+      res.slab_rise_N[s][k] = res.slab_force_N[k][s] - res.slab_force_N[0][s];
+  res.slab_arrival_s = front_arrivals(res.t_s, res.slab_rise_N, C.arrival_fraction);
+  const auto um = static_cast<std::size_t>(res.meniscus_slab);
+  res.t_arrival_s = res.slab_arrival_s[um];
+  if (!std::isfinite(res.t_arrival_s)) {
+    std::size_t reached = 0;
+    while (reached < um && std::isfinite(res.slab_arrival_s[reached])) ++reached;
+    res.missing["stress_wave_arrival_s"] = "the stress front was followed up to slab " +
+                                           std::to_string(reached) + " of " + std::to_string(um) +
+                                           " (the meniscus slab) within the measurement time " +
+                                           fmt(t_meas) + " s: run longer";
+  }
+  // wave speed: arrival time of every slab from the bottom to the meniscus slab
+  std::vector<double> ta, za;
+  for (std::size_t s = 0; s <= um; ++s)
+    if (std::isfinite(res.slab_arrival_s[s])) {
+      ta.push_back(res.slab_arrival_s[s]);
+      za.push_back(res.slabs.centre(static_cast<int>(s)));
+    }
+  res.wave_speed_m_per_s = std::numeric_limits<double>::quiet_NaN();
+  if (ta.size() >= 3)
+    res.wave_speed_m_per_s = slope_fit(ta, za, -1e300, 1e300);
+  else
+    res.missing["stress_wave_speed_m_per_s"] = "the front reached " + std::to_string(ta.size()) +
+                                               " slab(s) below the meniscus (3 needed for the fit)";
+  const Material& m = C.material;
+  res.wave_speed_estimate_m_per_s =
+      0.6802 *
+      std::pow(2 * m.youngs_modulus_Pa /
+                   (kPi * m.density_kg_per_m3 * (1 - m.poisson_ratio * m.poisson_ratio)),
+               0.4) *
+      std::pow(C.U0_m_per_s, 0.2);
+}
+
+/// The impulses I(z) over the front's passage at each slab and from the stop to the arrival at
+/// the meniscus, and their ratios I_m / I_b (missing with a reason where undefined).
+void derive_impulses(JetResults& res, const JetConfig& C, Log* log) {
+  const std::size_t ns = res.t_s.size();
+  const auto nslab = static_cast<std::size_t>(res.slabs.n);
+  const auto um = static_cast<std::size_t>(res.meniscus_slab);
+  const bool arrived = std::isfinite(res.t_arrival_s);
+  res.impulse_N_s.assign(nslab, 0.0);
+  res.impulse_to_arrival_N_s.assign(nslab, std::numeric_limits<double>::quiet_NaN());
+  for (std::size_t s = 0; s < nslab; ++s) {
+    std::vector<double> y(ns);
+    for (std::size_t k = 0; k < ns; ++k) y[k] = res.slab_force_N[k][s];
+    if (arrived) res.impulse_to_arrival_N_s[s] = integrate_to(res.t_s, y, res.t_arrival_s);
+    const double ta = res.slab_arrival_s[s];
+    // a slab the front never reached has no force excess: I = 0
+    res.impulse_N_s[s] = std::isfinite(ta) ? integrate_between(res.t_s, res.slab_rise_N[s], ta,
+                                                               ta + C.impulse_window_s)
+                                           : 0.0;
+  }
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  res.impulse_ratio = res.impulse_ratio_to_arrival = nan;
+  if (!arrived) {
+    const std::string why = "no stress-wave arrival at the meniscus (stress_wave_arrival_s)";
+    res.missing["impulse_ratio_meniscus_over_bottom"] =
+        res.missing["impulse_ratio_to_arrival_meniscus_over_bottom"] = why;
+    return;
+  }
+  if (log && res.t_arrival_s + C.impulse_window_s > C.early_sampling_time_s)
+    log->info("warning: the meniscus slab's impulse window ends at " +
+              fmt(res.t_arrival_s + C.impulse_window_s) +
+              " s, after the early fine sampling (granular_jet.early_sampling_time_s = " +
+              fmt(C.early_sampling_time_s) + " s): I_m is integrated on the coarse samples");
+  const double Ib0 = res.impulse_to_arrival_N_s[0], Im0 = res.impulse_to_arrival_N_s[um];
+  if (Ib0 > 0)
+    res.impulse_ratio_to_arrival = Im0 / Ib0;
+  else
+    res.missing["impulse_ratio_to_arrival_meniscus_over_bottom"] =
+        "no impulse at the bottom before the arrival";
+  const double Ib = res.impulse_N_s[0], Im = res.impulse_N_s[um];
+  if (std::isfinite(Im) && Ib > 0)
+    res.impulse_ratio = Im / Ib;
+  else
+    res.missing["impulse_ratio_meniscus_over_bottom"] =
+        "the meniscus slab's window [t_a, t_a + impulse_window_s] ends after the measurement "
+        "time (run longer)";
+}
+
 }  // namespace
+
+void derive_jet_observables(JetResults& res, const JetConfig& C, double t_meas, Log* log) {
+  derive_vjet(res, C);
+  derive_front(res, C, t_meas);
+  derive_impulses(res, C, log);
+}
 
 double densest_bed_height_m(int n, double d, double D_T) {
   return static_cast<double>(n) * d * d * d / (6 * 0.64 * 0.25 * D_T * D_T);
@@ -577,8 +700,15 @@ JetResults JetProtocol::run() {
   }
   // ------------------------------------------------------------ relax
   if (M.stages_done < 3) {
-    StageRecord rec = M.run_stage(*sys_, "relax", C.relax_min_time_s, C.relax_max_time_s,
-                                  C.relax_rms_speed_m_per_s);
+    // every bed enters the impact in the same state: the relax stage ends when the rms grain
+    // speed falls below relax_rms_speed_over_U0 x U0 (after relax_min_time_s)
+    const double thr = C.relax_rms_speed_over_U0 * C.U0_m_per_s;
+    StageRecord rec = M.run_stage(*sys_, "relax", C.relax_min_time_s, C.relax_max_time_s, thr);
+    if (thr > 0 && rec.ended_by != "criterion")
+      M.info("warning: the relax stage reached its time limit granular_jet.relax_max_time_s = " +
+             fmt(C.relax_max_time_s) + " s at an rms grain speed of " +
+             fmt(rec.rms_speed_m_per_s / C.U0_m_per_s) + " U0, above its criterion " +
+             fmt(C.relax_rms_speed_over_U0) + " U0 (granular_jet.relax_rms_speed_over_U0)");
     finish_stage(rec);
   }
   // ------------------------------------------------------------ withdraw
@@ -646,6 +776,7 @@ JetResults JetProtocol::run() {
     res.packing_fraction_global = vg / (kPi * M.R_T * M.R_T * res.fill_height_m);
   }
   // the stop
+  res.prestop_rms_speed_m_per_s = rms_speed(S);
   if (C.cap_release == "at_impact" && C.meniscus != "flat") M.cap_sched->change(t_imp, {}, false);
   const Vec3 U{0, 0, C.U0_m_per_s};
   if (C.reset_velocities_at_stop) {
@@ -817,70 +948,8 @@ JetResults JetProtocol::run() {
     finish_stage(rec);
   }
   res.impact_steps = n_imp;
-  // the tip trajectory is written before the derived observables, which may refuse the run (no
-  // stress-wave arrival): a refused run keeps the trajectory it measured
   write_tip_history(M.outdir / "tip_trajectory.csv", res, M.R_T, C.U0_m_per_s);
-  // ------------------------------------------------------------ derived observables
-  // tip: drop samples without a tip (NaN) -- there are none unless every axial grain was lost
-  std::vector<double> tt, zz;
-  for (std::size_t k = 0; k < res.t_s.size(); ++k)
-    if (std::isfinite(res.tip_z_m[k])) {
-      tt.push_back(res.t_s[k]);
-      zz.push_back(res.tip_z_m[k]);
-    }
-  if (tt.size() < 2) throw RunRefused("the jet tip was not found (no grain near the axis)");
-  res.matched_window_s = C.matched_window_s();
-  res.vjet_matched_m_per_s = vjet_displacement(tt, zz, 0.0, res.matched_window_s);
-  res.vjet_m_per_s = vjet_displacement(tt, zz, C.vjet_window_start_s, C.vjet_window_s);
-  res.vjet_slope_m_per_s = slope_fit(tt, zz, C.vjet_window_start_s + 0.5 * C.vjet_window_s,
-                                     C.vjet_window_start_s + C.vjet_window_s);
-  // stress-wave arrival at the meniscus slab and the impulses
-  const std::size_t ns = res.t_s.size();
-  // arrival: the meniscus slab's force rises above its pre-impact value by arrival_fraction of the
-  // bottom slab's peak rise
-  std::vector<double> bottom(ns), top(ns);
-  double bmax = 0;
-  for (std::size_t k = 0; k < ns; ++k) {
-    bottom[k] = res.slab_force_N[k][0] - res.slab_force_N[0][0];
-    top[k] = res.slab_force_N[k][static_cast<std::size_t>(res.meniscus_slab)] -
-             res.slab_force_N[0][static_cast<std::size_t>(res.meniscus_slab)];
-    bmax = std::max(bmax, bottom[k]);
-  }
-  res.t_arrival_s = first_crossing(res.t_s, top, C.arrival_fraction * bmax);
-  if (!(res.t_arrival_s > 0))
-    throw RunRefused("the stress wave did not reach the meniscus within the measurement time " +
-                     fmt(t_meas) + " s (or the bottom force never rose): run longer");
-  res.slab_arrival_s.assign(static_cast<std::size_t>(res.slabs.n),
-                            std::numeric_limits<double>::quiet_NaN());
-  std::vector<std::vector<double>> rises(static_cast<std::size_t>(res.slabs.n));
-  for (int s = 0; s < res.slabs.n; ++s) {
-    auto& rise = rises[static_cast<std::size_t>(s)];
-    rise.resize(ns);
-    for (std::size_t k = 0; k < ns; ++k)
-      rise[k] = res.slab_force_N[k][static_cast<std::size_t>(s)] -
-                res.slab_force_N[0][static_cast<std::size_t>(s)];
-    res.slab_arrival_s[static_cast<std::size_t>(s)] =
-        first_crossing(res.t_s, rise, C.arrival_fraction * bmax);
-  }
   {
-    // wave speed: arrival time of every slab from the bottom to the meniscus slab
-    std::vector<double> ta, za;
-    for (int s = 0; s <= res.meniscus_slab; ++s) {
-      const double t = res.slab_arrival_s[static_cast<std::size_t>(s)];
-      if (std::isfinite(t)) {
-        ta.push_back(t);
-        za.push_back(res.slabs.centre(s));
-      }
-    }
-    res.wave_speed_m_per_s = ta.size() >= 3 ? slope_fit(ta, za, -1e300, 1e300)
-                                            : std::numeric_limits<double>::quiet_NaN();
-    const Material& m = C.material;
-    res.wave_speed_estimate_m_per_s =
-        0.6802 *
-        std::pow(2 * m.youngs_modulus_Pa /
-                     (kPi * m.density_kg_per_m3 * (1 - m.poisson_ratio * m.poisson_ratio)),
-                 0.4) *
-        std::pow(C.U0_m_per_s, 0.2);
     double mv = 0, mm = 0;
     const Vec3 vw = M.tube_sched->velocity(S.t_s);
     for (std::size_t i = 0; i < S.p.size(); ++i)
@@ -890,34 +959,7 @@ JetResults JetProtocol::run() {
       }
     res.bed_mean_vz_end_m_per_s = mm > 0 ? mv / mm : 0.0;
   }
-  // impulses: over the passage of the front at each slab (the force excess over the static load,
-  // from the slab's own arrival for impulse_window_s), and the older one (force from the stop to
-  // the arrival at the meniscus)
-  res.impulse_N_s.assign(static_cast<std::size_t>(res.slabs.n), 0.0);
-  res.impulse_to_arrival_N_s.assign(static_cast<std::size_t>(res.slabs.n), 0.0);
-  for (int s = 0; s < res.slabs.n; ++s) {
-    const auto us = static_cast<std::size_t>(s);
-    std::vector<double> y(ns);
-    for (std::size_t k = 0; k < ns; ++k) y[k] = res.slab_force_N[k][us];
-    res.impulse_to_arrival_N_s[us] = integrate_to(res.t_s, y, res.t_arrival_s);
-    const double ta = res.slab_arrival_s[us];
-    // a slab the front never reached has no force excess: I = 0
-    res.impulse_N_s[us] = std::isfinite(ta)
-                              ? integrate_between(res.t_s, rises[us], ta, ta + C.impulse_window_s)
-                              : 0.0;
-  }
-  const auto um = static_cast<std::size_t>(res.meniscus_slab);
-  if (res.t_arrival_s + C.impulse_window_s > C.early_sampling_time_s)
-    M.info("warning: the meniscus slab's impulse window ends at " +
-           fmt(res.t_arrival_s + C.impulse_window_s) +
-           " s, after the early fine sampling (granular_jet.early_sampling_time_s = " +
-           fmt(C.early_sampling_time_s) + " s): I_m is integrated on the coarse samples");
-  const double Ib0 = res.impulse_to_arrival_N_s[0], Im0 = res.impulse_to_arrival_N_s[um];
-  if (!(Ib0 > 0)) throw RunRefused("no impulse at the bottom before the stress-wave arrival");
-  res.impulse_ratio_to_arrival = Im0 / Ib0;
-  const double Ib = res.impulse_N_s[0], Im = res.impulse_N_s[um];
-  res.impulse_ratio =
-      std::isfinite(Im) && Ib > 0 ? Im / Ib : std::numeric_limits<double>::quiet_NaN();
+  derive_jet_observables(res, C, t_meas, M.log);
   res.lost = S.lost_count;
   res.steps_total = S.steps;
   res.carved = M.carved;

@@ -14,7 +14,8 @@
 //             lower the cap at a set speed until its equator reaches the bed top; if the cap's
 //             overlap with a grain exceeds a jam limit (it does: the cap-wall gap is a fraction of
 //             a grain) the press is abandoned, the run logs it and carves instead;
-//   relax     run until the rms speed falls below a threshold (or a time limit);
+//   relax     run until the rms grain speed falls below a fraction of U0 (or a time limit), so
+//             that every bed enters the impact in the same state;
 //   withdraw  (cap_release = "withdraw") lift the cap at a set speed until clear, then stabilise;
 //             with cap_release = "at_impact" the cap vanishes at the stop (LIGGGHTS baseline);
 //   impact    the impulsive stop: tube frame (walls at rest, every grain gets -U0, gravity on) or
@@ -26,6 +27,7 @@
 #include <filesystem>
 #include <functional>
 #include <limits>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -79,7 +81,9 @@ struct JetConfig {
   std::string cap_release = "at_impact";  ///< at_impact | withdraw
   double withdraw_speed_m_per_s = 0.05, stabilise_time_s = 2e-4;
   // relax
-  double relax_rms_speed_m_per_s = 2e-3, relax_min_time_s = 1e-4, relax_max_time_s = 2e-3;
+  /// the relax stage ends when the rms grain speed is below this x U0 (0: at relax_max_time_s)
+  double relax_rms_speed_over_U0 = 5e-3;
+  double relax_min_time_s = 1e-4, relax_max_time_s = 2e-3;
   // impact and measurement
   std::string frame = "tube";  ///< tube | lab
   /// at the stop, discard the residual velocities and spins of the preparation (every grain
@@ -169,15 +173,22 @@ struct JetResults {
   std::vector<double> tip_vz_max_m_per_s;  ///< fastest axial grain relative to the tube
   Slabs slabs;
   std::vector<std::vector<double>> slab_force_N;  ///< [sample][slab] mean |F_contact|
-  std::vector<Dissipation> dissipated;            ///< since impact, per sample [J]
+  std::vector<std::vector<double>> slab_rise_N;   ///< [slab][sample] F - F(stop) of each slab
+  /// observables that could not be measured, by their summary.json key (vjet_over_U0,
+  /// stress_wave_arrival_s, stress_wave_speed_m_per_s, impulse_ratio_meniscus_over_bottom,
+  /// impulse_ratio_to_arrival_meniscus_over_bottom), each with its reason; the others are measured
+  std::map<std::string, std::string> missing;
+  std::vector<Dissipation> dissipated;  ///< since impact, per sample [J]
   double impact_kinetic_J = 0;
+  double prestop_rms_speed_m_per_s = 0;  ///< rms grain speed just before the stop [m/s]
   /// Energy balance in the tube frame (walls at rest): the largest |sum of the dissipation
   /// buckets - loss of mechanical energy| over the regular samples before the first grain was
   /// lost, / impact_kinetic_J, with its sign (> 0: the buckets count more than was lost); NaN in
   /// the lab frame, whose moving walls do work [-]. docs/granular_jet.md, "Energy balance".
   double energy_balance_residual = std::numeric_limits<double>::quiet_NaN();
   double energy_balance_until_s = 0;  ///< time after the stop of the last sample checked [s]
-  double t_arrival_s = 0;
+  /// arrival of the stress front at the meniscus slab (front_arrivals; NaN: missing) [s]
+  double t_arrival_s = std::numeric_limits<double>::quiet_NaN();
   /// stress-wave speed from |F|(z,t): least-squares slope of z against the arrival time of the
   /// slabs from the bottom to the meniscus (same arrival criterion as t_arrival_s) [m/s]; NaN if
   /// fewer than 3 slabs were reached
@@ -187,16 +198,20 @@ struct JetResults {
   /// mass-weighted mean vertical velocity of the bed relative to the tube at the end [m/s]
   double bed_mean_vz_end_m_per_s = 0;
   int meniscus_slab = 0;
-  /// arrival time of the front at each slab (same criterion as t_arrival_s; NaN if not reached)
+  /// arrival time of the front at each slab (observables.hpp, front_arrivals; NaN: not reached)
   std::vector<double> slab_arrival_s;
   /// I(z) per slab: integral of F(z,t) - F(z,0) over [t_a(z), t_a(z) + impulse_window_s] (0
   /// where the front never arrived, NaN where the window is not covered by the measurement)
   std::vector<double> impulse_N_s;
-  /// the older I(z): integral of F(z,t) from the stop to t_arrival_s (static load included)
+  /// the older I(z): integral of F(z,t) from the stop to t_arrival_s (static load included;
+  /// NaN without an arrival)
   std::vector<double> impulse_to_arrival_N_s;
   /// impulse_ratio = I_m / I_b of impulse_N_s (NaN if undefined), impulse_ratio_to_arrival of
   /// impulse_to_arrival_N_s
-  double vjet_m_per_s = 0, vjet_slope_m_per_s = 0, impulse_ratio = 0, impulse_ratio_to_arrival = 0;
+  double vjet_m_per_s = std::numeric_limits<double>::quiet_NaN(),
+         vjet_slope_m_per_s = std::numeric_limits<double>::quiet_NaN(),
+         impulse_ratio = std::numeric_limits<double>::quiet_NaN(),
+         impulse_ratio_to_arrival = std::numeric_limits<double>::quiet_NaN();
   double packing_fraction = 0, packing_fraction_global = 0, fill_height_m = 0;
   double surface_axis_m = 0, surface_wall_m = 0;
   MeniscusFit meniscus;
@@ -206,6 +221,14 @@ struct JetResults {
   bool press_jammed = false;
   std::vector<StageRecord> stages;
 };
+
+/// The observables derived from the sampled series of an impact stage (res.t_s, tip_z_m,
+/// slab_force_N, slabs, meniscus_slab): V_jet over the case's and the matched window, the front's
+/// arrival at each slab and at the meniscus, the wave speed, the impulses and their ratios. What
+/// cannot be measured is left NaN and listed in res.missing with its reason; t_meas is the
+/// measured time after the stop [s]; log (optional) receives warnings.
+void derive_jet_observables(JetResults& res, const JetConfig& c, double t_meas,
+                            Log* log = nullptr);
 
 /// Runs the protocol. outdir receives checkpoints/ and the output files; log/timers may be null.
 /// `on_stage` (optional) is called after each stage with the system (tests).

@@ -112,32 +112,37 @@ void run(RunContext& ctx) {
   const double U0 = cfg.U0_m_per_s;
   auto& S = ctx.summary;
   S.set("U0_m_per_s", U0);
-  S.set("vjet_m_per_s", r.vjet_m_per_s);
-  S.set("vjet_over_U0", r.vjet_m_per_s / U0);
-  S.set("vjet_preimpact_frame_over_U0", (r.vjet_m_per_s + U0) / U0);
+  // an observable that could not be measured: <key>_missing_reason instead of its value
+  auto put_measured = [&](const std::string& key, double v) {
+    if (std::isfinite(v)) S.set(key, v);
+  };
+  for (const auto& [key, why] : r.missing) {
+    S.set(key + "_missing_reason", why);
+    ctx.log.warn(key + " not measured: " + why);
+  }
+  if (r.missing.count("vjet_over_U0"))
+    S.set("vjet_over_U0_matched_missing_reason", r.missing.at("vjet_over_U0"));
+  put_measured("vjet_m_per_s", r.vjet_m_per_s);
+  put_measured("vjet_over_U0", r.vjet_m_per_s / U0);
+  put_measured("vjet_preimpact_frame_over_U0", (r.vjet_m_per_s + U0) / U0);
   S.set("vjet_window_s", cfg.vjet_window_s);
-  S.set("vjet_over_U0_matched", r.vjet_matched_m_per_s / U0);
+  put_measured("vjet_over_U0_matched", r.vjet_matched_m_per_s / U0);
   S.set("matched_window_s", r.matched_window_s);
   S.set("matched_window_t_U0_over_R", r.matched_window_s * U0 / (0.5 * cfg.tube_diameter_m));
   S.set("paper_window_s", cfg.paper_window_s);
   S.set("impact_time_s", cfg.impact_time_s());
-  S.set("vjet_late_slope_over_U0", r.vjet_slope_m_per_s / U0);
+  put_measured("vjet_late_slope_over_U0", r.vjet_slope_m_per_s / U0);
   double vmax = -1e300;
   for (double v : r.tip_vz_max_m_per_s) vmax = std::max(vmax, v);
   S.set("axial_max_upward_speed_over_U0", vmax / U0);
-  if (std::isfinite(r.impulse_ratio)) {
-    S.set("impulse_ratio_meniscus_over_bottom", r.impulse_ratio);
-  } else {
-    ctx.log.warn(
-        "impulse_ratio_meniscus_over_bottom not defined: the meniscus slab's window [t_a, t_a + "
-        "impulse_window_s] is not covered by the measurement time (run longer)");
-  }
+  put_measured("impulse_ratio_meniscus_over_bottom", r.impulse_ratio);
   S.set("impulse_window_s", cfg.impulse_window_s);
-  S.set("impulse_ratio_to_arrival_meniscus_over_bottom", r.impulse_ratio_to_arrival);
-  S.set("stress_wave_arrival_s", r.t_arrival_s);
-  if (std::isfinite(r.wave_speed_m_per_s)) S.set("stress_wave_speed_m_per_s", r.wave_speed_m_per_s);
+  put_measured("impulse_ratio_to_arrival_meniscus_over_bottom", r.impulse_ratio_to_arrival);
+  put_measured("stress_wave_arrival_s", r.t_arrival_s);
+  put_measured("stress_wave_speed_m_per_s", r.wave_speed_m_per_s);
   S.set("stress_wave_speed_chain_estimate_m_per_s", r.wave_speed_estimate_m_per_s);
   S.set("bed_mean_vz_end_over_U0", r.bed_mean_vz_end_m_per_s / U0);
+  S.set("prestop_rms_speed_over_U0", r.prestop_rms_speed_m_per_s / U0);
   S.set("packing_fraction", r.packing_fraction);
   S.set("packing_fraction_global", r.packing_fraction_global);
   S.set("n_particles", r.n_particles);
@@ -167,10 +172,6 @@ void run(RunContext& ctx) {
           "time step: lower granular_jet.dt_rayleigh_fraction (now " +
           std::to_string(cfg.dt_rayleigh_fraction) + ")");
   }
-  // dissipation split: force propagation (impact -> arrival) and jet (arrival -> end)
-  std::size_t ka = 0;
-  while (ka + 1 < r.t_s.size() && r.t_s[ka] < r.t_arrival_s) ++ka;
-  const Dissipation& da = r.dissipated[ka];
   auto put = [&](const std::string& phase, const Dissipation& d) {
     S.set("dissipated_" + phase + "_normal_damping_J", d.normal_damping);
     S.set("dissipated_" + phase + "_tangential_damping_J", d.tangential_damping);
@@ -179,8 +180,18 @@ void run(RunContext& ctx) {
     S.set("dissipated_" + phase + "_cohesion_J", d.cohesion);
     S.set("dissipated_" + phase + "_stiffness_change_J", d.stiffness_change);
   };
-  put("propagation", da);
-  put("jet", dend - da);
+  put("total", dend);
+  // dissipation split: force propagation (impact -> arrival) and jet (arrival -> end)
+  if (std::isfinite(r.t_arrival_s)) {
+    std::size_t ka = 0;
+    while (ka + 1 < r.t_s.size() && r.t_s[ka] < r.t_arrival_s) ++ka;
+    const Dissipation& da = r.dissipated[ka];
+    put("propagation", da);
+    put("jet", dend - da);
+  } else {
+    S.set("dissipated_propagation_missing_reason",
+          "no stress-wave arrival at the meniscus: the split at it is undefined");
+  }
   S.set("lost_particles", r.lost);
   S.set("time_steps", r.steps_total);
   S.set("impact_time_steps", r.impact_steps);
@@ -211,7 +222,9 @@ void run(RunContext& ctx) {
       if (!std::isfinite(r.impulse_N_s[us])) continue;
       os << r.slabs.centre(s) << ',';
       if (std::isfinite(r.slab_arrival_s[us])) os << r.slab_arrival_s[us];
-      os << ',' << r.impulse_N_s[us] << ',' << r.impulse_to_arrival_N_s[us] << '\n';
+      os << ',' << r.impulse_N_s[us] << ',';
+      if (std::isfinite(r.impulse_to_arrival_N_s[us])) os << r.impulse_to_arrival_N_s[us];
+      os << '\n';
     }
   });
   csv(ctx.path("dissipation.csv"), [&](std::ostream& os) {
@@ -233,6 +246,8 @@ void run(RunContext& ctx) {
                (std::isfinite(r.impulse_ratio) ? std::to_string(r.impulse_ratio) : "undefined") +
                " over the front's passage, " + std::to_string(r.impulse_ratio_to_arrival) +
                " to the arrival at the meniscus; phi = " + std::to_string(r.packing_fraction));
+  // V_jet is what the run is for: without it the run is refused (every other output kept)
+  if (r.missing.count("vjet_over_U0")) throw RunRefused(r.missing.at("vjet_over_U0"));
 }
 
 // ---------------------------------------------------------------- focusjet converge
@@ -382,7 +397,7 @@ JetConfig jet_config_from(const Case& c) {
   j.cap_release = c.str(g + "cap_release");
   j.withdraw_speed_m_per_s = c.real(g + "withdraw_speed_m_per_s");
   j.stabilise_time_s = c.real(g + "stabilise_time_s");
-  j.relax_rms_speed_m_per_s = c.real(g + "relax_rms_speed_m_per_s");
+  j.relax_rms_speed_over_U0 = c.real(g + "relax_rms_speed_over_U0");
   j.relax_min_time_s = c.real(g + "relax_min_time_s");
   j.relax_max_time_s = c.real(g + "relax_max_time_s");
   j.frame = c.str(g + "frame");
@@ -471,8 +486,9 @@ void register_jet(Registry& r) {
            "remove the cap at the stop (baseline) or withdraw it slowly before");
   s.real(g + "withdraw_speed_m_per_s", 0.05, Range::positive(), "withdraw: cap speed [m/s]");
   s.real(g + "stabilise_time_s", 2e-4, Range::nonnegative(), "after withdrawal: wait [s]");
-  s.real(g + "relax_rms_speed_m_per_s", 2e-3, Range::nonnegative(),
-         "relax ends when the rms grain speed is below this [m/s]");
+  s.real(g + "relax_rms_speed_over_U0", 5e-3, Range::closed(0.0, 1.0),
+         "relax ends when the rms grain speed is below this x U0, so that every bed enters the "
+         "impact in the same state (0 = at relax_max_time_s) [-]");
   s.real(g + "relax_min_time_s", 1e-4, Range::nonnegative(), "relax: minimum time [s]");
   s.real(g + "relax_max_time_s", 2e-3, Range::nonnegative(), "relax: time limit [s]");
   s.string(

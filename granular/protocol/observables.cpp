@@ -116,6 +116,34 @@ double first_crossing(const std::vector<double>& t, const std::vector<double>& s
   return kNaN;
 }
 
+std::vector<double> front_arrivals(const std::vector<double>& t,
+                                   const std::vector<std::vector<double>>& rise, double fraction) {
+  std::vector<double> ta(rise.size(), kNaN);
+  double from = t.empty() ? kNaN : t.front();
+  for (std::size_t s = 0; s < rise.size(); ++s) {
+    const std::vector<double>& y = rise[s];
+    if (!std::isfinite(from) || y.size() != t.size()) break;
+    double peak = 0;
+    for (double v : y) peak = std::max(peak, v);
+    if (!(peak > 0)) break;
+    const double thr = fraction * peak;
+    std::size_t k = 0;
+    while (k < t.size() && t[k] < from) ++k;
+    for (; k < t.size(); ++k)
+      if (y[k] >= thr) break;
+    if (k == t.size()) break;
+    // interpolated between the samples around the crossing, not before `from`
+    double a = t[k];
+    if (k > 0 && y[k - 1] < thr) {
+      a = t[k - 1] + (thr - y[k - 1]) / (y[k] - y[k - 1]) * (t[k] - t[k - 1]);
+      a = std::max(a, from);
+    }
+    ta[s] = a;
+    from = a;
+  }
+  return ta;
+}
+
 double integrate_to(const std::vector<double>& t, const std::vector<double>& y, double t_end) {
   double s = 0;
   for (std::size_t k = 1; k < t.size(); ++k) {

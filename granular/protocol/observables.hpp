@@ -88,6 +88,17 @@ std::vector<double> slab_mean(const std::vector<Vec3>& x, const std::vector<doub
 double first_crossing(const std::vector<double>& t, const std::vector<double>& series,
                       double threshold);
 
+/// The stress front's arrival at each slab, bottom (slab 0) to top. rise[s][k] is slab s's force
+/// at sample k minus its value at the stop, F_s(t_k) - F_s(t_0). The front reaches slab s when its
+/// rise first exceeds `fraction` of the slab's own peak rise, searched from the front's arrival at
+/// the slab below (causality: a fluctuation above a slab before the front has reached the slab
+/// under it is not the front). NaN for a slab whose force never rose (peak <= 0) or whose lower
+/// neighbour was never reached. A slab's own peak sets its threshold, so the criterion holds for
+/// a front that weakens with height (loose, wide or tall beds), where a threshold taken from the
+/// bottom slab's impact spike is never reached at the top.
+std::vector<double> front_arrivals(const std::vector<double>& t,
+                                   const std::vector<std::vector<double>>& rise, double fraction);
+
 /// Trapezoid integral of y(t) from t.front() to t_end (interpolated at t_end) [y s].
 double integrate_to(const std::vector<double>& t, const std::vector<double>& y, double t_end);
 

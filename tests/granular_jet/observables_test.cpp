@@ -290,3 +290,36 @@ TEST(OpenTubeWall, CylinderBelowTheRimAndOnlyTheRimEdgeAboveIt) {
   sleeve.set_rim_height_m(rim);
   EXPECT_TRUE(hits_of(sleeve, high, 0).empty());
 }
+
+// The front's arrival at each slab relative to the slab's own peak, searched from the arrival at
+// the slab below: a front that weakens 0.3x per slab is followed to the top (a threshold of 10 %
+// of the bottom slab's peak loses it after two slabs), a bump above before the front has reached
+// the slab below is not taken for it, and a slab whose force never rises breaks the chain.
+TEST(Observables, FrontArrivalsFollowAWeakeningFrontSlabBySlab) {
+  const double w = 0.4e-6, step = 1e-6, dt = 1e-8;
+  const int nslab = 10, nfront = 8;  // slabs 8 and 9: never reached
+  std::vector<double> t;
+  for (int k = 0; k <= 1200; ++k) t.push_back(k * dt);
+  std::vector<std::vector<double>> rise(nslab, std::vector<double>(t.size(), 0.0));
+  for (int s = 0; s < nfront; ++s) {
+    const double A = std::pow(0.3, s), ts = s * step;
+    for (std::size_t k = 0; k < t.size(); ++k)
+      rise[s][k] = A * std::max(0.0, 1 - std::abs(t[k] - ts - w) / w);
+  }
+  // a bump on slab 7 at 0.5 us (half its own peak), long before the front reaches slab 6
+  for (std::size_t k = 0; k < t.size(); ++k)
+    rise[7][k] += 0.5 * std::pow(0.3, 7) * std::max(0.0, 1 - std::abs(t[k] - 0.5e-6) / 0.1e-6);
+  const auto ta = front_arrivals(t, rise, 0.1);
+  ASSERT_EQ(ta.size(), static_cast<std::size_t>(nslab));
+  for (int s = 0; s < nfront; ++s) EXPECT_NEAR(ta[s], s * step + 0.1 * w, 1e-3 * dt) << s;
+  EXPECT_TRUE(std::isnan(ta[8]));
+  EXPECT_TRUE(std::isnan(ta[9]));
+  // the criterion relative to the bottom slab's peak loses the front after slab 1
+  EXPECT_TRUE(std::isnan(first_crossing(t, rise[2], 0.1 * 1.0)));
+  // a slab that never rises ends the chain: nothing above it arrives
+  auto broken = rise;
+  std::fill(broken[3].begin(), broken[3].end(), -1e-3);
+  const auto tb = front_arrivals(t, broken, 0.1);
+  EXPECT_NEAR(tb[2], 2 * step + 0.1 * w, 1e-3 * dt);
+  for (int s = 3; s < nslab; ++s) EXPECT_TRUE(std::isnan(tb[s])) << s;
+}

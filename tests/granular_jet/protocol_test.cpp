@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <string>
 
 #include "common/error.hpp"
@@ -174,18 +175,22 @@ TEST(JetProtocol, PressedCapIsReportedAndFallsBackToCarving) {
   EXPECT_NE(r.stages[1].ended_by.find("carved"), std::string::npos);
 }
 
-TEST(JetProtocol, RefusedRunKeepsItsTipTrajectory) {
-  // a window far shorter than the stress wave's transit (3 steps): the arrival at the meniscus is
-  // never seen and the run is refused, but the tip trajectory measured so far is on disk
+TEST(JetProtocol, RunTooShortForTheFrontIsMeasuredNotRefused) {
+  // a window far shorter than the stress wave's transit (3 steps): the run is not refused; what
+  // it measured (the tip trajectory, V_jet, the dissipation) is written
   JetConfig c = tiny();
   c.meniscus = "flat";
   c.measurement_time_s = 1.5e-7;
   c.vjet_window_s = 1.5e-7;
   c.sample_interval_s = 5e-8;
   match_window_to_measurement(c);
-  const fs::path out = scratch("refused");
+  const fs::path out = scratch("short");
   JetProtocol p(c, out);
-  EXPECT_THROW(p.run(), fj::RunRefused);
+  const JetResults r = p.run();
+  EXPECT_TRUE(std::isfinite(r.vjet_m_per_s));
+  EXPECT_TRUE(std::isfinite(r.vjet_matched_m_per_s));
+  EXPECT_EQ(r.dissipated.size(), r.t_s.size());
+  EXPECT_EQ(r.missing.count("vjet_over_U0"), 0u);
   std::ifstream f(out / "tip_trajectory.csv");
   ASSERT_TRUE(f.good());
   std::string line;
@@ -193,6 +198,56 @@ TEST(JetProtocol, RefusedRunKeepsItsTipTrajectory) {
   while (std::getline(f, line))
     if (!line.empty() && line[0] != '#' && line.rfind("t_s", 0) != 0) ++rows;
   EXPECT_GE(rows, 2);
+}
+
+// What cannot be measured is reported missing with its reason; the rest is measured. Synthetic
+// series: the tip rises at 0.5 m/s, the front reaches slabs 0 and 1 only, the meniscus is slab 3.
+TEST(JetProtocol, UnmeasurableObservablesAreMissingWithTheirReason) {
+  JetConfig c = tiny();
+  c.vjet_window_s = 4e-6;
+  c.measurement_time_s = 4e-6;
+  match_window_to_measurement(c);
+  c.impulse_window_s = 1e-6;
+  JetResults r;
+  r.slabs.n = 5;
+  r.slabs.dz_m = 2 * c.diameter_m;
+  r.meniscus_slab = 3;
+  for (int k = 0; k <= 400; ++k) {
+    const double t = k * 1e-8;
+    r.t_s.push_back(t);
+    r.tip_z_m.push_back(1e-4 + 0.5 * t);
+    std::vector<double> f = {1.0, 0.5, 0.2, 0.1, 0.0};
+    f[0] += std::max(0.0, 1 - std::abs(t - 0.5e-6) / 0.3e-6);
+    f[1] += 0.3 * std::max(0.0, 1 - std::abs(t - 1.5e-6) / 0.3e-6);
+    f[2] -= 1e-3 * t / 4e-6;  // slab 2 unloads slowly: the front stops below it
+    r.slab_force_N.push_back(f);
+  }
+  derive_jet_observables(r, c, 4e-6);
+  EXPECT_NEAR(r.vjet_m_per_s, 0.5, 1e-9);
+  EXPECT_NEAR(r.vjet_matched_m_per_s, 0.5, 1e-9);
+  EXPECT_TRUE(std::isfinite(r.slab_arrival_s[0]));
+  EXPECT_TRUE(std::isfinite(r.slab_arrival_s[1]));
+  EXPECT_TRUE(std::isnan(r.slab_arrival_s[2]));
+  EXPECT_TRUE(std::isnan(r.t_arrival_s));
+  for (const char* key :
+       {"stress_wave_arrival_s", "stress_wave_speed_m_per_s", "impulse_ratio_meniscus_over_bottom",
+        "impulse_ratio_to_arrival_meniscus_over_bottom"}) {
+    ASSERT_EQ(r.missing.count(key), 1u) << key;
+    EXPECT_FALSE(r.missing.at(key).empty());
+  }
+  EXPECT_NE(r.missing.at("stress_wave_arrival_s").find("up to slab 2 of 3"), std::string::npos)
+      << r.missing.at("stress_wave_arrival_s");
+  EXPECT_EQ(r.missing.count("vjet_over_U0"), 0u);
+  EXPECT_TRUE(std::isnan(r.impulse_ratio));
+  EXPECT_GT(r.impulse_N_s[0], 0);  // the impulse over the front's passage where it passed
+  // the tip lost after 2 us: V_jet missing too
+  JetResults q = r;
+  q.missing.clear();
+  for (std::size_t k = 201; k < q.tip_z_m.size(); ++k)
+    q.tip_z_m[k] = std::numeric_limits<double>::quiet_NaN();
+  derive_jet_observables(q, c, 4e-6);
+  ASSERT_EQ(q.missing.count("vjet_over_U0"), 1u);
+  EXPECT_TRUE(std::isnan(q.vjet_m_per_s));
 }
 
 // A checkpoint restarted at another dt (focusjet converge) keeps its clock running forwards (the

@@ -46,7 +46,7 @@ JetConfig cut_bed(double cut_d) {
   c.tube_diameter_m = 0.90109e-3;
   c.relax_min_time_s = 1e-4;
   c.relax_max_time_s = 1e-4;
-  c.relax_rms_speed_m_per_s = 0;  // fixed time, as the baseline's 4000-step hold
+  c.relax_rms_speed_over_U0 = 0;  // fixed time, as the baseline's 4000-step hold
   c.measurement_time_s = 4e-4;
   c.vjet_window_s = 4e-4;
   c.sample_interval_s = 2e-6;
