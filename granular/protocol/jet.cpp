@@ -222,6 +222,24 @@ std::filesystem::path prepared_checkpoint(const std::filesystem::path& run_dir) 
   return stage_checkpoint(run_dir, "withdraw");
 }
 
+namespace {
+json read_sidecar(const std::filesystem::path& restart) {
+  std::filesystem::path side = restart;
+  side.replace_extension(".json");
+  std::ifstream is(side);
+  if (!is) throw RunRefused("checkpoint sidecar " + side.string() + " not found");
+  json j = json::parse(is, nullptr, false);
+  if (!j.is_object() || !j.contains("stages_done") || !j["stages_done"].is_number_integer())
+    throw RunRefused("checkpoint sidecar " + side.string() +
+                     " is not a jet protocol state (no integer stages_done)");
+  return j;
+}
+}  // namespace
+
+int checkpoint_stages_done(const std::filesystem::path& restart) {
+  return read_sidecar(restart)["stages_done"].get<int>();
+}
+
 double jet_rayleigh_time_s(const JetConfig& c, double E) {
   Material m = c.material;
   if (E > 0) m.youngs_modulus_Pa = E;
@@ -236,11 +254,11 @@ double jet_rayleigh_time_s(const Case& c) {
 std::vector<StageCost> jet_cost_estimate(const JetConfig& c) {
   int done = 0;  // stages a checkpoint start skips
   if (!c.from_checkpoint.empty()) {
-    std::filesystem::path side = c.from_checkpoint;
-    side.replace_extension(".json");
-    std::ifstream is(side);
-    const json j = is ? json::parse(is, nullptr, false) : json();
-    done = j.is_object() && j.contains("stages_done") ? j["stages_done"].get<int>() : 4;
+    try {
+      done = checkpoint_stages_done(c.from_checkpoint);
+    } catch (const RunRefused&) {
+      done = 4;  // (an unreadable sidecar is refused by the run itself)
+    }
   }
   const double dt = c.dt_rayleigh_fraction * jet_rayleigh_time_s(c);
   const double r = 0.5 * c.diameter_m, Rc = c.cap_radius_over_RT * 0.5 * c.tube_diameter_m;
@@ -505,11 +523,16 @@ JetResults JetProtocol::run() {
   std::filesystem::create_directories(M.outdir);
   // ------------------------------------------------------------ start: fresh or from a checkpoint
   if (!C.from_checkpoint.empty()) {
-    std::filesystem::path side = C.from_checkpoint;
-    side.replace_extension(".json");
-    std::ifstream is(side);
-    if (!is) throw RunRefused("checkpoint sidecar " + side.string() + " not found");
-    json j = json::parse(is);
+    const json j = read_sidecar(C.from_checkpoint);
+    if (j["stages_done"].get<int>() >= static_cast<int>(stage_names().size()))
+      throw RunRefused(
+          "checkpoint " + C.from_checkpoint +
+          " was written after the impact stage: its bed has already been stopped, "
+          "and a second impact would start from the grains in flight; start from the "
+          "prepared bed " +
+          prepared_checkpoint(std::filesystem::path(C.from_checkpoint).parent_path().parent_path())
+              .string() +
+          " (granular_jet.from_checkpoint)");
     if (j["model"] != M.model() || j["diameter_m"].get<double>() != C.diameter_m ||
         j["youngs_modulus_Pa"].get<double>() != C.material.youngs_modulus_Pa)
       throw RunRefused("checkpoint " + C.from_checkpoint +

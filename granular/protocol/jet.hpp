@@ -135,6 +135,10 @@ std::filesystem::path prepared_checkpoint(const std::filesystem::path& run_dir);
 /// a lower bound of the height of any bed they settle into [m].
 double densest_bed_height_m(int n, double diameter_m, double tube_diameter_m);
 
+/// How many stages the checkpoint `restart` (its .json sidecar) was written after (1 settle ...
+/// 5 impact); throws RunRefused naming the sidecar if it is missing or unreadable.
+int checkpoint_stages_done(const std::filesystem::path& restart);
+
 /// The Rayleigh time of the case's grains (granular.* material, granular.particle_diameter_m);
 /// the impact's step is granular_jet.dt_rayleigh_fraction of it [s].
 double jet_rayleigh_time_s(const Case& c);

@@ -49,6 +49,29 @@ void validate(const Case& c) {
     throw c.error("granular_jet.from_checkpoint", "file not found: " + ck);
   if (!pf.empty() && !ck.empty())
     throw c.error("granular_jet.from_checkpoint", "give a packing file or a checkpoint, not both");
+  if (!ck.empty()) {
+    int done = 0;
+    try {
+      done = checkpoint_stages_done(ck);
+    } catch (const RunRefused& e) {
+      throw c.error("granular_jet.from_checkpoint", e.what());
+    }
+    if (done >= static_cast<int>(JetProtocol::stage_names().size()))
+      throw c.error("granular_jet.from_checkpoint",
+                    ck +
+                        " was written after the impact stage (its bed has already been stopped); "
+                        "allowed: a checkpoint of the settle, meniscus, relax or withdraw stage, "
+                        "e.g. the prepared bed " +
+                        prepared_checkpoint(fs::path(ck).parent_path().parent_path()).string());
+  }
+  // the step: a fraction of the Rayleigh time within the engine's stable limit
+  const double frac = c.real("granular_jet.dt_rayleigh_fraction");
+  const double fmax = c.real("granular.dt_max_rayleigh_fraction");
+  if (frac > fmax * (1 + 1e-12) && !c.boolean("granular.force_dt"))
+    throw c.error("granular_jet.dt_rayleigh_fraction",
+                  fmt(frac) + " T_R exceeds the stable limit granular.dt_max_rayleigh_fraction = " +
+                      fmt(fmax) + ": allowed (0, " + fmt(fmax) +
+                      "] (or set granular.force_dt = true)");
   if (c.real("granular_jet.sample_interval_s") > c.real("granular_jet.measurement_time_s"))
     throw c.error("granular_jet.sample_interval_s", "longer than the measurement time");
   for (double t : c.reals("granular_jet.slice_times_s"))
@@ -437,7 +460,8 @@ void register_jet(Registry& r) {
   s.real(g + "cohesion_value", 1e-3, Range::nonnegative(),
          "the paper's cohesion value (Table I: 1e-3) [J/m^3 for sjkr, J/m^2 for jkr]");
   s.real(g + "dt_rayleigh_fraction", 0.2, Range::left_open(0.0, 1.0),
-         "time step as a fraction of the Rayleigh time [-]");
+         "time step as a fraction of the Rayleigh time, at most granular.dt_max_rayleigh_fraction "
+         "unless granular.force_dt [-]");
   s.real(g + "tube_diameter_m", 0.9e-3, Range::positive(),
          "inner diameter of the DEM tube D_T [m] (baseline: 20 d = 0.9 mm)");
   s.real(g + "tube_length_m", 6.533e-3, Range::positive(),

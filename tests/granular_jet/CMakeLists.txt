@@ -11,3 +11,8 @@ focusjet_add_gtest(NAME granular_jet_validation_test SOURCES validation_test.cpp
 # particle-steps, 20-40 min on one core; not in the default suite.
 focusjet_add_gtest(NAME granular_jet_paper_size_test SOURCES paper_size_test.cpp
                    LABELS validation slow TIMEOUT 7200)
+# The granular.jet run kind through the focusjet binary (tiny beds, a few seconds)
+focusjet_add_gtest(NAME granular_jet_cli_test SOURCES cli_test.cpp LABELS verification TIMEOUT 300)
+if(TARGET focusjet)
+  add_dependencies(granular_jet_cli_test focusjet)
+endif()
