@@ -14,7 +14,8 @@
 //             lower the cap at a set speed until its equator reaches the bed top; if the cap's
 //             overlap with a grain exceeds a jam limit (it does: the cap-wall gap is a fraction of
 //             a grain) the press is abandoned, the run logs it and carves instead;
-//   relax     run until the rms speed falls below a threshold (or a time limit);
+//   relax     run until the rms grain speed falls below a fraction of U0 (or a time limit), so
+//             that every bed enters the impact in the same state;
 //   withdraw  (cap_release = "withdraw") lift the cap at a set speed until clear, then stabilise;
 //             with cap_release = "at_impact" the cap vanishes at the stop (LIGGGHTS baseline);
 //   impact    the impulsive stop: tube frame (walls at rest, every grain gets -U0, gravity on) or
@@ -26,6 +27,7 @@
 #include <filesystem>
 #include <functional>
 #include <limits>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -49,6 +51,9 @@ struct JetConfig {
   double dt_rayleigh_fraction = 0.2;
   // geometry
   double tube_diameter_m = 0.9e-3;
+  /// height of the tube's rim above its bottom: the tube is open at the top and grains above the
+  /// rim fly free (schedule_wall.hpp, OpenTubeWall); a lattice fill taller than the tube settles in
+  /// a sleeve that extends the tube upward until the settle stage ends [m]
   double tube_length_m = 6.533e-3;
   double gravity_m_per_s2 = 9.81;
   double U0_m_per_s = 0.767;
@@ -76,13 +81,25 @@ struct JetConfig {
   std::string cap_release = "at_impact";  ///< at_impact | withdraw
   double withdraw_speed_m_per_s = 0.05, stabilise_time_s = 2e-4;
   // relax
-  double relax_rms_speed_m_per_s = 2e-3, relax_min_time_s = 1e-4, relax_max_time_s = 2e-3;
+  /// the relax stage ends when the rms grain speed is below this x U0 (0: at relax_max_time_s)
+  double relax_rms_speed_over_U0 = 5e-3;
+  double relax_min_time_s = 1e-4, relax_max_time_s = 2e-3;
   // impact and measurement
   std::string frame = "tube";  ///< tube | lab
   /// at the stop, discard the residual velocities and spins of the preparation (every grain
   /// exactly at rest in the falling frame, as the LIGGGHTS deck's `set ... vx 0 vy 0 vz -U0`)
   bool reset_velocities_at_stop = false;
   double measurement_time_s = 3e-3, vjet_window_s = 3e-3, vjet_window_start_s = 0;
+  /// The paper's Eq. 2 window in its real tube of inner diameter paper_tube_diameter_m (the
+  /// case's scene.tube_inner_diameter_m). U0 is the same in both tubes, so the same t U0 / R_T
+  /// is matched_window_s() = paper_window_s x tube_diameter_m / paper_tube_diameter_m in the DEM
+  /// tube; the impact stage runs at least that long (impact_time_s()).
+  double paper_tube_diameter_m = 14.2e-3, paper_window_s = 10e-3;
+  double matched_window_s() const {
+    return paper_window_s * tube_diameter_m / paper_tube_diameter_m;
+  }
+  /// Time the impact stage runs after the stop: max(measurement_time_s, matched_window_s()) [s].
+  double impact_time_s() const;
   TipParams tip;
   double sample_interval_s = 1e-5;
   /// finer sampling over the first early_sampling_time_s after the stop: the bottom slab's force
@@ -104,6 +121,42 @@ struct JetConfig {
 /// Reads the granular.* and granular_jet.* keys (relative paths against the case file's folder).
 JetConfig jet_config_from(const Case& c);
 
+/// The file name of a stage's checkpoint, in <run directory>/checkpoints/.
+std::string stage_checkpoint_name(const std::string& stage);
+/// <run_dir>/checkpoints/<stage_checkpoint_name(stage)>.
+std::filesystem::path stage_checkpoint(const std::filesystem::path& run_dir,
+                                       const std::string& stage);
+/// The prepared bed of a run directory: the checkpoint after the last preparation stage
+/// (withdraw), the state just before the stop; another impact (another H, frame or dt) starts
+/// from it with granular_jet.from_checkpoint.
+std::filesystem::path prepared_checkpoint(const std::filesystem::path& run_dir);
+
+/// Height of n grains of diameter d in a tube of diameter D_T at random close packing (0.64),
+/// a lower bound of the height of any bed they settle into [m].
+double densest_bed_height_m(int n, double diameter_m, double tube_diameter_m);
+
+/// How many stages the checkpoint `restart` (its .json sidecar) was written after (1 settle ...
+/// 5 impact); throws RunRefused naming the sidecar if it is missing or unreadable.
+int checkpoint_stages_done(const std::filesystem::path& restart);
+
+/// The Rayleigh time of the case's grains (granular.* material, granular.particle_diameter_m);
+/// the impact's step is granular_jet.dt_rayleigh_fraction of it [s].
+double jet_rayleigh_time_s(const Case& c);
+/// The same for a configuration; E > 0 replaces the Young's modulus (the soft settle) [s].
+double jet_rayleigh_time_s(const JetConfig& c, double youngs_modulus_Pa = 0);
+
+/// Estimated cost of one stage of a jet run: its step dt_s and the range of its steps (an
+/// end criterion may stop it anywhere between its minimum and maximum time), and the same in
+/// particle-steps (n_particles x steps; the carved grains are not subtracted).
+struct StageCost {
+  std::string stage;
+  double dt_s = 0, steps_min = 0, steps_max = 0, particle_steps_min = 0, particle_steps_max = 0;
+};
+/// The five stages' costs of a run of c from its start (a packing file: no settle steps; a
+/// from_checkpoint: the stages it skips are left out). n_particles is c.n_particles (the case's
+/// granular.n_particles, also for a packing file).
+std::vector<StageCost> jet_cost_estimate(const JetConfig& c);
+
 /// One finished stage.
 struct StageRecord {
   std::string name, ended_by;  ///< "criterion", "time", "skipped", "loaded", "jammed"...
@@ -115,18 +168,31 @@ struct StageRecord {
 /// Results of the impact stage.
 struct JetResults {
   std::vector<double> t_s, tip_z_m;  ///< tip trajectory relative to the tube, t from the impact
+  /// the tip's velocity relative to the tube: the mean v_z of the grains that form the tip (the
+  /// top_count highest of the connected axial column; NaN where no tip) [m/s]
+  std::vector<double> tip_vz_m_per_s;
+  /// V_jet (Eq. 2, tube frame) over [0, matched_window_s] (JetConfig::matched_window_s) [m/s]
+  double vjet_matched_m_per_s = std::numeric_limits<double>::quiet_NaN();
+  double matched_window_s = 0;
   std::vector<double> tip_vz_max_m_per_s;  ///< fastest axial grain relative to the tube
   Slabs slabs;
   std::vector<std::vector<double>> slab_force_N;  ///< [sample][slab] mean |F_contact|
-  std::vector<Dissipation> dissipated;            ///< since impact, per sample [J]
+  std::vector<std::vector<double>> slab_rise_N;   ///< [slab][sample] F - F(stop) of each slab
+  /// observables that could not be measured, by their summary.json key (vjet_over_U0,
+  /// stress_wave_arrival_s, stress_wave_speed_m_per_s, impulse_ratio_meniscus_over_bottom,
+  /// impulse_ratio_to_arrival_meniscus_over_bottom), each with its reason; the others are measured
+  std::map<std::string, std::string> missing;
+  std::vector<Dissipation> dissipated;  ///< since impact, per sample [J]
   double impact_kinetic_J = 0;
+  double prestop_rms_speed_m_per_s = 0;  ///< rms grain speed just before the stop [m/s]
   /// Energy balance in the tube frame (walls at rest): the largest |sum of the dissipation
   /// buckets - loss of mechanical energy| over the regular samples before the first grain was
   /// lost, / impact_kinetic_J, with its sign (> 0: the buckets count more than was lost); NaN in
   /// the lab frame, whose moving walls do work [-]. docs/granular_jet.md, "Energy balance".
   double energy_balance_residual = std::numeric_limits<double>::quiet_NaN();
   double energy_balance_until_s = 0;  ///< time after the stop of the last sample checked [s]
-  double t_arrival_s = 0;
+  /// arrival of the stress front at the meniscus slab (front_arrivals; NaN: missing) [s]
+  double t_arrival_s = std::numeric_limits<double>::quiet_NaN();
   /// stress-wave speed from |F|(z,t): least-squares slope of z against the arrival time of the
   /// slabs from the bottom to the meniscus (same arrival criterion as t_arrival_s) [m/s]; NaN if
   /// fewer than 3 slabs were reached
@@ -136,16 +202,20 @@ struct JetResults {
   /// mass-weighted mean vertical velocity of the bed relative to the tube at the end [m/s]
   double bed_mean_vz_end_m_per_s = 0;
   int meniscus_slab = 0;
-  /// arrival time of the front at each slab (same criterion as t_arrival_s; NaN if not reached)
+  /// arrival time of the front at each slab (observables.hpp, front_arrivals; NaN: not reached)
   std::vector<double> slab_arrival_s;
   /// I(z) per slab: integral of F(z,t) - F(z,0) over [t_a(z), t_a(z) + impulse_window_s] (0
   /// where the front never arrived, NaN where the window is not covered by the measurement)
   std::vector<double> impulse_N_s;
-  /// the older I(z): integral of F(z,t) from the stop to t_arrival_s (static load included)
+  /// the older I(z): integral of F(z,t) from the stop to t_arrival_s (static load included;
+  /// NaN without an arrival)
   std::vector<double> impulse_to_arrival_N_s;
   /// impulse_ratio = I_m / I_b of impulse_N_s (NaN if undefined), impulse_ratio_to_arrival of
   /// impulse_to_arrival_N_s
-  double vjet_m_per_s = 0, vjet_slope_m_per_s = 0, impulse_ratio = 0, impulse_ratio_to_arrival = 0;
+  double vjet_m_per_s = std::numeric_limits<double>::quiet_NaN(),
+         vjet_slope_m_per_s = std::numeric_limits<double>::quiet_NaN(),
+         impulse_ratio = std::numeric_limits<double>::quiet_NaN(),
+         impulse_ratio_to_arrival = std::numeric_limits<double>::quiet_NaN();
   double packing_fraction = 0, packing_fraction_global = 0, fill_height_m = 0;
   double surface_axis_m = 0, surface_wall_m = 0;
   MeniscusFit meniscus;
@@ -155,6 +225,14 @@ struct JetResults {
   bool press_jammed = false;
   std::vector<StageRecord> stages;
 };
+
+/// The observables derived from the sampled series of an impact stage (res.t_s, tip_z_m,
+/// slab_force_N, slabs, meniscus_slab): V_jet over the case's and the matched window, the front's
+/// arrival at each slab and at the meniscus, the wave speed, the impulses and their ratios. What
+/// cannot be measured is left NaN and listed in res.missing with its reason; t_meas is the
+/// measured time after the stop [s]; log (optional) receives warnings.
+void derive_jet_observables(JetResults& res, const JetConfig& c, double t_meas,
+                            Log* log = nullptr);
 
 /// Runs the protocol. outdir receives checkpoints/ and the output files; log/timers may be null.
 /// `on_stage` (optional) is called after each stage with the system (tests).

@@ -49,6 +49,29 @@ void validate(const Case& c) {
     throw c.error("granular_jet.from_checkpoint", "file not found: " + ck);
   if (!pf.empty() && !ck.empty())
     throw c.error("granular_jet.from_checkpoint", "give a packing file or a checkpoint, not both");
+  if (!ck.empty()) {
+    int done = 0;
+    try {
+      done = checkpoint_stages_done(ck);
+    } catch (const RunRefused& e) {
+      throw c.error("granular_jet.from_checkpoint", e.what());
+    }
+    if (done >= static_cast<int>(JetProtocol::stage_names().size()))
+      throw c.error("granular_jet.from_checkpoint",
+                    ck +
+                        " was written after the impact stage (its bed has already been stopped); "
+                        "allowed: a checkpoint of the settle, meniscus, relax or withdraw stage, "
+                        "e.g. the prepared bed " +
+                        prepared_checkpoint(fs::path(ck).parent_path().parent_path()).string());
+  }
+  // the step: a fraction of the Rayleigh time within the engine's stable limit
+  const double frac = c.real("granular_jet.dt_rayleigh_fraction");
+  const double fmax = c.real("granular.dt_max_rayleigh_fraction");
+  if (frac > fmax * (1 + 1e-12) && !c.boolean("granular.force_dt"))
+    throw c.error("granular_jet.dt_rayleigh_fraction",
+                  fmt(frac) + " T_R exceeds the stable limit granular.dt_max_rayleigh_fraction = " +
+                      fmt(fmax) + ": allowed (0, " + fmt(fmax) +
+                      "] (or set granular.force_dt = true)");
   if (c.real("granular_jet.sample_interval_s") > c.real("granular_jet.measurement_time_s"))
     throw c.error("granular_jet.sample_interval_s", "longer than the measurement time");
   for (double t : c.reals("granular_jet.slice_times_s"))
@@ -56,6 +79,16 @@ void validate(const Case& c) {
       throw c.error("granular_jet.slice_times_s", "a slice time is after the measurement time");
   if (c.real("granular.particle_diameter_m") * 2 > c.real("granular_jet.tube_diameter_m"))
     throw c.error("granular.particle_diameter_m", "grains wider than the tube radius");
+  if (pf.empty() && ck.empty()) {
+    const double h = densest_bed_height_m(static_cast<int>(c.integer("granular.n_particles")),
+                                          c.real("granular.particle_diameter_m"),
+                                          c.real("granular_jet.tube_diameter_m"));
+    if (h > c.real("granular_jet.tube_length_m"))
+      throw c.error("granular_jet.tube_length_m",
+                    "granular.n_particles grains fill the tube to at least " + fmt(h) +
+                        " m even at random close packing (0.64), above this rim: raise it to > " +
+                        fmt(h) + " m");
+  }
 }
 
 std::vector<PhysicsItem> physics(const Case& c) {
@@ -102,27 +135,37 @@ void run(RunContext& ctx) {
   const double U0 = cfg.U0_m_per_s;
   auto& S = ctx.summary;
   S.set("U0_m_per_s", U0);
-  S.set("vjet_m_per_s", r.vjet_m_per_s);
-  S.set("vjet_over_U0", r.vjet_m_per_s / U0);
-  S.set("vjet_preimpact_frame_over_U0", (r.vjet_m_per_s + U0) / U0);
+  // an observable that could not be measured: <key>_missing_reason instead of its value
+  auto put_measured = [&](const std::string& key, double v) {
+    if (std::isfinite(v)) S.set(key, v);
+  };
+  for (const auto& [key, why] : r.missing) {
+    S.set(key + "_missing_reason", why);
+    ctx.log.warn(key + " not measured: " + why);
+  }
+  if (r.missing.count("vjet_over_U0"))
+    S.set("vjet_over_U0_matched_missing_reason", r.missing.at("vjet_over_U0"));
+  put_measured("vjet_m_per_s", r.vjet_m_per_s);
+  put_measured("vjet_over_U0", r.vjet_m_per_s / U0);
+  put_measured("vjet_preimpact_frame_over_U0", (r.vjet_m_per_s + U0) / U0);
   S.set("vjet_window_s", cfg.vjet_window_s);
-  S.set("vjet_late_slope_over_U0", r.vjet_slope_m_per_s / U0);
+  put_measured("vjet_over_U0_matched", r.vjet_matched_m_per_s / U0);
+  S.set("matched_window_s", r.matched_window_s);
+  S.set("matched_window_t_U0_over_R", r.matched_window_s * U0 / (0.5 * cfg.tube_diameter_m));
+  S.set("paper_window_s", cfg.paper_window_s);
+  S.set("impact_time_s", cfg.impact_time_s());
+  put_measured("vjet_late_slope_over_U0", r.vjet_slope_m_per_s / U0);
   double vmax = -1e300;
   for (double v : r.tip_vz_max_m_per_s) vmax = std::max(vmax, v);
   S.set("axial_max_upward_speed_over_U0", vmax / U0);
-  if (std::isfinite(r.impulse_ratio)) {
-    S.set("impulse_ratio_meniscus_over_bottom", r.impulse_ratio);
-  } else {
-    ctx.log.warn(
-        "impulse_ratio_meniscus_over_bottom not defined: the meniscus slab's window [t_a, t_a + "
-        "impulse_window_s] is not covered by the measurement time (run longer)");
-  }
+  put_measured("impulse_ratio_meniscus_over_bottom", r.impulse_ratio);
   S.set("impulse_window_s", cfg.impulse_window_s);
-  S.set("impulse_ratio_to_arrival_meniscus_over_bottom", r.impulse_ratio_to_arrival);
-  S.set("stress_wave_arrival_s", r.t_arrival_s);
-  if (std::isfinite(r.wave_speed_m_per_s)) S.set("stress_wave_speed_m_per_s", r.wave_speed_m_per_s);
+  put_measured("impulse_ratio_to_arrival_meniscus_over_bottom", r.impulse_ratio_to_arrival);
+  put_measured("stress_wave_arrival_s", r.t_arrival_s);
+  put_measured("stress_wave_speed_m_per_s", r.wave_speed_m_per_s);
   S.set("stress_wave_speed_chain_estimate_m_per_s", r.wave_speed_estimate_m_per_s);
   S.set("bed_mean_vz_end_over_U0", r.bed_mean_vz_end_m_per_s / U0);
+  S.set("prestop_rms_speed_over_U0", r.prestop_rms_speed_m_per_s / U0);
   S.set("packing_fraction", r.packing_fraction);
   S.set("packing_fraction_global", r.packing_fraction_global);
   S.set("n_particles", r.n_particles);
@@ -152,10 +195,6 @@ void run(RunContext& ctx) {
           "time step: lower granular_jet.dt_rayleigh_fraction (now " +
           std::to_string(cfg.dt_rayleigh_fraction) + ")");
   }
-  // dissipation split: force propagation (impact -> arrival) and jet (arrival -> end)
-  std::size_t ka = 0;
-  while (ka + 1 < r.t_s.size() && r.t_s[ka] < r.t_arrival_s) ++ka;
-  const Dissipation& da = r.dissipated[ka];
   auto put = [&](const std::string& phase, const Dissipation& d) {
     S.set("dissipated_" + phase + "_normal_damping_J", d.normal_damping);
     S.set("dissipated_" + phase + "_tangential_damping_J", d.tangential_damping);
@@ -164,8 +203,18 @@ void run(RunContext& ctx) {
     S.set("dissipated_" + phase + "_cohesion_J", d.cohesion);
     S.set("dissipated_" + phase + "_stiffness_change_J", d.stiffness_change);
   };
-  put("propagation", da);
-  put("jet", dend - da);
+  put("total", dend);
+  // dissipation split: force propagation (impact -> arrival) and jet (arrival -> end)
+  if (std::isfinite(r.t_arrival_s)) {
+    std::size_t ka = 0;
+    while (ka + 1 < r.t_s.size() && r.t_s[ka] < r.t_arrival_s) ++ka;
+    const Dissipation& da = r.dissipated[ka];
+    put("propagation", da);
+    put("jet", dend - da);
+  } else {
+    S.set("dissipated_propagation_missing_reason",
+          "no stress-wave arrival at the meniscus: the split at it is undefined");
+  }
   S.set("lost_particles", r.lost);
   S.set("time_steps", r.steps_total);
   S.set("impact_time_steps", r.impact_steps);
@@ -196,7 +245,9 @@ void run(RunContext& ctx) {
       if (!std::isfinite(r.impulse_N_s[us])) continue;
       os << r.slabs.centre(s) << ',';
       if (std::isfinite(r.slab_arrival_s[us])) os << r.slab_arrival_s[us];
-      os << ',' << r.impulse_N_s[us] << ',' << r.impulse_to_arrival_N_s[us] << '\n';
+      os << ',' << r.impulse_N_s[us] << ',';
+      if (std::isfinite(r.impulse_to_arrival_N_s[us])) os << r.impulse_to_arrival_N_s[us];
+      os << '\n';
     }
   });
   csv(ctx.path("dissipation.csv"), [&](std::ostream& os) {
@@ -208,12 +259,18 @@ void run(RunContext& ctx) {
          << ',' << d.rolling << ',' << d.cohesion << ',' << d.stiffness_change << '\n';
     }
   });
+  ctx.log.info("V_jet/U0 = " + fmt(r.vjet_matched_m_per_s / U0) +
+               " relative to the tube over the matched window " + fmt(r.matched_window_s) +
+               " s (t U0 / R_T = " + fmt(r.matched_window_s * U0 / (0.5 * cfg.tube_diameter_m)) +
+               ", the paper's " + fmt(cfg.paper_window_s) + " s in its tube)");
   ctx.log.info("V_jet/U0 = " + std::to_string(r.vjet_m_per_s / U0) + " relative to the tube, " +
                std::to_string((r.vjet_m_per_s + U0) / U0) + " in the pre-impact frame (window " +
                std::to_string(cfg.vjet_window_s) + " s); I_m/I_b = " +
                (std::isfinite(r.impulse_ratio) ? std::to_string(r.impulse_ratio) : "undefined") +
                " over the front's passage, " + std::to_string(r.impulse_ratio_to_arrival) +
                " to the arrival at the meniscus; phi = " + std::to_string(r.packing_fraction));
+  // V_jet is what the run is for: without it the run is refused (every other output kept)
+  if (r.missing.count("vjet_over_U0")) throw RunRefused(r.missing.at("vjet_over_U0"));
 }
 
 // ---------------------------------------------------------------- focusjet converge
@@ -259,7 +316,7 @@ void converge(RunContext& ctx) {
       throw RunRefused("focusjet converge: the preparation run ended without its withdraw stage");
     } catch (const PreparationDone&) {
     }
-    start = (dir / "checkpoints" / "4_withdraw.restart").string();
+    start = prepared_checkpoint(dir).string();
     ctx.log.info("preparation done at dt = " + fmt(base.dt_rayleigh_fraction) +
                  " T_R; the impact levels start from " + start);
   }
@@ -358,7 +415,7 @@ JetConfig jet_config_from(const Case& c) {
   j.cap_release = c.str(g + "cap_release");
   j.withdraw_speed_m_per_s = c.real(g + "withdraw_speed_m_per_s");
   j.stabilise_time_s = c.real(g + "stabilise_time_s");
-  j.relax_rms_speed_m_per_s = c.real(g + "relax_rms_speed_m_per_s");
+  j.relax_rms_speed_over_U0 = c.real(g + "relax_rms_speed_over_U0");
   j.relax_min_time_s = c.real(g + "relax_min_time_s");
   j.relax_max_time_s = c.real(g + "relax_max_time_s");
   j.frame = c.str(g + "frame");
@@ -366,6 +423,8 @@ JetConfig jet_config_from(const Case& c) {
   j.measurement_time_s = c.real(g + "measurement_time_s");
   j.vjet_window_s = c.real(g + "vjet_window_s");
   j.vjet_window_start_s = c.real(g + "vjet_window_start_s");
+  j.paper_tube_diameter_m = sc.tube_inner_diameter_m;
+  j.paper_window_s = c.real(g + "paper_window_s");
   j.tip.axis_radius_m = c.real(g + "tip_axis_radius_d") * j.diameter_m;
   j.tip.max_gap_m = c.real(g + "tip_max_gap_d") * j.diameter_m;
   j.tip.top_count = static_cast<int>(c.integer(g + "tip_top_count"));
@@ -396,11 +455,13 @@ void register_jet(Registry& r) {
   s.real(g + "cohesion_value", 1e-3, Range::nonnegative(),
          "the paper's cohesion value (Table I: 1e-3) [J/m^3 for sjkr, J/m^2 for jkr]");
   s.real(g + "dt_rayleigh_fraction", 0.2, Range::left_open(0.0, 1.0),
-         "time step as a fraction of the Rayleigh time [-]");
+         "time step as a fraction of the Rayleigh time, at most granular.dt_max_rayleigh_fraction "
+         "unless granular.force_dt [-]");
   s.real(g + "tube_diameter_m", 0.9e-3, Range::positive(),
          "inner diameter of the DEM tube D_T [m] (baseline: 20 d = 0.9 mm)");
   s.real(g + "tube_length_m", 6.533e-3, Range::positive(),
-         "tube length L_T [m]; grains above it are lost");
+         "tube length L_T: the height of its open rim; grains above it fly free (a lattice fill "
+         "taller than the tube settles in a sleeve that extends it) [m]");
   s.string(
       g + "packing_file", std::string(""), {},
       "settled packing (LAMMPS data file, .gz allowed; relative to the case file); empty: fill "
@@ -444,8 +505,9 @@ void register_jet(Registry& r) {
            "remove the cap at the stop (baseline) or withdraw it slowly before");
   s.real(g + "withdraw_speed_m_per_s", 0.05, Range::positive(), "withdraw: cap speed [m/s]");
   s.real(g + "stabilise_time_s", 2e-4, Range::nonnegative(), "after withdrawal: wait [s]");
-  s.real(g + "relax_rms_speed_m_per_s", 2e-3, Range::nonnegative(),
-         "relax ends when the rms grain speed is below this [m/s]");
+  s.real(g + "relax_rms_speed_over_U0", 5e-3, Range::closed(0.0, 1.0),
+         "relax ends when the rms grain speed is below this x U0, so that every bed enters the "
+         "impact in the same state (0 = at relax_max_time_s) [-]");
   s.real(g + "relax_min_time_s", 1e-4, Range::nonnegative(), "relax: minimum time [s]");
   s.real(g + "relax_max_time_s", 2e-3, Range::nonnegative(), "relax: time limit [s]");
   s.string(
@@ -458,6 +520,11 @@ void register_jet(Registry& r) {
   s.real(g + "vjet_window_s", 10e-3, Range::positive(),
          "Eq. 2 window dt: V_jet = tip displacement relative to the tube over dt [s]");
   s.real(g + "vjet_window_start_s", 0.0, Range::nonnegative(), "start of the V_jet window [s]");
+  s.real(g + "paper_window_s", 10e-3, Range::positive(),
+         "the paper's Eq. 2 window in the real tube (scene.tube_inner_diameter_m); the DEM tube's "
+         "matched window, of the same t U0 / R_T, is this x tube_diameter_m / "
+         "scene.tube_inner_diameter_m (vjet_over_U0_matched); the impact runs at least that long "
+         "[s]");
   s.real(g + "tip_axis_radius_d", 3.0, Range::positive(),
          "tip: column radius about the axis [grain diameters]");
   s.real(g + "tip_max_gap_d", 2.0, Range::positive(),

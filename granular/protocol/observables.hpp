@@ -5,7 +5,13 @@
 //  * Jet tip (robust): grains whose centre lies within `axis_radius_m` of the tube axis form the
 //    axial column; sorted by height and walked upward from the lowest, the column is cut at the
 //    first vertical gap larger than `max_gap_m` (grains above it are isolated ejecta, ignored);
-//    the tip is the mean centre height of the `top_count` highest grains of the connected column.
+//    the tip is the mean centre height of the `top_count` highest grains of the connected column,
+//    and its velocity the mean v_z of the same grains. This is the protocol's one tip (V_jet, the
+//    matched window, the tip history). Not the highest axial grain: the experiment images the front
+//    of a dense jet hundreds of grains across, not one grain; a single grain's height jumps when
+//    another takes the lead and runs ahead of the column once the jet thins (its V_jet then
+//    depends on the window: 0.824 against 0.734 U0 for the column on the same grains over 3 ms,
+//    docs/granular_jet.md "One tip estimator"); and the maximum picks up detached ejecta.
 //  * V_jet (the paper's Eq. 2): V_jet = [z_tip(t0 + dt) - z_tip(t0)] / dt, the tip displacement
 //    relative to the tube over the window dt after impact (t0 = 0 the impact). In the tube frame
 //    the trajectory is already relative to the tube; the speed in the pre-impact frame (the frame
@@ -48,13 +54,15 @@ struct TipParams {
 struct TipResult {
   bool found = false;
   double z_m = 0;          ///< tip height (mean centre height of the top grains) [m]
+  double vz_m_per_s = 0;   ///< mean v_z of the same top grains (when velocities are given) [m/s]
   std::size_t column = 0;  ///< grains in the connected axial column
   std::size_t ejecta = 0;  ///< axial grains above the first large gap (ignored)
 };
 
 /// The jet tip of grains at x (skipping lost[i] != 0; lost may be empty). Axis: x = y = 0.
+/// With velocities v (same indexing), also the mean v_z of the grains that form the tip.
 TipResult jet_tip(const std::vector<Vec3>& x, const std::vector<std::uint8_t>& lost,
-                  const TipParams& prm);
+                  const TipParams& prm, const std::vector<Vec3>* v = nullptr);
 
 /// Linear interpolation of a sampled series y(t) (t increasing) at time tq; throws
 /// std::out_of_range if tq is outside [t.front(), t.back()].
@@ -85,6 +93,17 @@ std::vector<double> slab_mean(const std::vector<Vec3>& x, const std::vector<doub
 /// First time at which series[k] >= threshold (linear interpolation between samples), or NaN.
 double first_crossing(const std::vector<double>& t, const std::vector<double>& series,
                       double threshold);
+
+/// The stress front's arrival at each slab, bottom (slab 0) to top. rise[s][k] is slab s's force
+/// at sample k minus its value at the stop, F_s(t_k) - F_s(t_0). The front reaches slab s when its
+/// rise first exceeds `fraction` of the slab's own peak rise, searched from the front's arrival at
+/// the slab below (causality: a fluctuation above a slab before the front has reached the slab
+/// under it is not the front). NaN for a slab whose force never rose (peak <= 0) or whose lower
+/// neighbour was never reached. A slab's own peak sets its threshold, so the criterion holds for
+/// a front that weakens with height (loose, wide or tall beds), where a threshold taken from the
+/// bottom slab's impact spike is never reached at the top.
+std::vector<double> front_arrivals(const std::vector<double>& t,
+                                   const std::vector<std::vector<double>>& rise, double fraction);
 
 /// Trapezoid integral of y(t) from t.front() to t_end (interpolated at t_end) [y s].
 double integrate_to(const std::vector<double>& t, const std::vector<double>& y, double t_end);

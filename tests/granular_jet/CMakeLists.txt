@@ -12,3 +12,8 @@ focusjet_add_gtest(NAME granular_jet_validation_test SOURCES validation_test.cpp
 # of the default suite (ctest --preset anchor runs it).
 focusjet_add_gtest(NAME granular_jet_paper_size_test SOURCES paper_size_test.cpp
                    LABELS validation anchor TIMEOUT 7200)
+# The granular.jet run kind through the focusjet binary (tiny beds, a few seconds)
+focusjet_add_gtest(NAME granular_jet_cli_test SOURCES cli_test.cpp LABELS verification TIMEOUT 300)
+if(TARGET focusjet)
+  add_dependencies(granular_jet_cli_test focusjet)
+endif()

@@ -4,12 +4,15 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <string>
 
 #include "common/error.hpp"
 #include "granular/protocol/jet.hpp"
+#include "granular/protocol/lattice_fill.hpp"
 
 using namespace fj::dem;
 using namespace fj::dem::protocol;
@@ -22,6 +25,11 @@ fs::path scratch(const std::string& name) {
   fs::remove_all(p);
   fs::create_directories(p);
   return p;
+}
+
+/// The matched window (the paper's t U0 / R_T) set to the measurement time.
+void match_window_to_measurement(JetConfig& c) {
+  c.paper_window_s = c.measurement_time_s * c.paper_tube_diameter_m / c.tube_diameter_m;
 }
 
 JetConfig tiny() {
@@ -37,6 +45,7 @@ JetConfig tiny() {
   c.vjet_window_s = 5e-5;
   c.sample_interval_s = 5e-6;
   c.check_every_steps = 50;
+  match_window_to_measurement(c);
   return c;
 }
 
@@ -166,17 +175,22 @@ TEST(JetProtocol, PressedCapIsReportedAndFallsBackToCarving) {
   EXPECT_NE(r.stages[1].ended_by.find("carved"), std::string::npos);
 }
 
-TEST(JetProtocol, RefusedRunKeepsItsTipTrajectory) {
-  // a window far shorter than the stress wave's transit (3 steps): the arrival at the meniscus is
-  // never seen and the run is refused, but the tip trajectory measured so far is on disk
+TEST(JetProtocol, RunTooShortForTheFrontIsMeasuredNotRefused) {
+  // a window far shorter than the stress wave's transit (3 steps): the run is not refused; what
+  // it measured (the tip trajectory, V_jet, the dissipation) is written
   JetConfig c = tiny();
   c.meniscus = "flat";
   c.measurement_time_s = 1.5e-7;
   c.vjet_window_s = 1.5e-7;
   c.sample_interval_s = 5e-8;
-  const fs::path out = scratch("refused");
+  match_window_to_measurement(c);
+  const fs::path out = scratch("short");
   JetProtocol p(c, out);
-  EXPECT_THROW(p.run(), fj::RunRefused);
+  const JetResults r = p.run();
+  EXPECT_TRUE(std::isfinite(r.vjet_m_per_s));
+  EXPECT_TRUE(std::isfinite(r.vjet_matched_m_per_s));
+  EXPECT_EQ(r.dissipated.size(), r.t_s.size());
+  EXPECT_EQ(r.missing.count("vjet_over_U0"), 0u);
   std::ifstream f(out / "tip_trajectory.csv");
   ASSERT_TRUE(f.good());
   std::string line;
@@ -184,6 +198,56 @@ TEST(JetProtocol, RefusedRunKeepsItsTipTrajectory) {
   while (std::getline(f, line))
     if (!line.empty() && line[0] != '#' && line.rfind("t_s", 0) != 0) ++rows;
   EXPECT_GE(rows, 2);
+}
+
+// What cannot be measured is reported missing with its reason; the rest is measured. Synthetic
+// series: the tip rises at 0.5 m/s, the front reaches slabs 0 and 1 only, the meniscus is slab 3.
+TEST(JetProtocol, UnmeasurableObservablesAreMissingWithTheirReason) {
+  JetConfig c = tiny();
+  c.vjet_window_s = 4e-6;
+  c.measurement_time_s = 4e-6;
+  match_window_to_measurement(c);
+  c.impulse_window_s = 1e-6;
+  JetResults r;
+  r.slabs.n = 5;
+  r.slabs.dz_m = 2 * c.diameter_m;
+  r.meniscus_slab = 3;
+  for (int k = 0; k <= 400; ++k) {
+    const double t = k * 1e-8;
+    r.t_s.push_back(t);
+    r.tip_z_m.push_back(1e-4 + 0.5 * t);
+    std::vector<double> f = {1.0, 0.5, 0.2, 0.1, 0.0};
+    f[0] += std::max(0.0, 1 - std::abs(t - 0.5e-6) / 0.3e-6);
+    f[1] += 0.3 * std::max(0.0, 1 - std::abs(t - 1.5e-6) / 0.3e-6);
+    f[2] -= 1e-3 * t / 4e-6;  // slab 2 unloads slowly: the front stops below it
+    r.slab_force_N.push_back(f);
+  }
+  derive_jet_observables(r, c, 4e-6);
+  EXPECT_NEAR(r.vjet_m_per_s, 0.5, 1e-9);
+  EXPECT_NEAR(r.vjet_matched_m_per_s, 0.5, 1e-9);
+  EXPECT_TRUE(std::isfinite(r.slab_arrival_s[0]));
+  EXPECT_TRUE(std::isfinite(r.slab_arrival_s[1]));
+  EXPECT_TRUE(std::isnan(r.slab_arrival_s[2]));
+  EXPECT_TRUE(std::isnan(r.t_arrival_s));
+  for (const char* key :
+       {"stress_wave_arrival_s", "stress_wave_speed_m_per_s", "impulse_ratio_meniscus_over_bottom",
+        "impulse_ratio_to_arrival_meniscus_over_bottom"}) {
+    ASSERT_EQ(r.missing.count(key), 1u) << key;
+    EXPECT_FALSE(r.missing.at(key).empty());
+  }
+  EXPECT_NE(r.missing.at("stress_wave_arrival_s").find("up to slab 2 of 3"), std::string::npos)
+      << r.missing.at("stress_wave_arrival_s");
+  EXPECT_EQ(r.missing.count("vjet_over_U0"), 0u);
+  EXPECT_TRUE(std::isnan(r.impulse_ratio));
+  EXPECT_GT(r.impulse_N_s[0], 0);  // the impulse over the front's passage where it passed
+  // the tip lost after 2 us: V_jet missing too
+  JetResults q = r;
+  q.missing.clear();
+  for (std::size_t k = 201; k < q.tip_z_m.size(); ++k)
+    q.tip_z_m[k] = std::numeric_limits<double>::quiet_NaN();
+  derive_jet_observables(q, c, 4e-6);
+  ASSERT_EQ(q.missing.count("vjet_over_U0"), 1u);
+  EXPECT_TRUE(std::isnan(q.vjet_m_per_s));
 }
 
 // A checkpoint restarted at another dt (focusjet converge) keeps its clock running forwards (the
@@ -215,5 +279,103 @@ TEST(JetProtocol, CheckpointRestartedAtAnotherDtKeepsTheClock) {
     SCOPED_TRACE(frac);
     EXPECT_GT(t_restored, 0.0);
     EXPECT_GE(t_end, t_restored + c.measurement_time_s * (1 - 1e-9));
+  }
+}
+
+// The matched window: the impact stage runs at least to the paper's t U0 / R_T (its 10 ms in the
+// 14.2 mm tube, scaled by D_T / D), and V_jet over it is Eq. 2's tip displacement / window.
+TEST(JetProtocol, MeasuresToTheMatchedWindowAndReportsVjetOverIt) {
+  JetConfig c = tiny();
+  c.meniscus = "flat";
+  c.measurement_time_s = 2e-5;
+  c.vjet_window_s = 2e-5;
+  c.paper_window_s = 10e-3;
+  c.paper_tube_diameter_m = c.tube_diameter_m * 10e-3 / 6e-5;  // matched window 60 us
+  ASSERT_NEAR(c.matched_window_s(), 6e-5, 1e-18);
+  const fs::path out = scratch("matched");
+  JetProtocol p(c, out);
+  const JetResults r = p.run();
+  const double dt = p.system().prm.dt_s;
+  EXPECT_GE(static_cast<double>(r.impact_steps) * dt, 6e-5 * (1 - 1e-9));
+  EXPECT_LT(static_cast<double>(r.impact_steps) * dt, 6e-5 + dt * (1 + 1e-9));
+  EXPECT_DOUBLE_EQ(r.matched_window_s, 6e-5);
+  ASSERT_GE(r.t_s.back(), 6e-5 * (1 - 1e-9));
+  const double want = (interpolate(r.t_s, r.tip_z_m, 6e-5) - r.tip_z_m.front()) / 6e-5;
+  EXPECT_DOUBLE_EQ(r.vjet_matched_m_per_s, want);
+  EXPECT_NE(r.vjet_matched_m_per_s, r.vjet_m_per_s);  // the 20 us window is another number
+  // the cost estimate of the impact stage is the stage's own step count
+  const auto cost = jet_cost_estimate(c);
+  ASSERT_EQ(cost.size(), 5u);
+  EXPECT_EQ(cost.back().stage, "impact");
+  EXPECT_DOUBLE_EQ(cost.back().steps_min, static_cast<double>(r.impact_steps));
+  EXPECT_DOUBLE_EQ(cost.back().particle_steps_max, static_cast<double>(r.impact_steps) * 200);
+  EXPECT_DOUBLE_EQ(cost.back().dt_s, dt);
+  // the settle stage ended by its criterion or limit within the estimated range
+  EXPECT_LE(cost.front().steps_min, static_cast<double>(r.stages[0].steps));
+  EXPECT_GE(cost.front().steps_max, static_cast<double>(r.stages[0].steps));
+  // the tip history: t U0 / R_T and the tip's velocity / U0 beside the trajectory
+  std::ifstream f(out / "tip_trajectory.csv");
+  std::string line;
+  std::getline(f, line);
+  std::getline(f, line);
+  EXPECT_EQ(line,
+            "t_s,z_tip_m,axial_max_vz_m_per_s,t_U0_over_R,tip_velocity_tube_frame_over_U0,"
+            "vjet_to_t_over_U0");
+  std::size_t rows = 0;
+  double last_tau = -1;
+  while (std::getline(f, line)) {
+    double t = 0, z = 0, vmax = 0, tau = 0, v = 0;
+    ASSERT_EQ(std::sscanf(line.c_str(), "%lf,%lf,%lf,%lf,%lf", &t, &z, &vmax, &tau, &v), 5) << line;
+    EXPECT_NEAR(tau, t * c.U0_m_per_s / (0.5 * c.tube_diameter_m), 1e-9 * (1 + tau));
+    EXPECT_NEAR(v, r.tip_vz_m_per_s[rows] / c.U0_m_per_s, 1e-9);
+    EXPECT_TRUE(std::isfinite(v));
+    last_tau = tau;
+    ++rows;
+  }
+  EXPECT_EQ(rows, r.t_s.size());
+  EXPECT_NEAR(last_tau, r.t_s.back() * c.U0_m_per_s / (0.5 * c.tube_diameter_m), 1e-6);
+  // the prepared bed's checkpoint under the exported name
+  EXPECT_TRUE(fs::exists(prepared_checkpoint(out)));
+  EXPECT_EQ(prepared_checkpoint(out), r.stages[3].checkpoint);
+}
+
+// The open top: a lattice fill taller than the tube settles (a sleeve holds it), the rim then
+// ends the tube, and the grains thrown above it fly free: none is lost before the window ends.
+TEST(JetProtocol, OpenTopLetsGrainsFlyAboveTheRimAndAcceptsATallFill) {
+  JetConfig c = tiny();
+  c.meniscus = "flat";
+  c.tube_length_m = 5.2 * c.diameter_m;  // the lattice stands 5.8 d tall, the bed settles to ~4 d
+  c.settle_min_time_s = 6e-3;            // long enough for the square lattice to collapse
+  c.settle_max_time_s = 1e-2;
+  c.measurement_time_s = 3e-4;
+  c.vjet_window_s = 3e-4;
+  match_window_to_measurement(c);
+  // the premise: the initial lattice stands above the rim
+  const double jit = c.lattice_jitter_d * c.diameter_m, r0 = 0.5 * c.diameter_m;
+  const LatticeFill fill =
+      lattice_fill(c.n_particles, 0.5 * c.tube_diameter_m - r0 - jit - 1e-3 * r0,
+                   c.lattice_spacing_d * c.diameter_m, jit, r0 + jit + 1e-3 * r0, c.seed);
+  ASSERT_GT(fill.top_centre_m, c.tube_length_m);
+  JetProtocol p(c, scratch("open_top"));
+  const JetResults r = p.run();
+  const System& s = p.system();
+  double zmax = 0;
+  for (std::size_t i = 0; i < s.p.size(); ++i)
+    if (!s.p.lost[i]) zmax = std::max(zmax, s.p.x_m[i].z);
+  EXPECT_EQ(r.lost, 0);
+  EXPECT_GT(zmax, c.tube_length_m + c.diameter_m) << "no grain flew above the rim";
+}
+
+// A fill that cannot settle below the rim even at random close packing is refused at once.
+TEST(JetProtocol, FillThatCannotFitBelowTheRimIsRefused) {
+  JetConfig c = tiny();
+  c.tube_length_m = 0.9 * densest_bed_height_m(c.n_particles, c.diameter_m, c.tube_diameter_m);
+  JetProtocol p(c, scratch("too_tall"));
+  try {
+    p.run();
+    FAIL() << "not refused";
+  } catch (const fj::RunRefused& e) {
+    EXPECT_NE(std::string(e.what()).find("granular_jet.tube_length_m"), std::string::npos)
+        << e.what();
   }
 }
