@@ -115,31 +115,28 @@ std::unique_ptr<System> build_system(const Record& cfg) {
 void check_initial_overlaps(const Record& cfg, const System& s) {
   const double lim = cfg.real("granular.max_initial_overlap_fraction");
   if (s.steps > 0) return;  // a restart continues from a valid state
-  for (std::size_t i = 0; i + 1 < s.nb.start.size(); ++i)
-    for (std::size_t k = s.nb.start[i]; k < s.nb.start[i + 1]; ++k) {
-      const std::size_t j = s.nb.j[k];
-      const double d = s.p.r_m[i] + s.p.r_m[j] - norm(s.p.x_m[i] - s.p.x_m[j]);
-      const double R = s.p.r_m[i] * s.p.r_m[j] / (s.p.r_m[i] + s.p.r_m[j]);
-      if (d > lim * R)
-        throw RunRefused("grains " + std::to_string(s.p.id[i]) + " and " +
-                         std::to_string(s.p.id[j]) + " overlap by " + fmt(d) +
-                         " m = " + fmt(d / R) +
-                         " R* at the start, above the limit "
-                         "granular.max_initial_overlap_fraction = " +
-                         fmt(lim));
-    }
-  for (std::size_t i = 0; i < s.wall_hist.size(); ++i)
-    for (int k = 0; k < s.wall_hist[i].n; ++k) {
-      const double d = s.wall_hist[i].c[k].s.delta_m;
-      if (d > lim * s.p.r_m[i])
-        throw RunRefused("grain " + std::to_string(s.p.id[i]) + " overlaps wall " +
-                         std::to_string(s.wall_hist[i].c[k].wall) + " (" +
-                         s.walls[s.wall_hist[i].c[k].wall]->name() + ") by " + fmt(d) +
-                         " m = " + fmt(d / s.p.r_m[i]) +
-                         " R at the start, above the limit "
-                         "granular.max_initial_overlap_fraction = " +
-                         fmt(lim));
-    }
+  s.find_pair_entry([&](std::size_t i, std::size_t j, const ContactState&) {
+    const double d = s.p.r_m[i] + s.p.r_m[j] - norm(s.p.x_m[i] - s.p.x_m[j]);
+    const double R = s.p.r_m[i] * s.p.r_m[j] / (s.p.r_m[i] + s.p.r_m[j]);
+    if (d > lim * R)
+      throw RunRefused("grains " + std::to_string(s.p.id[i]) + " and " + std::to_string(s.p.id[j]) +
+                       " overlap by " + fmt(d) + " m = " + fmt(d / R) +
+                       " R* at the start, above the limit "
+                       "granular.max_initial_overlap_fraction = " +
+                       fmt(lim));
+    return false;
+  });
+  s.find_wall_contact([&](std::size_t i, const WallContact& c) {
+    const double d = c.s.delta_m;
+    if (d > lim * s.p.r_m[i])
+      throw RunRefused("grain " + std::to_string(s.p.id[i]) + " overlaps wall " +
+                       std::to_string(c.wall) + " (" + s.walls[c.wall]->name() + ") by " + fmt(d) +
+                       " m = " + fmt(d / s.p.r_m[i]) +
+                       " R at the start, above the limit "
+                       "granular.max_initial_overlap_fraction = " +
+                       fmt(lim));
+    return false;
+  });
 }
 
 StepReport choose_dt(const Record& cfg, System& s) {

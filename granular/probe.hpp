@@ -96,33 +96,30 @@ class ImpactProbe {
 
  private:
   bool find_first(const System& s) {
-    for (std::size_t i = 0; i + 1 < s.nb.start.size(); ++i)
-      for (std::size_t k = s.nb.start[i]; k < s.nb.start[i + 1]; ++k)
-        if (s.nb.hist[k].flags & ContactState::kActive) {
-          a_ = std::min(s.p.id[i], s.p.id[s.nb.j[k]]);
-          b_ = std::max(s.p.id[i], s.p.id[s.nb.j[k]]);
-          wall_ = -1;
-          const Vec3 d = s.p.x_m[s.index_of(a_)] - s.p.x_m[s.index_of(b_)];
-          n_ = d / norm(d);
-          return true;
-        }
-    for (std::size_t i = 0; i < s.wall_hist.size(); ++i)
-      if (s.wall_hist[i].n > 0) {
-        a_ = s.p.id[i];
-        wall_ = static_cast<int>(s.wall_hist[i].c[0].wall);
-        feature_ = s.wall_hist[i].c[0].feature;
-        std::vector<WallHit> hits;
-        s.walls[wall_]->contacts(s.p.x_m[i], s.p.r_m[i], 0.0, hits);
-        n_ = hits.empty() ? Vec3{0, 0, 1} : hits[0].normal;
-        vwall_ = hits.empty() ? Vec3{} : hits[0].wall_velocity_m_per_s;
-        return true;
-      }
-    return false;
+    const auto pair = [&](std::size_t i, std::size_t j, const ContactState& st) {
+      if (!(st.flags & ContactState::kActive)) return false;
+      a_ = std::min(s.p.id[i], s.p.id[j]);
+      b_ = std::max(s.p.id[i], s.p.id[j]);
+      wall_ = -1;
+      const Vec3 d = s.p.x_m[s.index_of(a_)] - s.p.x_m[s.index_of(b_)];
+      n_ = d / norm(d);
+      return true;
+    };
+    const auto wall = [&](std::size_t i, const WallContact& c) {
+      a_ = s.p.id[i];
+      wall_ = static_cast<int>(c.wall);
+      feature_ = c.feature;
+      std::vector<WallHit> hits;
+      s.walls[wall_]->contacts(s.p.x_m[i], s.p.r_m[i], 0.0, hits);
+      n_ = hits.empty() ? Vec3{0, 0, 1} : hits[0].normal;
+      vwall_ = hits.empty() ? Vec3{} : hits[0].wall_velocity_m_per_s;
+      return true;
+    };
+    return s.find_pair_entry(pair) || s.find_wall_contact(wall);
   }
   const ContactState* state(const System& s) const {
     if (wall_ < 0) return s.pair_state(a_, b_);
-    const std::ptrdiff_t i = s.index_of(a_);
-    const WallSlots& w = s.wall_hist[static_cast<std::size_t>(i)];
+    const WallSlots& w = s.wall_slots(static_cast<std::size_t>(s.index_of(a_)));
     for (int k = 0; k < w.n; ++k)
       if (static_cast<int>(w.c[k].wall) == wall_ && w.c[k].feature == feature_) return &w.c[k].s;
     return nullptr;

@@ -261,6 +261,26 @@ class System {
   const MaterialPair& material_pair(int a, int b) const { return table_[a * nmat_ + b]; }
   ContactProps props(std::size_t i, std::size_t j) const;
   ContactProps wall_props(std::size_t i, int wall_material) const;
+  /// Calls visit(i, j, state) for every entry of the pair list (slots i < j, in list order; the
+  /// state is inactive for pairs not in contact) until it returns true; true if one did.
+  template <class Visit>
+  bool find_pair_entry(Visit&& visit) const {
+    for (std::size_t i = 0; i + 1 < nb.start.size(); ++i)
+      for (std::size_t k = nb.start[i]; k < nb.start[i + 1]; ++k)
+        if (visit(i, static_cast<std::size_t>(nb.j[k]), nb.hist[k])) return true;
+    return false;
+  }
+  /// The wall contacts of slot i (with their history).
+  const WallSlots& wall_slots(std::size_t i) const { return wall_hist[i]; }
+  /// Calls visit(i, contact) for every stored wall contact (slot order, then the grain's order)
+  /// until it returns true; true if one did.
+  template <class Visit>
+  bool find_wall_contact(Visit&& visit) const {
+    for (std::size_t i = 0; i < wall_hist.size(); ++i)
+      for (int k = 0; k < wall_hist[i].n; ++k)
+        if (visit(i, wall_hist[i].c[static_cast<std::size_t>(k)])) return true;
+    return false;
+  }
 
   // --- state. What probes, protocols and run kinds read (protocols also set prm, the walls'
   // motion and the clock between stages): parameters, materials, grains, walls, clock, counters
