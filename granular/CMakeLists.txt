@@ -1,5 +1,5 @@
-add_library(focusjet_granular STATIC module.cpp build.cpp system.cpp restart.cpp forces.cpp pair_batch.cpp
-                                     integrate_simd.cpp)
+add_library(focusjet_granular STATIC module.cpp build.cpp system.cpp restart.cpp forces.cpp
+                                     pair_batch.cpp integrate_simd.cpp)
 target_link_libraries(focusjet_granular PUBLIC focusjet_common OpenMP::OpenMP_CXX)
 # focusjet converge runs granular/plot_converge.py from the source tree for its PNG
 target_compile_definitions(focusjet_granular PRIVATE FJ_GRANULAR_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
@@ -7,7 +7,7 @@ target_compile_definitions(focusjet_granular PRIVATE FJ_GRANULAR_SOURCE_DIR="${C
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/mesh/CMakeLists.txt)
   add_subdirectory(mesh)
 endif()
-# The granular jet protocol (issue 7) builds on the DEM core (and the mesh walls when present).
+# The granular jet protocol builds on the DEM core (and the mesh walls when present).
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/protocol/CMakeLists.txt)
   add_subdirectory(protocol)
 endif()

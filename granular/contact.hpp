@@ -59,8 +59,8 @@ struct alignas(64) ContactState {
   /// two cache lines.)
   Vec3 fdt_prev_N;
   static constexpr std::uint32_t kActive = 1u;  ///< in contact (incl. a JKR neck at d < 0)
-  /// a_m not stored (restored from a format-1 restart): recomputed from delta_m, exactly the
-  /// radius the old code evaluated at that overlap.
+  /// a_m not stored (restored from a format-1 restart): recomputed from delta_m, the radius of
+  /// that overlap.
   static constexpr std::uint32_t kRadiusUnknown = 2u;
 };
 

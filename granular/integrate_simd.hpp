@@ -1,7 +1,7 @@
 // focusjet granular: the velocity-Verlet loops over grains as vector loops (System::step and the
 // second half kick in forces.cpp), one clone per instruction set.
 //
-// Each loop performs, per grain, the IEEE operations of the scalar loops it replaced in the same
+// Each loop performs, per grain, the IEEE operations of the equivalent scalar loop in the same
 // order (v += (h / m) f, w += (h / I) t, x += dt v; |x - x_ref|^2 as norm2), with a grain that
 // left the domain (lost) kept unchanged by a per-lane select: the results are bitwise the scalar
 // ones. integrate_simd.cpp is compiled with the flags of pair_batch.cpp (no FMA contraction, no

@@ -1,5 +1,5 @@
-# DEM core tests (issue 6): contact kernels, engine (history, neighbours, restart, threads,
-# energy), Chung & Ooi verification cases through the focusjet binary, stiff/extreme cases.
+# DEM core tests: contact kernels, engine (history, neighbours, restart, threads, energy), Chung &
+# Ooi verification cases through the focusjet binary, stiff/extreme cases, golden trajectories.
 focusjet_add_gtest(NAME granular_unit_tests SOURCES kernels_test.cpp LABELS unit TIMEOUT 60)
 focusjet_add_gtest(NAME granular_engine_tests SOURCES engine_test.cpp LABELS verification
                    TIMEOUT 300)
