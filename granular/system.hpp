@@ -1,6 +1,11 @@
 // focusjet granular: the DEM system (particles in structure-of-arrays storage with stable ids,
 // materials, walls, contact history keyed by stable ids, cell-list Verlet neighbour search,
-// velocity-Verlet integration, energy bookkeeping, binary restart).
+// velocity-Verlet integration, energy bookkeeping, binary restart). Its state: what probes and
+// protocols read (parameters, grains, walls, clock, counters, energies) and the engine's working
+// parts (NeighbourList, NearWallList, ThreadBlocks, the wall-contact slots); the contact queries
+// (find_pair_entry, find_wall_contact, wall_slots) are the probes' view of the histories. The
+// list builds and the step are in system.cpp, the force loops in forces.cpp, the restart formats
+// in restart.cpp.
 //
 // Contact history: a pair contact is keyed by (lower id, higher id), a wall contact by
 // (particle id, wall index, feature id); both survive neighbour rebuilds, re-sorting and restarts.
