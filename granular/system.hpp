@@ -1,6 +1,11 @@
 // focusjet granular: the DEM system (particles in structure-of-arrays storage with stable ids,
 // materials, walls, contact history keyed by stable ids, cell-list Verlet neighbour search,
-// velocity-Verlet integration, energy bookkeeping, binary restart).
+// velocity-Verlet integration, energy bookkeeping, binary restart). Its state: what probes and
+// protocols read (parameters, grains, walls, clock, counters, energies) and the engine's working
+// parts (NeighbourList, NearWallList, ThreadBlocks, the wall-contact slots); the contact queries
+// (find_pair_entry, find_wall_contact, wall_slots) are the probes' view of the histories. The
+// list builds and the step are in system.cpp, the force loops in forces.cpp, the restart formats
+// in restart.cpp.
 //
 // Contact history: a pair contact is keyed by (lower id, higher id), a wall contact by
 // (particle id, wall index, feature id); both survive neighbour rebuilds, re-sorting and restarts.
@@ -261,6 +266,26 @@ class System {
   const MaterialPair& material_pair(int a, int b) const { return table_[a * nmat_ + b]; }
   ContactProps props(std::size_t i, std::size_t j) const;
   ContactProps wall_props(std::size_t i, int wall_material) const;
+  /// Calls visit(i, j, state) for every entry of the pair list (slots i < j, in list order; the
+  /// state is inactive for pairs not in contact) until it returns true; true if one did.
+  template <class Visit>
+  bool find_pair_entry(Visit&& visit) const {
+    for (std::size_t i = 0; i + 1 < nb.start.size(); ++i)
+      for (std::size_t k = nb.start[i]; k < nb.start[i + 1]; ++k)
+        if (visit(i, static_cast<std::size_t>(nb.j[k]), nb.hist[k])) return true;
+    return false;
+  }
+  /// The wall contacts of slot i (with their history).
+  const WallSlots& wall_slots(std::size_t i) const { return wall_hist[i]; }
+  /// Calls visit(i, contact) for every stored wall contact (slot order, then the grain's order)
+  /// until it returns true; true if one did.
+  template <class Visit>
+  bool find_wall_contact(Visit&& visit) const {
+    for (std::size_t i = 0; i < wall_hist.size(); ++i)
+      for (int k = 0; k < wall_hist[i].n; ++k)
+        if (visit(i, wall_hist[i].c[static_cast<std::size_t>(k)])) return true;
+    return false;
+  }
 
   // --- state. What probes, protocols and run kinds read (protocols also set prm, the walls'
   // motion and the clock between stages): parameters, materials, grains, walls, clock, counters
