@@ -159,6 +159,7 @@ class StudyPlanner {
     cavitation_drops_ = c.reals("comparison.cavitation_drop_heights_m");
     if (cavitation_drops_.empty()) cavitation_drops_ = liquid_drops_;
     reuse_ = c.boolean("comparison.reuse_packing");
+    granular_fills_ = c.reals("comparison.granular_fill_heights_m");
   }
 
   std::vector<StudyJob> plan() {
@@ -229,7 +230,7 @@ class StudyPlanner {
     }
     for (double H : drops_) {
       plan_liquid_point(L, H);
-      if (has(Medium::granular))
+      if (has(Medium::granular) && (granular_fills_.empty() || contains(granular_fills_, L)))
         for (double d : diams_)
           for (int r = 0; r < c_.integer("comparison.repeats"); ++r)
             plan_granular_point(L, H, d, r);
@@ -276,9 +277,9 @@ class StudyPlanner {
     jobs_.push_back(j);
   }
 
-  /// The flat-surface reference (a flat granular surface gives no jet): the first granular point
-  /// of each fill height in comparison.flat_fill_heights_m (empty: the first L_G), seed 0, with
-  /// granular.meniscus = "flat", from the settled packing of that point.
+  /// The flat-surface reference (a flat granular surface gives no jet): every seed of the first
+  /// drop height at each fill height of comparison.flat_fill_heights_m (empty: the first L_G),
+  /// with granular.meniscus = "flat", from the settled packing of its curved twin.
   void plan_flat_reference() {
     auto fills = c_.reals("comparison.flat_fill_heights_m");
     if (fills.empty() && !c_.reals("comparison.fill_heights_m").empty())
@@ -286,7 +287,7 @@ class StudyPlanner {
     const std::size_t n = jobs_.size();
     for (std::size_t k = 0; k < n; ++k) {
       const StudyJob& twin = jobs_[k];
-      if (twin.medium != Medium::granular || twin.repeat != 0 || twin.depends >= 0 ||
+      if (twin.medium != Medium::granular || twin.depends >= 0 ||
           !contains(fills, twin.pt.fill_height_m))
         continue;
       StudyJob j = twin;
@@ -337,7 +338,7 @@ class StudyPlanner {
   fs::path absdir_;
   bool for_validation_;
   Scene scene_;
-  std::vector<double> drops_, diams_, liquid_drops_, cavitation_drops_;
+  std::vector<double> drops_, diams_, liquid_drops_, cavitation_drops_, granular_fills_;
   bool reuse_ = true;
   std::vector<StudyJob> jobs_;
   std::map<std::tuple<double, double, int>, long> first_of_;  ///< (L, d, seed) -> preparing job

@@ -143,8 +143,10 @@ void declare_grid_keys(Schema& s) {
           Range::closed(0, 90), 0,
           "contact angles of the liquid jet runs against theta (focusjet figures; 0 = the "
           "hemisphere, 90 = flat) at the middle L_G and first H [deg]; empty: none");
+  s.reals("comparison.granular_fill_heights_m", std::vector<double>{}, Range::positive(), 0,
+          "the fill heights (among comparison.fill_heights_m) of the DEM runs [m]; empty: all");
   s.reals("comparison.flat_fill_heights_m", std::vector<double>{}, Range::positive(), 0,
-          "L_G of the flat-surface reference runs (among comparison.fill_heights_m; seed 0, "
+          "L_G of the flat-surface reference runs (among comparison.fill_heights_m; every seed, "
           "first H) [m]; empty: the first L_G");
 }
 

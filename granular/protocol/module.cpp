@@ -442,6 +442,21 @@ JetConfig jet_config_from(const Case& c) {
   return j;
 }
 
+/// The particle-steps of a jet run: the stages before the stop (preparation) apart from the
+/// impact (measurement), from jet_cost_estimate.
+RunCost jet_run_cost(const Case& c) {
+  RunCost cost;
+  for (const StageCost& st : jet_cost_estimate(jet_config_from(c))) {
+    if (st.stage == "impact") {
+      cost.measure_particle_steps += st.particle_steps_max;
+    } else {
+      cost.prepare_particle_steps_lo += st.particle_steps_min;
+      cost.prepare_particle_steps_hi += st.particle_steps_max;
+    }
+  }
+  return cost;
+}
+
 void register_jet(Registry& r) {
   Schema& s = r.schema();
   s.string("granular.meniscus", std::string("hemisphere"), {"hemisphere", "flat"},
@@ -554,7 +569,7 @@ void register_jet(Registry& r) {
   r.add(Runner{"granular.jet",
                "impact-induced granular jet in a tube (DEM): settle, meniscus, relax, withdraw, "
                "impulsive stop; V_jet, |F|(z,t), I_m/I_b, dissipation",
-               validate, physics, run, converge});
+               validate, physics, run, converge, jet_run_cost});
 }
 
 void register_module(Registry& r) {

@@ -549,6 +549,13 @@ void register_module(Registry& r) {
     cav::write_check(ctx);
   };
   run_kind.converge = converge_jet;
+  run_kind.cost = [](const Case& c) {
+    RunCost cost;  // one run over the paper's 10 ms = 1; a cavitating run carries its twin
+    const bool twin =
+        c.str("jet.bottom_forcing") != "impulse" && c.boolean("jet.compare_with_impulse");
+    cost.liquid_runs = c.real("jet.measurement_time_s") / kPaperWindow_s * (twin ? 2.0 : 1.0);
+    return cost;
+  };
   r.add(std::move(run_kind));
 }
 

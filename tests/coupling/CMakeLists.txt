@@ -12,3 +12,4 @@ endif()
 focusjet_add_gtest(NAME coupling_figures_quick_test SOURCES figures_quick_test.cpp
                    LABELS regression slow TIMEOUT 3600)
 add_dependencies(coupling_figures_quick_test focusjet)
+focusjet_add_gtest(NAME coupling_study_test SOURCES study_test.cpp LABELS unit TIMEOUT 60)
