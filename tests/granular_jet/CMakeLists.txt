@@ -16,3 +16,6 @@ focusjet_add_gtest(NAME granular_jet_cli_test SOURCES cli_test.cpp LABELS verifi
 if(TARGET focusjet)
   add_dependencies(granular_jet_cli_test focusjet)
 endif()
+# Golden trajectory hashes of the protocol at 1 and 2 threads (~10 s)
+focusjet_add_gtest(NAME granular_jet_golden_test SOURCES golden_test.cpp LABELS verification
+                   TIMEOUT 300)
