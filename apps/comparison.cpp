@@ -15,6 +15,7 @@
 #include "common/parallel.hpp"
 #include "common/scene.hpp"
 #include "coupling/mapping.hpp"
+#include "granular/protocol/jet.hpp"
 
 namespace fj {
 
@@ -38,9 +39,9 @@ struct Job {
 };
 
 /// The stage checkpoint a job at another H starts from: the state after the last stage before
-/// the stop (granular/protocol: 4_withdraw).
+/// the stop (granular/protocol/jet.hpp).
 fs::path prepared_checkpoint(const fs::path& run_dir) {
-  return run_dir / "checkpoints" / "4_withdraw.restart";
+  return fj::dem::protocol::prepared_checkpoint(run_dir);
 }
 
 fs::path case_path(const Case& c, const std::string& key) {
@@ -209,7 +210,8 @@ std::vector<Job> jobs_of(const Case& c, const fs::path& outdir, bool for_validat
       if (!for_validation)
         sets.push_back(
             "granular_jet.from_checkpoint=" +
-            (absdir / "runs" / jobs[k].batch.name / "checkpoints" / "1_settle.restart").string());
+            fj::dem::protocol::stage_checkpoint(absdir / "runs" / jobs[k].batch.name, "settle")
+                .string());
       j.batch.sets = sets;
       jobs.push_back(j);
       break;

@@ -1,5 +1,6 @@
 # The impact-induced granular jet protocol and its observables (issue 7).
-add_library(focusjet_granular_protocol STATIC observables.cpp schedule_wall.cpp lattice_fill.cpp jet.cpp repose.cpp
+add_library(focusjet_granular_protocol STATIC observables.cpp schedule_wall.cpp lattice_fill.cpp jet.cpp
+            jet_stages.cpp jet_impact.cpp repose.cpp
             module.cpp)
 target_link_libraries(focusjet_granular_protocol PUBLIC focusjet_granular)
 if(TARGET focusjet_granular_mesh)

@@ -1,8 +1,8 @@
 // focusjet granular/protocol: the impact-induced granular jet protocol of Kobayashi, Pradipto &
 // Tagawa, "Granular focused jet" (Figs. 4-8), on the DEM engine (granular/system.hpp).
 //
-// Stages (each a name, an end criterion and a checkpoint <outdir>/checkpoints/<k>_<name>.restart
-// with a JSON sidecar holding the protocol state):
+// Stages (each a name, an end criterion and a checkpoint <outdir>/checkpoints/<name>.restart
+// with a JSON sidecar <name>.json holding the protocol state; granular/protocol/jet_impl.hpp):
 //   settle    fill the tube with N grains on a jittered lattice and settle under gravity until the
 //             rms speed falls below a threshold (optionally with a softer Young's modulus and its
 //             larger Rayleigh step, as the LIGGGHTS baseline poured at E = 5 MPa), or read a
@@ -121,9 +121,14 @@ struct JetConfig {
 /// Reads the granular.* and granular_jet.* keys (relative paths against the case file's folder).
 JetConfig jet_config_from(const Case& c);
 
-/// The file name of a stage's checkpoint, in <run directory>/checkpoints/.
+/// The file name of a stage's checkpoint in <run directory>/checkpoints/: "<stage>.restart"
+/// (its sidecar "<stage>.json"); std::invalid_argument for an unknown stage.
 std::string stage_checkpoint_name(const std::string& stage);
-/// <run_dir>/checkpoints/<stage_checkpoint_name(stage)>.
+/// The name run directories written before the stages were named had: "<k>_<stage>.restart",
+/// k = 1 (settle) ... 5 (impact). Still read (stage_checkpoint), never written.
+std::string numbered_stage_checkpoint_name(const std::string& stage);
+/// A stage's checkpoint in run_dir: <run_dir>/checkpoints/<stage_checkpoint_name(stage)>, or the
+/// numbered name of an older run directory if only that one exists.
 std::filesystem::path stage_checkpoint(const std::filesystem::path& run_dir,
                                        const std::string& stage);
 /// The prepared bed of a run directory: the checkpoint after the last preparation stage
@@ -231,8 +236,7 @@ struct JetResults {
 /// arrival at each slab and at the meniscus, the wave speed, the impulses and their ratios. What
 /// cannot be measured is left NaN and listed in res.missing with its reason; t_meas is the
 /// measured time after the stop [s]; log (optional) receives warnings.
-void derive_jet_observables(JetResults& res, const JetConfig& c, double t_meas,
-                            Log* log = nullptr);
+void derive_jet_observables(JetResults& res, const JetConfig& c, double t_meas, Log* log = nullptr);
 
 /// Runs the protocol. outdir receives checkpoints/ and the output files; log/timers may be null.
 /// `on_stage` (optional) is called after each stage with the system (tests).
@@ -243,14 +247,14 @@ class JetProtocol {
   ~JetProtocol();
   JetResults run();
   std::function<void(const std::string& stage, const System&)> on_stage;
-  const System& system() const { return *sys_; }
+  /// The system as the last stage left it.
+  const System& system() const;
   /// The stage names in order.
   static const std::vector<std::string>& stage_names();
 
  private:
-  struct Impl;
+  struct Impl;  // granular/protocol/jet_impl.hpp
   std::unique_ptr<Impl> m_;
-  std::unique_ptr<System> sys_;
 };
 
 /// Registers granular.meniscus, the granular_jet.* keys and the `granular.jet` run kind.

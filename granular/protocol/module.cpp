@@ -121,17 +121,8 @@ void csv(const fs::path& p, F&& body) {
   });
 }
 
-void run(RunContext& ctx) {
-  const Case& c = ctx.cfg;
-  JetConfig cfg = jet_config_from(c);
-  ctx.log.info(
-      "granular jet: " + std::string(cfg.packing_file.empty() ? "fill " : "packing ") +
-      (cfg.packing_file.empty() ? std::to_string(cfg.n_particles) + " grains" : cfg.packing_file) +
-      ", meniscus " + cfg.meniscus + ", frame " + cfg.frame +
-      ", U0 = " + std::to_string(cfg.U0_m_per_s) + " m/s, model hertz/mindlin/" + cfg.rolling +
-      "/" + cfg.cohesion);
-  JetProtocol proto(cfg, ctx.outdir, &ctx.log, &ctx.timers);
-  const JetResults r = proto.run();
+/// summary.json of a jet run: every measured observable, <key>_missing_reason for the others.
+void put_summary(RunContext& ctx, const JetConfig& cfg, const JetResults& r) {
   const double U0 = cfg.U0_m_per_s;
   auto& S = ctx.summary;
   S.set("U0_m_per_s", U0);
@@ -222,8 +213,10 @@ void run(RunContext& ctx) {
     S.set("stage_" + st.name + "_steps", st.steps);
     S.set("stage_" + st.name + "_ended_by", st.ended_by);
   }
-  // CSV curves
-  // tip_trajectory.csv: written by JetProtocol::run after the impact stage
+}
+
+/// The CSV curves of a jet run (tip_trajectory.csv is written by JetProtocol::run).
+void write_curves(RunContext& ctx, const JetConfig& cfg, const JetResults& r) {
   csv(ctx.path("force_profile.csv"), [&](std::ostream& os) {
     os << "# plane-averaged contact-force magnitude on horizontal slabs (Fig. 7)\n"
           "t_s,z_m,mean_force_N\n";
@@ -259,6 +252,22 @@ void run(RunContext& ctx) {
          << ',' << d.rolling << ',' << d.cohesion << ',' << d.stiffness_change << '\n';
     }
   });
+}
+
+void run(RunContext& ctx) {
+  const Case& c = ctx.cfg;
+  JetConfig cfg = jet_config_from(c);
+  ctx.log.info(
+      "granular jet: " + std::string(cfg.packing_file.empty() ? "fill " : "packing ") +
+      (cfg.packing_file.empty() ? std::to_string(cfg.n_particles) + " grains" : cfg.packing_file) +
+      ", meniscus " + cfg.meniscus + ", frame " + cfg.frame +
+      ", U0 = " + std::to_string(cfg.U0_m_per_s) + " m/s, model hertz/mindlin/" + cfg.rolling +
+      "/" + cfg.cohesion);
+  JetProtocol proto(cfg, ctx.outdir, &ctx.log, &ctx.timers);
+  const JetResults r = proto.run();
+  put_summary(ctx, cfg, r);
+  write_curves(ctx, cfg, r);
+  const double U0 = cfg.U0_m_per_s;
   ctx.log.info("V_jet/U0 = " + fmt(r.vjet_matched_m_per_s / U0) +
                " relative to the tube over the matched window " + fmt(r.matched_window_s) +
                " s (t U0 / R_T = " + fmt(r.matched_window_s * U0 / (0.5 * cfg.tube_diameter_m)) +
@@ -478,7 +487,8 @@ void register_jet(Registry& r) {
          "packing file: scale positions and diameters by this (the same packing for another "
          "grain size, e.g. 70/45) [-]");
   s.string(g + "from_checkpoint", std::string(""), {},
-           "start from a stage checkpoint <run>/checkpoints/<k>_<stage>.restart (with its .json)");
+           "start from a stage checkpoint <run>/checkpoints/<stage>.restart (with its .json; the "
+           "numbered <k>_<stage>.restart of older run directories too)");
   s.boolean(g + "write_checkpoints", true, "write a checkpoint after every stage");
   s.reals(g + "converge_dt_fractions", std::vector<double>{0.2, 0.1, 0.05}, Range::positive(), 0,
           "focusjet converge: the impact's dt as fractions of the Rayleigh time, one impact run "

@@ -6,11 +6,11 @@
 #include <cmath>
 #include <iomanip>
 #include <limits>
-#include <random>
 #include <sstream>
 
 #include "common/error.hpp"
 #include "granular/module.hpp"
+#include "granular/protocol/lattice_fill.hpp"
 #include "granular/protocol/observables.hpp"
 #include "granular/protocol/schedule_wall.hpp"
 #include "granular/protocol/util.hpp"
@@ -119,18 +119,14 @@ ReposeResult run_repose(const ReposeConfig& C, std::uint64_t seed, Log* log, Tim
   prm.model = "hertz/mindlin/" + C.rolling + "/" + C.cohesion;
   // the lattice column is at most N / (grains per layer) layers tall
   const double a = C.lattice_spacing_d * C.diameter_m, jit = C.lattice_jitter_d * C.diameter_m;
-  const double rmax = Rc - r - jit - 1e-3 * r;
-  std::vector<std::pair<double, double>> layer;
-  const int nside = static_cast<int>(std::floor(rmax / a));
-  for (int i = -nside; i <= nside; ++i)
-    for (int j = -nside; j <= nside; ++j)
-      if (std::hypot(i * a, j * a) <= rmax) layer.emplace_back(i * a, j * a);
-  if (layer.empty())
+  const double z_first = r + 0.75 * C.diameter_m;  // above the bumps (tops at z = r)
+  const LatticeFill fill =
+      lattice_fill(C.n_particles, Rc - r - jit - 1e-3 * r, a, jit, z_first, seed);
+  if (fill.per_layer == 0)
     throw RunRefused("cylinder of diameter " + fmt(C.cylinder_diameter_m) +
                      " m is too narrow for grains of " + fmt(C.diameter_m) + " m");
-  const double z_first = r + 0.75 * C.diameter_m;  // above the bumps (tops at z = r)
   const double column =
-      z_first + static_cast<double>(C.n_particles / static_cast<int>(layer.size()) + 1) * a;
+      z_first + static_cast<double>(C.n_particles / static_cast<int>(fill.per_layer) + 1) * a;
   // the heap spreads to a radius ~ (3 V / (pi tan(theta)))^(1/3); a generous leak box
   const double reach = std::max(
       8 * Rc, 3 * std::cbrt(3.0 * C.n_particles * C.diameter_m * C.diameter_m * C.diameter_m));
@@ -145,16 +141,8 @@ ReposeResult run_repose(const ReposeConfig& C, std::uint64_t seed, Log* log, Tim
   auto sched = std::make_shared<MotionSchedule>();
   sched->set(0, {}, {}, true);
   s.add_wall(std::make_unique<ScheduledWall>(std::make_unique<OpenCylinder>(Rc, 0.0, 1), sched));
-  std::mt19937_64 rng(seed);
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
-  for (int n = 0; n < C.n_particles; ++n) {
-    const auto lyr = static_cast<std::size_t>(n) / layer.size();
-    const auto& q = layer[static_cast<std::size_t>(n) % layer.size()];
-    s.add_particle(
-        static_cast<std::uint64_t>(n + 1),
-        {q.first + jit * u(rng), q.second + jit * u(rng), z_first + static_cast<double>(lyr) * a},
-        {}, {}, r, 0);
-  }
+  for (std::size_t n = 0; n < fill.x_m.size(); ++n)
+    s.add_particle(static_cast<std::uint64_t>(n + 1), fill.x_m[n], {}, {}, r, 0);
   s.init();
   std::int64_t k_fill = run_until(s, C.settle_min_time_s, C.settle_max_time_s,
                                   C.settle_rms_speed_m_per_s, C.check_every_steps);

@@ -51,7 +51,7 @@ TEST(Comparison, TablesHaveBothMediaAndTheFieldComparison) {
   // impacts start from the same grains (comparison.reuse_packing).
   const std::string log = read_file(ref / "runs" / "granular_LG25_H70_d45_r00" / "log.txt");
   EXPECT_NE(log.find("restarted from"), std::string::npos) << log;
-  EXPECT_NE(log.find("granular_LG25_H30_d45_r00/checkpoints/4_withdraw.restart"), std::string::npos)
+  EXPECT_NE(log.find("granular_LG25_H30_d45_r00/checkpoints/withdraw.restart"), std::string::npos)
       << log;
 }
 
@@ -180,8 +180,7 @@ TEST(Figures, TinyStudyGivesTheFiguresAndTheReport) {
   // every 1e-4 s from the stop to its 4e-4 s end.
   const fs::path gs = runs / "granular_sequence_LG25_H30_d45";
   const std::string glog = read_file(gs / "log.txt");
-  EXPECT_NE(glog.find("granular_LG25_H30_d45_r00/checkpoints/4_withdraw.restart"),
-            std::string::npos)
+  EXPECT_NE(glog.find("granular_LG25_H30_d45_r00/checkpoints/withdraw.restart"), std::string::npos)
       << glog;
   int snaps = 0;
   for (const auto& e : fs::directory_iterator(gs))

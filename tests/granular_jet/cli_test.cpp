@@ -54,7 +54,7 @@ TEST(JetCli, SummaryHasTheMatchedWindowAndARefusedSecondImpact) {
   EXPECT_EQ(j.at("lost_particles").get<int>(), 0);
   // a second impact from the impact stage's checkpoint: refused (exit 2) naming the key and
   // what is allowed; from the prepared bed it runs
-  const fs::path imp = dir / "run" / "checkpoints" / "5_impact.restart";
+  const fs::path imp = dir / "run" / "checkpoints" / "impact.restart";
   ASSERT_TRUE(fs::exists(imp));
   const auto again = run_focusjet("-q --threads 1 run " + jet_ci() + tiny_sets() +
                                   " --set granular_jet.from_checkpoint=" + imp.string() + " -o " +
@@ -68,7 +68,7 @@ TEST(JetCli, SummaryHasTheMatchedWindowAndARefusedSecondImpact) {
   EXPECT_EQ(check.code, 2) << check.out << check.err;
   const auto prep = run_focusjet("-q --threads 1 run " + jet_ci() + tiny_sets() +
                                  " --set granular_jet.from_checkpoint=" +
-                                 (dir / "run" / "checkpoints" / "4_withdraw.restart").string() +
+                                 (dir / "run" / "checkpoints" / "withdraw.restart").string() +
                                  " -o " + (dir / "prep").string());
   EXPECT_EQ(prep.code, 0) << prep.err;
   EXPECT_EQ(summary(dir / "prep").at("vjet_over_U0_matched"), j.at("vjet_over_U0_matched"));

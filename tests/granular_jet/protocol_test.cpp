@@ -106,6 +106,41 @@ TEST(JetProtocol, EveryStageCheckpointRestartsBitwise) {
   }
 }
 
+// Checkpoints are named after their stage ("withdraw.restart"); a run directory written with the
+// numbered names ("4_withdraw.restart") is still found and restarts bitwise.
+TEST(JetProtocol, CheckpointsAreNamedAfterTheStageAndOldNumberedNamesStillRestart) {
+  const fs::path out = scratch("named");
+  JetConfig c = tiny();
+  c.meniscus = "flat";
+  JetProtocol full(c, out);
+  const JetResults rf = full.run();
+  const Snap ref = snap(full.system());
+  for (const auto& st : rf.stages) {
+    EXPECT_EQ(st.checkpoint.filename().string(), st.name + ".restart");
+    EXPECT_EQ(stage_checkpoint(out, st.name), st.checkpoint);
+  }
+  EXPECT_EQ(prepared_checkpoint(out).filename().string(), "withdraw.restart");
+  // an older run directory: the same files under the numbered names
+  const fs::path old = scratch("numbered");
+  fs::create_directories(old / "checkpoints");
+  for (std::size_t k = 0; k < rf.stages.size(); ++k) {
+    const std::string nm = JetProtocol::stage_names()[k];
+    const std::string num = std::to_string(k + 1) + "_" + nm;
+    EXPECT_EQ(numbered_stage_checkpoint_name(nm), num + ".restart");
+    fs::copy_file(out / "checkpoints" / (nm + ".restart"),
+                  old / "checkpoints" / (num + ".restart"));
+    fs::copy_file(out / "checkpoints" / (nm + ".json"), old / "checkpoints" / (num + ".json"));
+  }
+  const fs::path ck = prepared_checkpoint(old);
+  EXPECT_EQ(ck, old / "checkpoints" / "4_withdraw.restart");
+  JetConfig r = c;
+  r.from_checkpoint = ck.string();
+  JetProtocol again(r, scratch("numbered_again"));
+  const JetResults rr = again.run();
+  EXPECT_TRUE(bitwise_equal(ref, snap(again.system())));
+  EXPECT_EQ(rr.vjet_matched_m_per_s, rf.vjet_matched_m_per_s);
+}
+
 TEST(JetProtocol, LabFrameAgreesWithTubeFrame) {
   JetConfig c = tiny();
   c.meniscus = "flat";
@@ -262,7 +297,7 @@ TEST(JetProtocol, CheckpointRestartedAtAnotherDtKeepsTheClock) {
     JetProtocol full(c, dir / "full");
     full.run();
   }
-  const fs::path ck = dir / "full" / "checkpoints" / "3_relax.restart";
+  const fs::path ck = stage_checkpoint(dir / "full", "relax");
   ASSERT_TRUE(fs::exists(ck));
   for (double frac : {0.1, 0.05}) {
     JetConfig r = c;
