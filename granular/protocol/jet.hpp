@@ -107,7 +107,7 @@ struct JetConfig {
   /// to converge (docs/granular_jet.md, "Impulse")
   double early_sample_interval_s = 1e-7, early_sampling_time_s = 3e-4;
   double slab_thickness_d = 2;
-  double arrival_fraction = 0.1;
+  double arrival_fraction = 0.1;  ///< front_arrivals' fraction of each slab's own peak rise [-]
   /// I(z): the force excess of each slab integrated over [t_a(z), t_a(z) + impulse_window_s] [s]
   double impulse_window_s = 20e-6;
   double snapshot_interval_s = 0;  ///< 0 = none
@@ -124,8 +124,8 @@ JetConfig jet_config_from(const Case& c);
 /// The file name of a stage's checkpoint in <run directory>/checkpoints/: "<stage>.restart"
 /// (its sidecar "<stage>.json"); std::invalid_argument for an unknown stage.
 std::string stage_checkpoint_name(const std::string& stage);
-/// The name run directories written before the stages were named had: "<k>_<stage>.restart",
-/// k = 1 (settle) ... 5 (impact). Still read (stage_checkpoint), never written.
+/// The numbered name "<k>_<stage>.restart", k = 1 (settle) ... 5 (impact), which older run
+/// directories carry: read (stage_checkpoint), never written.
 std::string numbered_stage_checkpoint_name(const std::string& stage);
 /// A stage's checkpoint in run_dir: <run_dir>/checkpoints/<stage_checkpoint_name(stage)>, or the
 /// numbered name of an older run directory if only that one exists.

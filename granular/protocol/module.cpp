@@ -554,8 +554,8 @@ void register_jet(Registry& r) {
   s.real(g + "slab_thickness_d", 2.0, Range::positive(),
          "|F|(z,t) slab thickness [grain diameters]");
   s.real(g + "arrival_fraction", 0.1, Range::open(0.0, 1.0),
-         "the stress wave reaches the meniscus when its slab force exceeds this x the bottom "
-         "slab's peak [-]");
+         "the stress front reaches a slab when the slab's force rise first exceeds this x its "
+         "own peak rise, searched from the arrival at the slab below [-]");
   s.real(g + "impulse_window_s", 20e-6, Range::positive(),
          "I(z): each slab's force excess over its static load integrated for this long from the "
          "front's arrival at the slab (the passage of the front; Fig. 8) [s]");

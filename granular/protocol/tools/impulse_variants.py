@@ -7,8 +7,9 @@ Usage: impulse_variants.py RUN_DIR [front windows in us ...]   (default windows:
 F_s(t) is the plane-averaged contact-force magnitude of slab s (force_profile.csv), F_s(0) its
 value at the stop (the static load). The meniscus slab is the slab 1 d below the surface on the
 axis, the bottom slab the lowest (as the C++ run kind). A slab's arrival time t_a(s) is the first
-time F_s - F_s(0) reaches arrival_fraction x the bottom slab's peak rise (linear interpolation).
-  to_arrival  : integral of F_s from the stop to the arrival at the meniscus (session 1-3 key)
+time F_s - F_s(0) reaches arrival_fraction x that slab's own peak rise, searched from the arrival
+at the slab below (linear interpolation; front_arrivals in granular/protocol/observables.hpp).
+  to_arrival  : integral of F_s from the stop to the arrival at the meniscus
   to_peak     : integral of F_s from the stop to the meniscus slab's first force maximum after
                 its arrival
   front(tau)  : integral of F_s - F_s(0) over [t_a(s), t_a(s) + tau] (each slab's own passage of
@@ -65,14 +66,23 @@ def integral(t, y, ta, tb):
                for k in range(1, len(pts)))
 
 
-def first_crossing(t, y, thr):
-    for k in range(len(y)):
-        if y[k] >= thr:
-            if k == 0:
-                return t[0]
-            a = (thr - y[k - 1]) / (y[k] - y[k - 1])
-            return t[k - 1] + a * (t[k] - t[k - 1])
-    return float("nan")
+def front_arrivals(t, rise, frac):
+    """Each slab's arrival, bottom up (as the C++ front_arrivals); NaN once the chain breaks."""
+    ta = [float("nan")] * len(rise)
+    start = t[0]
+    for s, y in enumerate(rise):
+        peak = max(y)
+        if not peak > 0:
+            break
+        thr = frac * peak
+        k = next((k for k in range(len(t)) if t[k] >= start and y[k] >= thr), None)
+        if k is None:
+            break
+        a = t[k]
+        if k > 0 and y[k - 1] < thr:
+            a = max(start, t[k - 1] + (thr - y[k - 1]) / (y[k] - y[k - 1]) * (t[k] - t[k - 1]))
+        ta[s] = start = a
+    return ta
 
 
 def main():
@@ -86,8 +96,7 @@ def main():
     dz = slab_d * d
     m = max(0, int(math.floor((s["surface_height_axis_m"] - d) / dz)))
     rise = [[v - f[0] for v in f] for f in F]
-    bmax = max(rise[0])
-    ta = [first_crossing(t, r, frac * bmax) for r in rise]
+    ta = front_arrivals(t, rise, frac)
     out = {"run": run, "samples": len(t), "dt_sample_s": t[1] - t[0], "meniscus_slab": m,
            "t_arrival_meniscus_s": ta[m]}
     out["to_arrival"] = integral(t, F[m], 0, ta[m]) / integral(t, F[0], 0, ta[m])
