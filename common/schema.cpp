@@ -2,7 +2,9 @@
 #include "common/schema.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <iomanip>
 #include <set>
@@ -59,10 +61,36 @@ std::string join(const std::vector<std::string>& v, const std::string& sep) {
 }
 
 std::string toml_quote(const std::string& s) {
+  // A TOML basic string: quotes, backslashes and every control character escaped (a newline or a
+  // NUL in a value must not end the line or the file).
   std::string o = "\"";
   for (char c : s) {
-    if (c == '"' || c == '\\') o += '\\';
-    o += c;
+    const auto u = static_cast<unsigned char>(c);
+    switch (c) {
+      case '"':
+        o += "\\\"";
+        break;
+      case '\\':
+        o += "\\\\";
+        break;
+      case '\n':
+        o += "\\n";
+        break;
+      case '\t':
+        o += "\\t";
+        break;
+      case '\r':
+        o += "\\r";
+        break;
+      default:
+        if (u < 0x20 || u == 0x7f) {
+          char buf[8];
+          std::snprintf(buf, sizeof buf, "\\u%04X", u);
+          o += buf;
+        } else {
+          o += c;
+        }
+    }
   }
   return o + "\"";
 }
@@ -468,7 +496,16 @@ class CaseLoader {
     c.schema = &schema_;
     c.file = file_;
     walk(root, "", schema_, c, "");
-    for (const auto& ov : overrides) apply_override(ov, c);
+    std::map<std::string, std::string> given;  // key -> the first --set that gave it
+    for (const auto& ov : overrides) {
+      std::string key = ov.substr(0, ov.find('='));
+      key.erase(key.find_last_not_of(" \t") + 1);
+      const auto [it, fresh] = given.emplace(key, ov);
+      if (!fresh)
+        throw CaseError("--set " + ov + ": key '" + key + "' given twice (first --set " +
+                        it->second + "); give each key once");
+      apply_override(ov, c);
+    }
     fill_defaults(schema_, c, "", 0);
     return c;
   }
@@ -500,20 +537,16 @@ Case load_case(const std::filesystem::path& file, const std::vector<std::string>
 }
 
 // ---------------------------------------------------------------------------------------- output
-namespace {
-void write_value(std::ostream& os, const Value& v) {
+std::string toml_value(const Value& v) {
+  std::ostringstream os;
   std::visit(
       [&](const auto& x) {
         using T = std::decay_t<decltype(x)>;
         if constexpr (std::is_same_v<T, double>) {
-          // shortest representation that reads back to the same double
-          std::string t;
-          for (int prec = 15; prec <= 17; ++prec) {
-            std::ostringstream s;
-            s << std::setprecision(prec) << x;
-            t = s.str();
-            if (std::stod(t) == x) break;
-          }
+          // the shortest text that reads back to the same double (subnormals included)
+          char buf[64];
+          const auto r = std::to_chars(buf, buf + sizeof buf, x);
+          std::string t(buf, r.ptr);
           if (t.find_first_of(".eEn") == std::string::npos) t += ".0";
           os << t;
         } else if constexpr (std::is_same_v<T, std::int64_t>) {
@@ -524,16 +557,17 @@ void write_value(std::ostream& os, const Value& v) {
           os << toml_quote(x);
         } else if constexpr (std::is_same_v<T, std::vector<double>>) {
           os << "[";
-          for (std::size_t i = 0; i < x.size(); ++i) {
-            if (i) os << ", ";
-            write_value(os, Value(x[i]));
-          }
+          for (std::size_t i = 0; i < x.size(); ++i) os << (i ? ", " : "") << toml_value(x[i]);
           os << "]";
+        } else {
+          os << "[]";  // a table array is written as [[...]] entries; its default is empty
         }
       },
       v);
+  return os.str();
 }
 
+namespace {
 void write_record(std::ostream& os, const Record& r, const Schema& schema,
                   const std::string& array_prefix) {
   std::string section = "\x01";
@@ -550,9 +584,11 @@ void write_record(std::ostream& os, const Record& r, const Schema& schema,
       os << "\n[" << sec << "]\n";
       section = sec;
     }
-    os << (array_prefix.empty() ? key : k.path) << " = ";
-    write_value(os, r.values().at(k.path));
-    os << "  # " << k.doc << (r.user_set(k.path) ? "" : " [default]") << "\n";
+    // A default is shown commented out: reading the file back gives the same case, and a key
+    // that only applies to another model is not given twice over.
+    os << (r.user_set(k.path) ? "" : "# ") << (array_prefix.empty() ? key : k.path) << " = "
+       << toml_value(r.values().at(k.path)) << "  # " << k.doc
+       << (r.user_set(k.path) ? "" : " [default]") << "\n";
   }
   for (const KeySpec* k : arrays) {
     for (const auto& sub : r.records(k->path)) {

@@ -120,6 +120,10 @@ class Schema {
   std::map<std::string, std::size_t> index_;
 };
 
+/// A value as TOML text: numbers in their shortest round-trip form, strings quoted with every
+/// control character escaped (the one formatter of resolved cases and of `focusjet keys`).
+std::string toml_value(const Value& v);
+
 /// The validated view of one case file.
 class Case : public Record {
  public:

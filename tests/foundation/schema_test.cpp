@@ -98,16 +98,48 @@ TEST(Schema, ResolvedTomlRoundTrips) {
       "t.toml", {}, s);
   const std::string text = c.to_toml();
   const auto c2 = fj::load_case_string(text, "resolved.toml", {}, s);
-  // Same text except the header line and the "[default]" marks (everything is given in c2).
-  auto strip = [](std::string t) {
-    t = t.substr(t.find('\n'));
-    for (std::size_t p; (p = t.find(" [default]")) != std::string::npos;) t.erase(p, 10);
-    return t;
-  };
+  // The same text except the header line: defaults stay defaults (written commented out), so a
+  // key that only applies to another model is not "given" by the resolved file.
+  auto strip = [](const std::string& t) { return t.substr(t.find('\n')); };
   EXPECT_EQ(strip(c2.to_toml()), strip(text));
+  EXPECT_FALSE(c2.user_set("x.fraction"));
+  EXPECT_NE(text.find("# fraction = 0.5"), std::string::npos) << text;
   EXPECT_EQ(c2.real("x.length_m"), 0.1);
   EXPECT_EQ(c2.reals("x.vec_m")[0], 1e-3);
   EXPECT_EQ(c2.records("x.items")[0].real("radius_m"), 0.7);
+}
+
+TEST(Schema, SubnormalNumbersRoundTrip) {
+  const auto s = make_schema();
+  const auto c =
+      fj::load_case_string("[run]\nkind=\"a\"\n[x]\nlength_m = 1e-320\n", "t.toml", {}, s);
+  const auto c2 = fj::load_case_string(c.to_toml(), "resolved.toml", {}, s);
+  EXPECT_EQ(c2.real("x.length_m"), 1e-320);
+  EXPECT_EQ(fj::toml_value(0.1), "0.1");
+  EXPECT_EQ(fj::toml_value(3.0), "3.0");
+  EXPECT_EQ(fj::toml_value(std::vector<double>{1e-3, 2}), "[0.001, 2.0]");
+}
+
+TEST(Schema, StringsWithControlCharactersRoundTrip) {
+  fj::Schema s = make_schema();
+  s.string("x.title", "", {}, "free text");
+  const std::string title = std::string("two\nlines, a \"quote\", a \\ and a NUL:") + '\0' + "\t.";
+  auto c = fj::load_case_string(
+      "[run]\nkind=\"a\"\n[x]\ntitle = \"two\\nlines, a \\\"quote\\\", a "
+      "\\\\ and a NUL:\\u0000\\t.\"\n",
+      "t.toml", {}, s);
+  ASSERT_EQ(c.str("x.title"), title);
+  const std::string text = c.to_toml();
+  EXPECT_EQ(text.find('\0'), std::string::npos);
+  const auto c2 = fj::load_case_string(text, "resolved.toml", {}, s);
+  EXPECT_EQ(c2.str("x.title"), title);
+}
+
+TEST(Schema, TheSameOverrideKeyTwiceIsRefused) {
+  const std::string m =
+      message_of("[run]\nkind=\"a\"\n", {"x.length_m=2", "x.count=4", "x.length_m = 3"});
+  EXPECT_NE(m.find("'x.length_m' given twice"), std::string::npos) << m;
+  EXPECT_NE(m.find("x.length_m=2"), std::string::npos) << m;
 }
 
 TEST(Schema, DeclaringAKeyTwiceIsABug) {
