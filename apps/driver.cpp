@@ -6,7 +6,11 @@
 #include <hdf5.h>
 #include <omp.h>
 
+#include <sys/resource.h>
+#include <unistd.h>
+
 #include <Eigen/Core>
+#include <iomanip>
 #include <iostream>
 #include <sstream>
 
@@ -41,6 +45,33 @@ std::string one_line(std::string s) {
   return s;
 }
 
+/// Physical memory of this machine, or the address-space limit when lower [bytes].
+double machine_memory_bytes() {
+  double bytes =
+      static_cast<double>(::sysconf(_SC_PHYS_PAGES)) * static_cast<double>(::sysconf(_SC_PAGESIZE));
+  rlimit rl{};
+  if (::getrlimit(RLIMIT_AS, &rl) == 0 && rl.rlim_cur != RLIM_INFINITY)
+    bytes = std::min(bytes, static_cast<double>(rl.rlim_cur));
+  return bytes;
+}
+
+/// The checks `check` and `run` share beyond the schema: the memory estimate, then the run
+/// kind's own physical checks. Throws RunRefused.
+void preflight(const Loaded& l) {
+  const Registry& reg = registry();
+  if (const auto* estimate = reg.memory_estimate(l.runner->kind)) {
+    const double need = (*estimate)(l.c), have = machine_memory_bytes();
+    if (need > have) {
+      std::ostringstream os;
+      os << std::setprecision(3) << l.c.file.string() << ": run kind '" << l.runner->kind
+         << "' needs at least " << need / 1e9 << " GB of memory, more than this machine's "
+         << have / 1e9 << " GB; make the case smaller (e.g. granular.n_particles)";
+      throw RunRefused(os.str());
+    }
+  }
+  for (const auto& check : reg.preflights(l.runner->kind)) check(l.c);
+}
+
 }  // namespace
 
 int cmd_check(const fs::path& case_file, const GlobalOptions& opt) {
@@ -54,11 +85,15 @@ int cmd_check(const fs::path& case_file, const GlobalOptions& opt) {
         std::cout << "#   [" << (p.included ? "x" : " ") << "] " << p.name
                   << (p.why.empty() ? "" : "  (" + p.why + ")") << "\n";
     }
+    preflight(l);
     std::cout << "# case OK\n";
     return kOk;
   } catch (const CaseError& e) {
     std::cerr << "error: " << one_line(e.what()) << "\n";
     return kCaseError;
+  } catch (const RunRefused& e) {
+    std::cerr << "error: refused: " << one_line(e.what()) << "\n";
+    return kRefused;
   }
 }
 
@@ -135,6 +170,7 @@ int run_with(const fs::path& case_file, const GlobalOptions& opt, bool converge)
     ctx.log.info("focusjet " FOCUSJET_VERSION " (" FOCUSJET_GIT_SHA ") run " + case_file.string() +
                  "  kind " + l->runner->kind + "  threads " + std::to_string(threads) + "  -> " +
                  out.string());
+    if (!converge) preflight(*l);
     if (converge)
       l->runner->converge(ctx);
     else
@@ -209,35 +245,32 @@ int cmd_info() {
   return kOk;
 }
 
-int cmd_keys() {
-  for (const auto& k : registry().schema().keys()) {
-    std::cout << "| `" << k.path << "` | " << k.allowed() << " | ";
-    if (k.required)
-      std::cout << "required";
-    else if (k.def) {
-      Case c;  // format the default through the TOML writer
-      std::ostringstream v;
-      std::visit(
-          [&](const auto& x) {
-            using T = std::decay_t<decltype(x)>;
-            if constexpr (std::is_same_v<T, std::string>)
-              v << '"' << x << '"';
-            else if constexpr (std::is_same_v<T, bool>)
-              v << (x ? "true" : "false");
-            else if constexpr (std::is_same_v<T, double> || std::is_same_v<T, std::int64_t>)
-              v << x;
-            else if constexpr (std::is_same_v<T, std::vector<double>>) {
-              v << "[";
-              for (std::size_t i = 0; i < x.size(); ++i) v << (i ? ", " : "") << x[i];
-              v << "]";
-            } else
-              v << "[]";
-          },
-          *k.def);
-      std::cout << v.str();
-    }
-    std::cout << " | " << k.doc << " |\n";
+namespace {
+/// A Markdown table cell: '|' escaped, one line.
+std::string md_cell(const std::string& s) {
+  std::string o;
+  for (char ch : one_line(s)) {
+    if (ch == '|') o += '\\';
+    o += ch;
   }
+  return o;
+}
+
+void print_key_rows(const Schema& schema, const std::string& prefix) {
+  for (const auto& k : schema.keys()) {
+    std::string def = k.required ? "required" : "";
+    if (!k.required && k.def) def.append("`").append(toml_value(*k.def)).append("`");
+    std::cout << "| `" << prefix << k.path << "` | " << md_cell(k.allowed()) << " | "
+              << md_cell(def) << " | " << md_cell(k.doc) << " |\n";
+    if (k.type == ValueType::TableArray && k.sub) print_key_rows(*k.sub, prefix + k.path + "[].");
+  }
+}
+}  // namespace
+
+int cmd_keys() {
+  std::cout << "| key | allowed | default | description |\n"
+            << "|---|---|---|---|\n";
+  print_key_rows(registry().schema(), "");
   return kOk;
 }
 

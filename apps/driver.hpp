@@ -12,6 +12,7 @@ struct GlobalOptions {
   std::vector<std::string> sets;  ///< --set section.key=value
   bool quiet = false;             ///< -q
   int threads = 0;                ///< --threads; 0 = OpenMP default
+  bool force = false;             ///< --force: replace the results of a different case in -o
 };
 
 /// Exit codes: 0 success, 1 internal error, 2 case error, 3 run refused (outputs kept).

@@ -20,6 +20,21 @@
 
 namespace fj {
 
+namespace {
+
+/// Lower bound of the memory of a DEM run of N lattice-filled grains: 4 kB per grain (measured
+/// peak resident size of granular.jet: 19.7 MB at 800 grains, 36.9 MB at 4000, 5.4 kB per added
+/// grain: state, neighbour lists, contact histories and wall slots).
+void add_memory_estimates(Registry& r) {
+  for (const char* kind : {"granular.jet", "granular.angle_of_repose"})
+    if (r.find(kind))
+      r.set_memory_estimate(kind, [](const Case& c) {
+        return 4096.0 * static_cast<double>(c.integer("granular.n_particles"));
+      });
+}
+
+}  // namespace
+
 Registry& registry() {
   static Registry reg = [] {
     Registry r;
@@ -38,6 +53,7 @@ Registry& registry() {
 #ifdef FJ_HAVE_GRANULAR_JET
     dem::protocol::register_module(r);
 #endif
+    add_memory_estimates(r);
     return r;
   }();
   return reg;

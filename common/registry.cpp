@@ -22,4 +22,23 @@ const Runner* Registry::find(const std::string& kind) const {
   return nullptr;
 }
 
+void Registry::add_preflight(const std::string& kind, CaseCheck check) {
+  preflights_[kind].push_back(std::move(check));
+}
+
+void Registry::set_memory_estimate(const std::string& kind, CaseEstimate bytes) {
+  memory_[kind] = std::move(bytes);
+}
+
+const std::vector<Registry::CaseCheck>& Registry::preflights(const std::string& kind) const {
+  static const std::vector<CaseCheck> none;
+  auto it = preflights_.find(kind);
+  return it == preflights_.end() ? none : it->second;
+}
+
+const Registry::CaseEstimate* Registry::memory_estimate(const std::string& kind) const {
+  auto it = memory_.find(kind);
+  return it == memory_.end() ? nullptr : &it->second;
+}
+
 }  // namespace fj

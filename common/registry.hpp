@@ -6,6 +6,7 @@
 #pragma once
 
 #include <functional>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -58,9 +59,23 @@ class Registry {
   const Runner* find(const std::string& kind) const;
   const std::vector<Runner>& runners() const { return runners_; }
 
+  using CaseCheck = std::function<void(const Case&)>;
+  using CaseEstimate = std::function<double(const Case&)>;
+  /// Physical checks a run of `kind` would refuse at its start (a time step above the stable
+  /// limit, a fill that does not fit), run by `focusjet check` and before `focusjet run`; they
+  /// throw RunRefused.
+  void add_preflight(const std::string& kind, CaseCheck check);
+  /// A lower bound of the peak memory of a run of `kind` [bytes]; `check` and `run` refuse a case
+  /// whose estimate exceeds the memory of the machine.
+  void set_memory_estimate(const std::string& kind, CaseEstimate bytes);
+  const std::vector<CaseCheck>& preflights(const std::string& kind) const;
+  const CaseEstimate* memory_estimate(const std::string& kind) const;
+
  private:
   Schema schema_;
   std::vector<Runner> runners_;
+  std::map<std::string, std::vector<CaseCheck>> preflights_;
+  std::map<std::string, CaseEstimate> memory_;
 };
 
 /// The registry with every module of this build (apps/modules.cpp).

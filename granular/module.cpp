@@ -752,6 +752,13 @@ void register_module(Registry& r) {
   run.run = run_particles;
   run.converge = converge_particles;
   r.add(std::move(run));
+  r.add_preflight("granular.particles", [](const Case& c) {  // run_particles' start, no step
+    auto sys = build_system(c);
+    if (!c.str("granular.restart_from").empty()) sys->load(c.str("granular.restart_from"));
+    sys->init();
+    check_initial_overlaps(c, *sys);
+    choose_dt(c, *sys);
+  });
 }
 
 }  // namespace fj::dem

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <fstream>
+#include <sstream>
 
 #include "tests/support/run_binary.hpp"
 
@@ -121,6 +122,84 @@ TEST(BadCase, BadThreadCount) {
   const auto r = run_focusjet("--threads 0 check " + source_path("cases/demo.toml"));
   EXPECT_EQ(r.code, 2) << r.err;
   EXPECT_NE(r.err.find("threads"), std::string::npos) << r.err;
+}
+
+TEST(CommandLine, VersionFlag) {
+  const auto r = run_focusjet("--version");
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.out.rfind("focusjet ", 0), 0u) << r.out;
+}
+
+TEST(CommandLine, EverySubcommandHelpShowsItsOptions) {
+  for (const char* sub : {"run", "sweep", "converge", "figures"}) {
+    const auto r = run_focusjet(std::string(sub) + " --help");
+    EXPECT_EQ(r.code, 0) << sub;
+    for (const char* o : {"-o,--output", "--set", "-q,--quiet", "--threads"})
+      EXPECT_NE(r.out.find(o), std::string::npos) << sub << " --help lacks " << o << ":\n" << r.out;
+  }
+  EXPECT_NE(run_focusjet("check --help").out.find("--set"), std::string::npos);
+  EXPECT_NE(run_focusjet("run --help").out.find("--force"), std::string::npos);
+}
+
+TEST(CommandLine, SetBeforeTheCaseAndEachKeyOnce) {
+  const auto dir = fj::test::scratch_dir("set_first");
+  const auto r =
+      run_focusjet("run -q --set scene.drop_height_m=0.11 --set scene.fill_height_m=0.05 " +
+                   source_path("cases/demo.toml") + " -o " + dir.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(fj::test::read_file(dir / "summary.json").find("\"U0_m_per_s\": 1.469"),
+            std::string::npos);
+  expect_refused(source_path("cases/demo.toml") +
+                     " --set scene.drop_height_m=0.1 --set scene.drop_height_m=0.2",
+                 {"--set", "'scene.drop_height_m' given twice"});
+}
+
+TEST(CommandLine, SubnormalNumberIsAValue) {
+  const auto r =
+      run_focusjet("check " + source_path("cases/demo.toml") + " --set scene.drop_height_m=1e-320");
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("drop_height_m = 1e-320"), std::string::npos) << r.out;
+}
+
+TEST(CommandLine, KeysIsOneMarkdownTableWithTableArrayEntries) {
+  const auto r = run_focusjet("keys");
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::istringstream in(r.out);
+  std::string line;
+  std::vector<std::string> lines;
+  while (std::getline(in, line)) lines.push_back(line);
+  ASSERT_GT(lines.size(), 10u);
+  EXPECT_EQ(lines[0], "| key | allowed | default | description |");
+  EXPECT_EQ(lines[1], "|---|---|---|---|");
+  auto cells = [](const std::string& l) {  // unescaped '|'
+    int n = 0;
+    for (std::size_t i = 0; i < l.size(); ++i) n += l[i] == '|' && (i == 0 || l[i - 1] != '\\');
+    return n;
+  };
+  for (const auto& l : lines) EXPECT_EQ(cells(l), 5) << l;
+  for (const char* k : {"`granular.walls[].type`", "`sweep.axis[].values`", "`sweep.axis`"})
+    EXPECT_NE(r.out.find(k), std::string::npos) << k;
+}
+
+TEST(PhysicalChecks, CheckRefusesWhatRunRefuses) {
+  // A grain count inside the schema's range whose run cannot fit in memory: both refuse (exit 3)
+  // at once, naming the memory, instead of dying of std::bad_alloc.
+  const std::string big =
+      source_path("cases/granular/jet_ci.toml") + " --set granular.n_particles=100000000";
+  const auto dir = fj::test::scratch_dir("too_big");
+  for (const std::string& cmd : {"check " + big, "run -q -o " + dir.string() + " " + big}) {
+    const auto r = run_focusjet(cmd);
+    EXPECT_EQ(r.code, 3) << cmd << "\n" << r.err;
+    EXPECT_NE(r.err.find("GB of memory"), std::string::npos) << r.err;
+  }
+  // A time step above the stable limit.
+  const std::string dt =
+      source_path("cases/verification/chung_ooi_test1.toml") + " --set granular.dt_s=1e-3";
+  for (const std::string& cmd : {"check " + dt, "run -q -o " + dir.string() + "/dt " + dt}) {
+    const auto r = run_focusjet(cmd);
+    EXPECT_EQ(r.code, 3) << cmd << "\n" << r.err;
+    EXPECT_NE(r.err.find("exceeds the stable limit"), std::string::npos) << r.err;
+  }
 }
 
 TEST(GoodCase, DemoRunWritesRunDirectory) {
