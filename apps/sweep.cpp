@@ -57,9 +57,29 @@ std::vector<Axis> axes_of(const Case& c, const Schema& schema) {
       throw c.error("sweep.axis", "axis key '" + a.key + "' is not a numeric case key");
     a.integer = k->type == ValueType::Integer;
     if (a.values.empty()) throw c.error("sweep.axis", "axis '" + a.key + "' has no values");
+    for (const auto& b : axes)
+      if (b.key == a.key)
+        throw c.error("sweep.axis", "axis key '" + a.key + "' given twice; give each key once");
+    if (c.user_set(a.key))
+      throw c.error(a.key, "is both a sweep axis and set on the sweep itself; give it once");
     axes.push_back(a);
   }
   return axes;
+}
+
+/// The keys the sweep case itself sets outside [run] and [sweep] (in its file or by --set), as
+/// overrides of every point: `focusjet sweep S --set scene.gravity_m_per_s2=0` applies to all.
+std::vector<std::string> shared_sets(const Case& c) {
+  std::vector<std::string> sets;
+  for (const auto& [key, value] : c.values()) {
+    if (key.rfind("run.", 0) == 0 || key.rfind("sweep.", 0) == 0 || !c.user_set(key)) continue;
+    if (std::holds_alternative<std::vector<Record>>(value))
+      throw c.error(key,
+                    "a sweep cannot set a table array ([[...]]) for its points; set it in "
+                    "the base case");
+    sets.push_back(key + "=" + toml_value(value));
+  }
+  return sets;
 }
 
 std::vector<Point> points_of(const Case& c, const std::vector<Axis>& axes) {
@@ -67,6 +87,7 @@ std::vector<Point> points_of(const Case& c, const std::vector<Axis>& axes) {
   for (const auto& a : axes) n *= a.values.size();
   const int repeats = static_cast<int>(c.integer("sweep.repeats"));
   const std::string rkey = c.str("sweep.repeat_key");
+  const std::vector<std::string> shared = shared_sets(c);
   std::vector<Point> pts;
   for (std::size_t i = 0; i < n; ++i) {
     std::size_t rest = i;
@@ -81,6 +102,7 @@ std::vector<Point> points_of(const Case& c, const std::vector<Axis>& axes) {
       p.index = i;
       p.repeat = r;
       p.sets = sets;
+      p.sets.insert(p.sets.end(), shared.begin(), shared.end());
       if (repeats > 1 || c.user_set("sweep.repeat_key"))
         p.sets.push_back(rkey + "=" + std::to_string(c.integer("sweep.seed0") + r));
       std::ostringstream nm;
@@ -162,9 +184,8 @@ void run_sweep(RunContext& ctx) {
     os << "\n" << std::setprecision(12);
     for (std::size_t i = 0; i < pts.size(); ++i) {
       os << pts[i].name << ",";
-      for (const auto& s : pts[i].sets)
-        if (s.rfind(c.str("sweep.repeat_key") + "=", 0) != 0)
-          os << s.substr(s.find('=') + 1) << ",";
+      for (std::size_t a = 0; a < axes.size(); ++a)  // the axis values lead the point's sets
+        os << pts[i].sets[a].substr(pts[i].sets[a].find('=') + 1) << ",";
       os << pts[i].repeat << "," << (status[i] == "reused" ? "ok" : status[i]);
       for (const auto& k : keys) {
         os << ",";
@@ -185,9 +206,8 @@ void run_sweep(RunContext& ctx) {
     for (const auto& [idx, runs] : by_point) {
       const Point& p0 = pts[runs.front()];
       os << "p" << std::setw(4) << std::setfill('0') << idx << std::setfill(' ') << ",";
-      for (const auto& s : p0.sets)
-        if (s.rfind(c.str("sweep.repeat_key") + "=", 0) != 0)
-          os << s.substr(s.find('=') + 1) << ",";
+      for (std::size_t a = 0; a < axes.size(); ++a)
+        os << p0.sets[a].substr(p0.sets[a].find('=') + 1) << ",";
       os << runs.size();
       for (const auto& k : keys) {
         double sum = 0, sum2 = 0;

@@ -5,6 +5,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <fstream>
 #include <random>
 #include <thread>
 
@@ -62,6 +63,33 @@ TEST(Sweep, BadAxisKeyIsRefusedBeforeAnyRun) {
   EXPECT_NE(r.err.find("sweep.case"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("scene.drop_height_m"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(dir / "out" / "points"));
+}
+
+TEST(Sweep, TheSameAxisKeyTwiceIsRefused) {
+  const auto dir = fj::test::scratch_dir("sweep_dup_axis");
+  {
+    std::ofstream out(dir / "dup.toml");
+    out << "[run]\nkind = \"sweep\"\n[sweep]\ncase = \"" << source_path("cases/demo.toml")
+        << "\"\n[[sweep.axis]]\nkey = \"scene.drop_height_m\"\nvalues = [0.01, 0.03]\n"
+        << "[[sweep.axis]]\nkey = \"scene.drop_height_m\"\nvalues = [0.05]\n";
+  }
+  const auto r =
+      run_focusjet("-q sweep " + (dir / "dup.toml").string() + " -o " + (dir / "out").string());
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("'scene.drop_height_m' given twice"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "out" / "points"));
+}
+
+TEST(Sweep, SetOnTheSweepAppliesToEveryPoint) {
+  const auto dir = fj::test::scratch_dir("sweep_set");
+  const auto r = run_focusjet("-q sweep " + source_path("cases/sweep_demo.toml") + " -o " +
+                              dir.string() + " --set scene.gravity_m_per_s2=2");
+  ASSERT_EQ(r.code, 0) << r.err;
+  // U0 = sqrt(2 g H) with g = 2: H = 0.01 gives 0.2 m/s (0.443 with the default 9.81).
+  const std::string csv = read_file(dir / "sweep.csv");
+  EXPECT_NE(csv.find("p0000_r00,0.01,0.025,0,ok,0.2,"), std::string::npos) << csv;
+  const std::string resolved = read_file(dir / "points" / "p0005_r01" / "case.resolved.toml");
+  EXPECT_NE(resolved.find("\ngravity_m_per_s2 = 2.0"), std::string::npos) << resolved;
 }
 
 }  // namespace
