@@ -797,7 +797,7 @@ void System::save(const std::filesystem::path& file) const {
   });
 }
 
-void System::load(const std::filesystem::path& file) {
+void System::load(const std::filesystem::path& file) try {
   std::ifstream is(file, std::ios::binary);
   if (!is) throw std::runtime_error("cannot open restart file " + file.string());
   char magic[8];
@@ -895,6 +895,9 @@ void System::load(const std::filesystem::path& file) {
   sync_active();
   near_valid = false;
   restored_ = true;
+} catch (const std::exception& e) {  // a truncated or corrupt restart file is bad input
+  const std::string m = e.what();
+  throw CaseError(m.rfind(file.string(), 0) == 0 ? m : file.string() + ": " + m);
 }
 
 }  // namespace fj::dem

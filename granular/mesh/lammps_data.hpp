@@ -17,13 +17,15 @@
 #include <string>
 #include <vector>
 
+#include "common/error.hpp"
 #include "granular/vec3.hpp"
 
 namespace fj::dem::mesh {
 
-class DataFileError : public std::runtime_error {
+/// A data file that cannot be read (missing, corrupt gzip, bad header): bad input (exit 2).
+class DataFileError : public CaseError {
  public:
-  using std::runtime_error::runtime_error;
+  using CaseError::CaseError;
 };
 
 /// A packing as plain arrays, in the order of the file's Atoms section [SI when the file is SI].

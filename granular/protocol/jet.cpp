@@ -248,30 +248,34 @@ JetResults JetProtocol::run() {
     side.replace_extension(".json");
     std::ifstream is(side);
     if (!is) throw RunRefused("checkpoint sidecar " + side.string() + " not found");
-    json j = json::parse(is);
-    if (j["model"] != M.model() || j["diameter_m"].get<double>() != C.diameter_m ||
-        j["youngs_modulus_Pa"].get<double>() != C.material.youngs_modulus_Pa)
-      throw RunRefused("checkpoint " + C.from_checkpoint +
-                       " was written with another contact model, grain diameter or modulus");
-    if (j["meniscus"] != C.meniscus && j["stages_done"].get<int>() > 1)
-      throw RunRefused("checkpoint " + C.from_checkpoint +
-                       " was prepared with meniscus = " + j["meniscus"].get<std::string>());
-    M.stages_done = j["stages_done"];
-    M.z_top_m = j["z_top_m"];
-    M.carved = j["carved"];
-    M.press_jammed = j["press_jammed"];
-    M.cap_centre_z = j["cap_centre_z"];
-    if (j.contains("cap_radius_m")) M.Rc = j["cap_radius_m"];
-    from_json_sched(j["tube_schedule"], *M.tube_sched);
-    from_json_sched(j["cap_schedule"], *M.cap_sched);
-    for (const auto& rj : j["records"]) {
-      StageRecord rec;
-      rec.name = rj[0];
-      rec.ended_by = std::string("restored:") + rj[1].get<std::string>();
-      rec.steps = rj[2];
-      rec.time_s = rj[3];
-      rec.rms_speed_m_per_s = rj[4];
-      M.records.push_back(rec);
+    try {  // a corrupt or hand-edited sidecar is bad input naming the file, not a crash
+      json j = json::parse(is);
+      if (j["model"] != M.model() || j["diameter_m"].get<double>() != C.diameter_m ||
+          j["youngs_modulus_Pa"].get<double>() != C.material.youngs_modulus_Pa)
+        throw RunRefused("checkpoint " + C.from_checkpoint +
+                         " was written with another contact model, grain diameter or modulus");
+      if (j["meniscus"] != C.meniscus && j["stages_done"].get<int>() > 1)
+        throw RunRefused("checkpoint " + C.from_checkpoint +
+                         " was prepared with meniscus = " + j["meniscus"].get<std::string>());
+      M.stages_done = j["stages_done"];
+      M.z_top_m = j["z_top_m"];
+      M.carved = j["carved"];
+      M.press_jammed = j["press_jammed"];
+      M.cap_centre_z = j["cap_centre_z"];
+      if (j.contains("cap_radius_m")) M.Rc = j["cap_radius_m"];
+      from_json_sched(j["tube_schedule"], *M.tube_sched);
+      from_json_sched(j["cap_schedule"], *M.cap_sched);
+      for (const auto& rj : j["records"]) {
+        StageRecord rec;
+        rec.name = rj[0];
+        rec.ended_by = std::string("restored:") + rj[1].get<std::string>();
+        rec.steps = rj[2];
+        rec.time_s = rj[3];
+        rec.rms_speed_m_per_s = rj[4];
+        M.records.push_back(rec);
+      }
+    } catch (const json::exception& e) {
+      throw CaseError("checkpoint sidecar " + side.string() + ": " + e.what());
     }
     // a checkpoint taken after settling is independent of the meniscus: a flat run may start from
     // a settle checkpoint of a hemisphere case and vice versa

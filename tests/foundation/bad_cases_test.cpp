@@ -202,6 +202,46 @@ TEST(PhysicalChecks, CheckRefusesWhatRunRefuses) {
   }
 }
 
+TEST(BadInputFile, CorruptPackingCheckpointAndSidecarNameTheFile) {
+  const auto dir = fj::test::scratch_dir("bad_inputs");
+  const std::string jet = source_path("cases/granular/jet_ci.toml");
+  {  // an empty gzip stream, and bytes that are no gzip at all
+    std::ofstream(dir / "empty.data.gz", std::ios::binary)
+        .write("\x1f\x8b\x08\x00\x00\x00\x00\x00\x00\x03\x03\x00\x00\x00\x00\x00\x00\x00\x00\x00",
+               20);
+    std::ofstream(dir / "corrupt.data.gz", std::ios::binary) << "\x1f\x8b\x08garbage\xff\xfe";
+  }
+  for (const char* f : {"empty.data.gz", "corrupt.data.gz"}) {
+    const auto r = run_focusjet("run -q -o " + (dir / "out").string() + " " + jet +
+                                " --set granular_jet.packing_file=" + (dir / f).string());
+    EXPECT_EQ(r.code, 2) << r.err;
+    EXPECT_EQ(r.err.rfind("error: data file '" + (dir / f).string() + "'", 0), 0u) << r.err;
+  }
+  // A checkpoint whose sidecar is cut short.
+  std::ofstream(dir / "cut.restart") << "not read: the sidecar comes first";
+  std::ofstream(dir / "cut.json") << "{\"model\": \"hertz\", \"diam";
+  const auto r =
+      run_focusjet("run -q -o " + (dir / "out").string() + " " + jet +
+                   " --set granular_jet.from_checkpoint=" + (dir / "cut.restart").string());
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("checkpoint sidecar " + (dir / "cut.json").string()), std::string::npos)
+      << r.err;
+  // A truncated restart file of a granular.particles run.
+  const std::string co = source_path("cases/verification/chung_ooi_test1.toml");
+  ASSERT_EQ(run_focusjet("run -q -o " + (dir / "co").string() + " " + co +
+                         " --set granular.checkpoint_every_steps=10")
+                .code,
+            0);
+  std::filesystem::resize_file(dir / "co" / "checkpoint.bin", 200);
+  const auto t =
+      run_focusjet("run -q -o " + (dir / "co2").string() + " " + co +
+                   " --set granular.restart_from=" + (dir / "co" / "checkpoint.bin").string());
+  EXPECT_EQ(t.code, 2) << t.err;
+  EXPECT_NE(t.err.find((dir / "co" / "checkpoint.bin").string() + ": "), std::string::npos)
+      << t.err;
+  EXPECT_NE(t.err.find("truncated"), std::string::npos) << t.err;
+}
+
 TEST(GoodCase, DemoRunWritesRunDirectory) {
   const auto dir = fj::test::scratch_dir("demo");
   const auto r = run_focusjet("run -q -o " + dir.string() + " " + source_path("cases/demo.toml") +
