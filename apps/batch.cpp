@@ -16,9 +16,15 @@ namespace {
 
 /// Runs `focusjet run` as a child process; returns its exit code.
 int run_child(const BatchJob& j, int threads) {
-  std::vector<std::string> args = {
-      "/proc/self/exe",       "-q", "run", j.case_file.string(), "-o", j.dir.string(), "--threads",
-      std::to_string(threads)};
+  std::vector<std::string> args = {"/proc/self/exe",
+                                   "-q",
+                                   "run",
+                                   j.case_file.string(),
+                                   "-o",
+                                   j.dir.string(),
+                                   "--threads",
+                                   std::to_string(threads),
+                                   "--force"};  // the batch owns its run dirs
   for (const auto& s : j.sets) {
     args.push_back("--set");
     args.push_back(s);
@@ -53,6 +59,18 @@ bool finished_ok(const fs::path& dir, nlohmann::json& out) {
   return out.value("status", "") == "ok";
 }
 
+std::string job_case_hash(const BatchJob& j) {
+  try {
+    return load_case(j.case_file, j.sets, registry().schema()).hash();
+  } catch (const CaseError&) {
+    return "";  // the run itself reports the error
+  }
+}
+
+bool finished_ok(const BatchJob& j, nlohmann::json& out) {
+  return finished_ok(j.dir, out) && out.value("case_hash", std::string()) == job_case_hash(j);
+}
+
 std::vector<BatchResult> run_batch(const std::vector<BatchJob>& jobs, int threads, RunContext& ctx,
                                    BatchCounts* counts) {
   const int rank = par::rank(), nranks = par::size();
@@ -60,10 +78,22 @@ std::vector<BatchResult> run_batch(const std::vector<BatchJob>& jobs, int thread
   // Every rank decides what is left to do from the same state of the disk.
   std::vector<std::size_t> todo;
   for (std::size_t i = 0; i < jobs.size(); ++i) {
-    if (finished_ok(jobs[i].dir, res[i].summary))
-      res[i].status = "reused";
-    else
+    if (!finished_ok(jobs[i].dir, res[i].summary)) {
       todo.push_back(i);
+      continue;
+    }
+    const std::string had = res[i].summary.value("case_hash", std::string("none")),
+                      now = job_case_hash(jobs[i]);
+    if (had == now) {
+      res[i].status = "reused";
+      continue;
+    }
+    if (rank == 0)
+      ctx.log.info("run " + jobs[i].name + ": " + jobs[i].dir.string() +
+                   " holds the results of a different case (case hash " + had + ", now " + now +
+                   "): running it again");
+    res[i].summary = nlohmann::json();
+    todo.push_back(i);
   }
   par::barrier();
   // code + 1 for the jobs this rank ran (0 = not this rank's), summed over the ranks.

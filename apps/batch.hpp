@@ -1,8 +1,10 @@
 // focusjet: a batch of independent `focusjet run` child processes, each into its own run
-// directory: resumable (a job whose summary.json says status ok is not run again; summary.json is
-// written atomically, so its presence means the run finished) and, when focusjet runs under
-// `mpirun -np K`, distributed round-robin over the K ranks (common/parallel.hpp). Used by
-// `focusjet sweep` and by the comparison study (run.kind = "comparison").
+// directory: resumable (a job whose summary.json says status ok, for the same case by its hash,
+// is not run again; summary.json is written atomically, so its presence means the run finished;
+// a directory holding another case is run again, replacing it, and the log says so) and, when
+// focusjet runs under `mpirun -np K`, distributed round-robin over the K ranks
+// (common/parallel.hpp). Used by `focusjet sweep` and by the comparison study (run.kind =
+// "comparison").
 #pragma once
 
 #include <string>
@@ -33,6 +35,10 @@ struct BatchCounts {
 
 /// Reads dir/summary.json into `out`; true when it exists and says status ok.
 bool finished_ok(const fs::path& dir, nlohmann::json& out);
+/// The hash (Case::hash) of the case `j` runs; "" when the job's case cannot be loaded.
+std::string job_case_hash(const BatchJob& j);
+/// finished_ok, and the run was of the job's case (summary.json's case_hash matches).
+bool finished_ok(const BatchJob& j, nlohmann::json& out);
 
 /// Runs every job not finished yet (`threads` OpenMP threads each), on this rank's share when
 /// under MPI; returns every job's result on every rank (after a barrier). Progress goes to

@@ -6,12 +6,18 @@
 #include <hdf5.h>
 #include <omp.h>
 
+#include <fcntl.h>
+#include <sys/file.h>
 #include <sys/resource.h>
 #include <unistd.h>
 
 #include <Eigen/Core>
+#include <cerrno>
+#include <cstring>
+#include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "common/build_info.hpp"
@@ -99,6 +105,74 @@ int cmd_check(const fs::path& case_file, const GlobalOptions& opt) {
 
 namespace {
 int run_with(const fs::path& case_file, const GlobalOptions& opt, bool converge);
+
+/// An exclusive flock on OUTDIR/.focusjet.lock for the life of the run (closed on exec, so a
+/// child run of a batch does not inherit it).
+struct DirLock {
+  int fd = -1;
+  DirLock() = default;
+  DirLock(const DirLock&) = delete;
+  DirLock& operator=(const DirLock&) = delete;
+  ~DirLock() {
+    if (fd >= 0) ::close(fd);
+  }
+};
+
+/// Takes the lock on `out` and checks what it holds: the results of another case (by its hash)
+/// are refused unless `force`, which deletes them (`keep_old`: kept, for a batch whose runner
+/// checks each run). Prints the error and returns its exit code, or kOk.
+int claim_output_dir(const fs::path& out, const Case& c, bool force, DirLock& lock, bool keep_old) {
+  const fs::path lf = out / ".focusjet.lock";
+  lock.fd = ::open(lf.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (lock.fd < 0) {
+    std::cerr << "error: -o " << out.string() << ": cannot create " << lf.string() << ": "
+              << std::strerror(errno) << "\n";
+    return kCaseError;
+  }
+  if (::flock(lock.fd, LOCK_EX | LOCK_NB) != 0) {
+    std::cerr << "error: refused: -o " << out.string()
+              << ": another focusjet run is writing into this directory; wait for it to end or "
+                 "choose another -o\n";
+    return kRefused;
+  }
+  const std::string had = recorded_case_hash(out), now = c.hash();
+  if (had.empty() || had == now || keep_old) return kOk;
+  if (!force) {
+    std::cerr << "error: refused: -o " << out.string()
+              << " holds the results of a different case (case hash " << had << ", this case "
+              << now << "); choose another -o, or give --force to replace them\n";
+    return kRefused;
+  }
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(out, ec))
+    if (e.path().filename() != lf.filename()) fs::remove_all(e.path(), ec);
+  if (ec) {
+    std::cerr << "error: -o " << out.string() << ": cannot remove the old results: " << ec.message()
+              << "\n";
+    return kInternal;
+  }
+  return kOk;
+}
+}  // namespace
+
+std::string recorded_case_hash(const fs::path& dir) {
+  std::error_code ec;
+  if (fs::exists(dir / "case.resolved.toml", ec)) {
+    try {
+      return load_case(dir / "case.resolved.toml", {}, registry().schema()).hash();
+    } catch (const CaseError&) {
+      // a resolved case of another focusjet version: fall back to summary.json
+    }
+  }
+  std::ifstream in(dir / "summary.json");
+  if (!in) return fs::exists(dir / "case.resolved.toml", ec) ? "unreadable" : "";
+  try {
+    nlohmann::json j;
+    in >> j;
+    return j.value("case_hash", std::string("unknown"));
+  } catch (...) {
+    return "unreadable";
+  }
 }
 
 int cmd_run(const fs::path& case_file, const GlobalOptions& opt) {
@@ -158,6 +232,13 @@ int run_with(const fs::path& case_file, const GlobalOptions& opt, bool converge)
                    "\"comparison\" distribute over MPI ranks; run it without mpirun\n";
     return kCaseError;
   }
+  // A batch (sweep, comparison) may be changed and run again into its -o: its batch runner
+  // checks every run directory by its case hash. Any other run refuses another case's results.
+  const bool batch = kind == "sweep" || kind == "comparison";
+  DirLock lock;
+  if (rank == 0)
+    if (const int rc = claim_output_dir(out, l->c, opt.force || batch, lock, batch); rc != kOk)
+      return rc;
   if (opt.threads > 0) omp_set_num_threads(opt.threads);
   const int threads = omp_get_max_threads();
   const std::string rank_tag = rank == 0 ? "" : ".rank" + std::to_string(rank);
@@ -195,6 +276,10 @@ int run_with(const fs::path& case_file, const GlobalOptions& opt, bool converge)
   ctx.summary.set("status", status);
   if (!reason.empty()) ctx.summary.set("error", reason);
   ctx.summary.set("run_kind", l->runner->kind);
+  ctx.summary.set("title", l->c.str("run.title"));
+  ctx.summary.set("case_file", case_file.string());
+  ctx.summary.set("overrides", opt.sets);
+  ctx.summary.set("case_hash", l->c.hash());
   ctx.summary.set("focusjet_version", FOCUSJET_VERSION);
   ctx.summary.set("git_sha", FOCUSJET_GIT_SHA);
   ctx.summary.set("threads", threads);

@@ -181,6 +181,9 @@ void Summary::set(const std::string& key, bool value) {
 void Summary::set(const std::string& key, const std::string& value) {
   j_[key] = value;
 }
+void Summary::set(const std::string& key, const std::vector<std::string>& values) {
+  j_[key] = values;
+}
 void Summary::write(const fs::path& path) const {
   atomic_write(path, j_.dump(2) + "\n");
 }

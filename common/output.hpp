@@ -109,6 +109,7 @@ class Summary {
   void set(const std::string& key, bool value);
   void set(const std::string& key, const std::string& value);
   void set(const std::string& key, const char* value) { set(key, std::string(value)); }
+  void set(const std::string& key, const std::vector<std::string>& values);
   const nlohmann::ordered_json& json() const { return j_; }
   void write(const fs::path& path) const;  ///< atomic
 

@@ -606,4 +606,35 @@ std::string Case::to_toml() const {
   return os.str();
 }
 
+namespace {
+void canonical_lines(std::ostream& os, const Record& r, const std::string& prefix) {
+  for (const auto& [key, v] : r.values()) {
+    if (const auto* recs = std::get_if<std::vector<Record>>(&v)) {
+      os << prefix << key << " = [" << recs->size() << " entries]\n";
+      for (std::size_t i = 0; i < recs->size(); ++i)
+        canonical_lines(os, (*recs)[i], prefix + key + "[" + std::to_string(i) + "].");
+    } else {
+      os << prefix << key << " = " << toml_value(v) << "\n";
+    }
+  }
+}
+}  // namespace
+
+std::string Case::canonical_text() const {
+  std::ostringstream os;
+  canonical_lines(os, *this, "");
+  return os.str();
+}
+
+std::string Case::hash() const {
+  std::uint64_t h = 14695981039346656037ull;  // FNV-1a, 64 bit
+  for (const unsigned char ch : canonical_text()) {
+    h ^= ch;
+    h *= 1099511628211ull;
+  }
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+  return buf;
+}
+
 }  // namespace fj

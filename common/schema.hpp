@@ -131,6 +131,11 @@ class Case : public Record {
   const Schema* schema = nullptr;
   /// The fully resolved case as TOML (defaults filled in, each key with its doc as a comment).
   std::string to_toml() const;
+  /// Every value, one "key = value" line per key in key order (table-array entries as
+  /// key[i].sub); what the case computes, independent of comments, order and defaults given.
+  std::string canonical_text() const;
+  /// 16 hex digits of the 64-bit FNV-1a hash of canonical_text(): what produced a run directory.
+  std::string hash() const;
 };
 
 /// Parses and validates a case file plus `--set section.key=value` overrides.

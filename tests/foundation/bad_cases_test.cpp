@@ -1,6 +1,9 @@
 // Every kind of bad case file is refused with exit code 2 and a one-line message that names the
 // file and the key or the problem (issue: Foundation). Runs the real `focusjet` executable.
+#include <fcntl.h>
 #include <gtest/gtest.h>
+#include <sys/file.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <fstream>
@@ -212,8 +215,8 @@ TEST(BadInputFile, CorruptPackingCheckpointAndSidecarNameTheFile) {
     std::ofstream(dir / "corrupt.data.gz", std::ios::binary) << "\x1f\x8b\x08garbage\xff\xfe";
   }
   for (const char* f : {"empty.data.gz", "corrupt.data.gz"}) {
-    const auto r = run_focusjet("run -q -o " + (dir / "out").string() + " " + jet +
-                                " --set granular_jet.packing_file=" + (dir / f).string());
+    const auto r = run_focusjet("run -q -o " + (dir / ("out_" + std::string(f))).string() + " " +
+                                jet + " --set granular_jet.packing_file=" + (dir / f).string());
     EXPECT_EQ(r.code, 2) << r.err;
     EXPECT_EQ(r.err.rfind("error: data file '" + (dir / f).string() + "'", 0), 0u) << r.err;
   }
@@ -240,6 +243,51 @@ TEST(BadInputFile, CorruptPackingCheckpointAndSidecarNameTheFile) {
   EXPECT_NE(t.err.find((dir / "co" / "checkpoint.bin").string() + ": "), std::string::npos)
       << t.err;
   EXPECT_NE(t.err.find("truncated"), std::string::npos) << t.err;
+}
+
+TEST(OutputDirectory, OneRunAtATimeAndOneCasePerDirectory) {
+  const auto dir = fj::test::scratch_dir("own");
+  const std::string demo = source_path("cases/demo.toml"), o = " -o " + dir.string();
+  ASSERT_EQ(run_focusjet("run -q " + demo + o).code, 0);
+  const std::string summary = fj::test::read_file(dir / "summary.json");
+  // Another case into it is refused and leaves its results untouched; the same case re-runs.
+  const auto r = run_focusjet("run -q " + demo + o + " --set scene.drop_height_m=0.2");
+  EXPECT_EQ(r.code, 3) << r.err;
+  EXPECT_NE(r.err.find("holds the results of a different case"), std::string::npos) << r.err;
+  EXPECT_EQ(fj::test::read_file(dir / "summary.json"), summary);
+  EXPECT_EQ(run_focusjet("run -q " + demo + o).code, 0);
+  // --force replaces them.
+  std::ofstream(dir / "stale.csv") << "old\n";
+  const auto f = run_focusjet("run -q " + demo + o + " --set scene.drop_height_m=0.2 --force");
+  EXPECT_EQ(f.code, 0) << f.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "stale.csv"));
+  EXPECT_NE(fj::test::read_file(dir / "summary.json").find("\"U0_m_per_s\": 1.98"),
+            std::string::npos);
+  // A directory another run holds (its lock) is refused, and nothing is written into it.
+  const int fd = ::open((dir / ".focusjet.lock").c_str(), O_RDWR);
+  ASSERT_GE(fd, 0);
+  ASSERT_EQ(::flock(fd, LOCK_EX | LOCK_NB), 0);
+  const std::string before = fj::test::read_file(dir / "log.txt");
+  const auto b = run_focusjet("run -q " + demo + o + " --set scene.drop_height_m=0.2");
+  ::close(fd);
+  EXPECT_EQ(b.code, 3) << b.err;
+  EXPECT_NE(b.err.find("another focusjet run is writing into this directory"), std::string::npos)
+      << b.err;
+  EXPECT_EQ(fj::test::read_file(dir / "log.txt"), before);
+}
+
+TEST(OutputDirectory, SummaryRecordsWhatProducedIt) {
+  const auto dir = fj::test::scratch_dir("provenance");
+  ASSERT_EQ(run_focusjet("run -q " + source_path("cases/demo.toml") + " -o " + dir.string() +
+                         " --set scene.drop_height_m=0.11")
+                .code,
+            0);
+  const std::string s = fj::test::read_file(dir / "summary.json");
+  for (const char* k :
+       {"\"title\": \"scene numbers of the paper's falling tube\"", "\"case_file\": \"",
+        "cases/demo.toml\"", "\"overrides\": [\n    \"scene.drop_height_m=0.11\"\n  ]",
+        "\"case_hash\": \""})
+    EXPECT_NE(s.find(k), std::string::npos) << k << "\n" << s;
 }
 
 TEST(GoodCase, DemoRunWritesRunDirectory) {

@@ -92,4 +92,25 @@ TEST(Sweep, SetOnTheSweepAppliesToEveryPoint) {
   EXPECT_NE(resolved.find("\ngravity_m_per_s2 = 2.0"), std::string::npos) << resolved;
 }
 
+TEST(Sweep, AChangedCaseIsRunAgainNotReused) {
+  const auto dir = fj::test::scratch_dir("sweep_changed");
+  auto write_sweep = [&](const char* heights) {
+    std::ofstream out(dir / "s.toml");
+    out << "[run]\nkind = \"sweep\"\n[sweep]\ncase = \"" << source_path("cases/demo.toml")
+        << "\"\n[[sweep.axis]]\nkey = \"scene.drop_height_m\"\nvalues = " << heights << "\n";
+  };
+  const std::string cmd = "sweep " + (dir / "s.toml").string() + " -o " + (dir / "out").string();
+  write_sweep("[0.01, 0.03]");
+  ASSERT_EQ(run_focusjet("-q " + cmd).code, 0);
+  write_sweep("[0.02, 0.03]");
+  const auto r = run_focusjet(cmd);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("p0000_r00 holds the results of a different case"), std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("(1 reused, 1 run, 0 failed)"), std::string::npos) << r.out;
+  // H = 0.02 m with its own U0 = sqrt(2 g H) = 0.6264 m/s, not the 0.4429 of H = 0.01 m.
+  const std::string csv = read_file(dir / "out" / "sweep.csv");
+  EXPECT_NE(csv.find("p0000_r00,0.02,0,ok,0.626418"), std::string::npos) << csv;
+}
+
 }  // namespace
