@@ -264,6 +264,10 @@ int run_with(const fs::path& case_file, const GlobalOptions& opt, bool converge)
     status = "refused";
     reason = one_line(e.what());
     code = kRefused;
+  } catch (const OutputError& e) {
+    status = "incomplete";
+    reason = one_line(e.what());
+    code = kRefused;
   } catch (const std::exception& e) {
     status = "internal_error";
     reason = one_line(e.what());
@@ -293,8 +297,8 @@ int run_with(const fs::path& case_file, const GlobalOptions& opt, bool converge)
   try {
     ctx.summary.write(ctx.path("summary" + rank_tag + ".json"));
   } catch (const std::exception& e) {
-    std::cerr << "error: cannot write summary.json: " << e.what() << "\n";
-    return kInternal;
+    std::cerr << "error: " << e.what() << "\n";
+    return code != kOk ? code : kRefused;
   }
   ctx.log.info(ctx.timers.table());
   return code;

@@ -20,4 +20,12 @@ class RunRefused : public std::runtime_error {
   explicit RunRefused(const std::string& msg) : std::runtime_error(msg) {}
 };
 
+/// A write that failed (a full disk, a file-size limit, a removed directory). The message names
+/// the file and strerror(errno); nothing partial is left under the file's final name. The run
+/// ends with status "incomplete" (exit 3).
+class OutputError : public std::runtime_error {
+ public:
+  explicit OutputError(const std::string& msg) : std::runtime_error(msg) {}
+};
+
 }  // namespace fj

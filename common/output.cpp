@@ -5,8 +5,10 @@
 #include <hdf5.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <iomanip>
 #include <iostream>
 #include <sstream>
@@ -21,48 +23,83 @@ fs::path temporary_name(const fs::path& final_path) {
   return final_path.parent_path() / name;
 }
 
-void atomic_write(const fs::path& path, const std::function<void(std::ostream&)>& produce) {
+namespace {
+[[noreturn]] void throw_write_error(const fs::path& path, const char* what, int err) {
+  throw OutputError("cannot write " + path.string() + ": " + what + ": " + std::strerror(err));
+}
+
+/// Writes `n` bytes to `fd` (retrying short writes); throws OutputError naming `path` and errno.
+void write_all(int fd, const char* data, std::size_t n, const fs::path& path) {
+  while (n > 0) {
+    const ssize_t w = ::write(fd, data, n);
+    if (w < 0 && errno == EINTR) continue;
+    if (w <= 0) throw_write_error(path, "write", w < 0 ? errno : ENOSPC);
+    data += w;
+    n -= static_cast<std::size_t>(w);
+  }
+}
+}  // namespace
+
+void atomic_write(const fs::path& path, const std::string& content) {
   const fs::path tmp = temporary_name(path);
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) throw_write_error(path, "open", errno);
   try {
-    {
-      std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-      if (!out) throw std::runtime_error("cannot write " + tmp.string());
-      produce(out);
-      out.flush();
-      if (!out) throw std::runtime_error("write failed: " + tmp.string());
-    }
-    // Flush to disk before the rename so a power cut cannot leave an empty final file.
-    const int fd = ::open(tmp.c_str(), O_RDONLY);
-    if (fd >= 0) {
-      ::fsync(fd);
-      ::close(fd);
-    }
-    fs::rename(tmp, path);
+    write_all(fd, content.data(), content.size(), path);
   } catch (...) {
-    std::error_code ec;
-    fs::remove(tmp, ec);
+    ::close(fd);
+    ::unlink(tmp.c_str());
     throw;
+  }
+  // Flushed to disk before the rename, so a power cut cannot leave an empty final file.
+  const char* what = nullptr;
+  int err = 0;
+  if (::fsync(fd) != 0 && errno != EINVAL) what = "fsync", err = errno;
+  if (::close(fd) != 0 && !what) what = "close", err = errno;
+  if (!what && ::rename(tmp.c_str(), path.c_str()) != 0) what = "rename", err = errno;
+  if (what) {
+    ::unlink(tmp.c_str());
+    throw_write_error(path, what, err);
   }
 }
 
-void atomic_write(const fs::path& path, const std::string& content) {
-  atomic_write(path, [&](std::ostream& os) { os << content; });
+void atomic_write(const fs::path& path, const std::function<void(std::ostream&)>& produce) {
+  std::ostringstream os;  // produced in memory: a throwing producer leaves no file at all
+  produce(os);
+  atomic_write(path, os.str());
 }
 
 // ------------------------------------------------------------------------------------------- Log
 void Log::open(const fs::path& file, bool quiet) {
   quiet_ = quiet;
-  file_.open(file, std::ios::app);
-  if (!file_) throw std::runtime_error("cannot open log file " + file.string());
+  path_ = file;
+  fd_ = ::open(file.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
+  if (fd_ < 0)
+    throw OutputError("cannot open log file " + file.string() + ": " + std::strerror(errno));
+}
+
+Log::~Log() {
+  if (fd_ >= 0) ::close(fd_);
+}
+
+void Log::to_file(const std::string& text) {
+  if (fd_ < 0) return;
+  try {
+    write_all(fd_, text.data(), text.size(), path_);
+  } catch (const OutputError& e) {  // said once; the run goes on and reports its own outputs
+    std::cerr << "warning: " << e.what() << "; the log goes on stdout/stderr only\n";
+    ::close(fd_);
+    fd_ = -1;
+  }
 }
 
 void Log::info(const std::string& line) {
-  if (file_.is_open()) file_ << line << "\n" << std::flush;
+  to_file(line + "\n");
   if (!quiet_) std::cout << line << "\n" << std::flush;
 }
 
 void Log::warn(const std::string& line) {
-  if (file_.is_open()) file_ << "warning: " << line << "\n" << std::flush;
+  to_file("warning: " + line + "\n");
   std::cerr << "warning: " << line << "\n" << std::flush;
 }
 
@@ -192,16 +229,17 @@ void Summary::write(const fs::path& path) const {
 H5Writer::H5Writer(const fs::path& final_path)
     : final_(final_path), tmp_(temporary_name(final_path)) {
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
-  file_ = H5Fcreate(tmp_.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
-  if (file_ < 0) throw std::runtime_error("cannot create HDF5 file " + tmp_.string());
+  // Built in memory (the core driver without a backing store) and written by commit() through
+  // atomic_write: a full disk is an OutputError naming the file, never a failing H5Fclose.
+  const hid_t fapl = H5Pcreate(H5P_FILE_ACCESS);
+  H5Pset_fapl_core(fapl, 1 << 20, 0);
+  file_ = H5Fcreate(tmp_.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl);
+  H5Pclose(fapl);
+  if (file_ < 0) throw std::runtime_error("cannot create HDF5 file " + final_.string());
 }
 
 H5Writer::~H5Writer() {
-  if (file_ >= 0) H5Fclose(file_);
-  if (!committed_) {
-    std::error_code ec;
-    fs::remove(tmp_, ec);
-  }
+  if (file_ >= 0) H5Fclose(file_);  // in memory: nothing reaches the disk
 }
 
 void H5Writer::ensure_groups(const std::string& dataset) {
@@ -265,9 +303,16 @@ void H5Writer::attribute(const std::string& name, double value) {
 
 void H5Writer::commit() {
   if (committed_) return;
-  if (H5Fclose(file_) < 0) throw std::runtime_error("HDF5: cannot close " + tmp_.string());
+  if (H5Fflush(file_, H5F_SCOPE_GLOBAL) < 0)
+    throw std::runtime_error("HDF5: cannot flush " + final_.string());
+  const ssize_t n = H5Fget_file_image(file_, nullptr, 0);
+  if (n < 0) throw std::runtime_error("HDF5: cannot take the image of " + final_.string());
+  std::string image(static_cast<std::size_t>(n), '\0');
+  if (H5Fget_file_image(file_, image.data(), image.size()) != n)
+    throw std::runtime_error("HDF5: cannot take the image of " + final_.string());
+  H5Fclose(file_);
   file_ = -1;
-  fs::rename(tmp_, final_);
+  atomic_write(final_, image);
   committed_ = true;
 }
 

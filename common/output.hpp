@@ -14,12 +14,16 @@
 
 #include <nlohmann/json.hpp>
 
+#include "common/error.hpp"
+
 namespace fj {
 
 namespace fs = std::filesystem;
 
 /// Writes `content` to `path` atomically: a temporary file beside it is written, flushed to disk
-/// and renamed over `path`, so a crash never leaves a partial file under the final name.
+/// and renamed over `path`, so a crash never leaves a partial file under the final name. Every
+/// step is checked: a failure removes the temporary and throws OutputError naming `path` and
+/// strerror(errno).
 void atomic_write(const fs::path& path, const std::string& content);
 /// The same, with the content produced by a callback writing to a stream (if it throws, the
 /// temporary is removed and `path` is untouched).
@@ -31,6 +35,9 @@ fs::path temporary_name(const fs::path& final_path);
 class Log {
  public:
   Log() = default;
+  ~Log();
+  Log(const Log&) = delete;
+  Log& operator=(const Log&) = delete;
   void open(const fs::path& file, bool quiet);
   void info(const std::string& line);    ///< log.txt + stdout unless quiet
   void warn(const std::string& line);    ///< log.txt + stderr
@@ -38,7 +45,9 @@ class Log {
   bool quiet() const { return quiet_; }
 
  private:
-  std::ofstream file_;
+  void to_file(const std::string& text);  ///< checked; a failed write is reported once
+  fs::path path_;
+  int fd_ = -1;
   bool quiet_ = false;
 };
 

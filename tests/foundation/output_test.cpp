@@ -6,8 +6,12 @@
 #include <gtest/gtest.h>
 #include <hdf5.h>
 #include <signal.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
 
 #include "tests/support/run_binary.hpp"
 
@@ -145,6 +149,88 @@ TEST(Summary, NonFiniteValuesAreNeverWrittenAsNumbers) {
   s.set("b_m", std::nan(""));
   EXPECT_TRUE(s.json()["b_m"].is_null());
   EXPECT_EQ(s.json()["non_finite_keys"][0], "b_m");
+}
+
+/// Runs `body` in a forked child whose files may not grow beyond `bytes` (RLIMIT_FSIZE, with
+/// SIGXFSZ ignored so a write fails with EFBIG as on a full disk); returns its exit code.
+template <class F>
+int in_child_with_file_limit(rlim_t bytes, F body) {
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    ::signal(SIGXFSZ, SIG_IGN);
+    const rlimit rl{bytes, bytes};
+    ::setrlimit(RLIMIT_FSIZE, &rl);
+    ::_exit(body());
+  }
+  int st = 0;
+  ::waitpid(pid, &st, 0);
+  return WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
+}
+
+bool no_temporaries(const fs::path& dir) {
+  for (const auto& e : fs::directory_iterator(dir))
+    if (e.path().filename().string().find(".tmp.") != std::string::npos) return false;
+  return true;
+}
+
+TEST(DiskFull, FailedWritesNameTheFileAndLeaveNothingPartial) {
+  const auto dir = fj::test::scratch_dir("disk_full");
+  std::vector<double> big(100000);  // 800 kB of incompressible values, above the 64 kB limit
+  unsigned x = 12345;
+  for (double& v : big) v = (x = x * 1103515245u + 12345u) / 4294967296.0;
+  // exit codes: 0 = OutputError naming the file and errno, 1 = no error, 2 = another message
+  auto expect_error = [](const fs::path& file, auto write) {
+    try {
+      write();
+    } catch (const fj::OutputError& e) {
+      const std::string m = e.what();
+      return m.find(file.string()) != std::string::npos &&
+                     m.find(std::strerror(EFBIG)) != std::string::npos
+                 ? 0
+                 : 2;
+    }
+    return 1;
+  };
+  EXPECT_EQ(in_child_with_file_limit(64 << 10,
+                                     [&] {
+                                       return expect_error(dir / "f.h5", [&] {
+                                         fj::H5Writer h5(dir / "f.h5");
+                                         h5.write("/a/b", big);
+                                         h5.commit();
+                                       });
+                                     }),
+            0);  // before: SIGSEGV (139) in H5Fclose from ~H5Writer
+  EXPECT_EQ(in_child_with_file_limit(64 << 10,
+                                     [&] {
+                                       return expect_error(dir / "t.csv", [&] {
+                                         fj::atomic_write(dir / "t.csv", std::string(1 << 20, 'x'));
+                                       });
+                                     }),
+            0);
+  EXPECT_FALSE(fs::exists(dir / "f.h5"));
+  EXPECT_FALSE(fs::exists(dir / "t.csv"));
+  EXPECT_TRUE(no_temporaries(dir));
+}
+
+TEST(DiskFull, ARunEndsIncompleteNamingTheFile) {
+  const auto dir = fj::test::scratch_dir("disk_full_run");
+  const std::string cmd = "bash -c \"trap '' XFSZ; ulimit -f 100; exec " +
+                          std::string(FOCUSJET_BINARY_DIR) + "/focusjet -q run " +
+                          fj::test::source_path("cases/liquid/pressure_impulse.toml") + " -o " +
+                          dir.string() + "\" 2>" + (dir / "err").string();
+  const int st = std::system(cmd.c_str());
+  ASSERT_TRUE(WIFEXITED(st)) << "killed by signal " << WTERMSIG(st);
+  EXPECT_EQ(WEXITSTATUS(st), 3);
+  const std::string err = fj::test::read_file(dir / "err");
+  EXPECT_EQ(err.rfind("error: cannot write " + (dir / "fields.h5").string() +
+                          ": write: " + std::strerror(EFBIG),
+                      0),
+            0u)
+      << err;
+  EXPECT_NE(fj::test::read_file(dir / "summary.json").find("\"status\": \"incomplete\""),
+            std::string::npos);
+  EXPECT_FALSE(fs::exists(dir / "fields.h5"));
+  EXPECT_TRUE(no_temporaries(dir));
 }
 
 }  // namespace
