@@ -6,9 +6,19 @@
 #include <hdf5.h>
 #include <omp.h>
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <sys/resource.h>
+#include <unistd.h>
+
 #include <Eigen/Core>
+#include <cerrno>
 #include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <iomanip>
 #include <iostream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <stdexcept>
 
@@ -60,6 +70,33 @@ void plot_converge_table(RunContext& ctx) {
   ctx.summary.set("converge_plot", "converge.png");
 }
 
+/// Physical memory of this machine, or the address-space limit when lower [bytes].
+double machine_memory_bytes() {
+  double bytes =
+      static_cast<double>(::sysconf(_SC_PHYS_PAGES)) * static_cast<double>(::sysconf(_SC_PAGESIZE));
+  rlimit rl{};
+  if (::getrlimit(RLIMIT_AS, &rl) == 0 && rl.rlim_cur != RLIM_INFINITY)
+    bytes = std::min(bytes, static_cast<double>(rl.rlim_cur));
+  return bytes;
+}
+
+/// The checks `check` and `run` share beyond the schema: the memory estimate, then the run
+/// kind's own physical checks. Throws RunRefused.
+void preflight(const Loaded& l) {
+  const Registry& reg = registry();
+  if (const auto* estimate = reg.memory_estimate(l.runner->kind)) {
+    const double need = (*estimate)(l.c), have = machine_memory_bytes();
+    if (need > have) {
+      std::ostringstream os;
+      os << std::setprecision(3) << l.c.file.string() << ": run kind '" << l.runner->kind
+         << "' needs at least " << need / 1e9 << " GB of memory, more than this machine's "
+         << have / 1e9 << " GB; make the case smaller (e.g. granular.n_particles)";
+      throw RunRefused(os.str());
+    }
+  }
+  for (const auto& check : reg.preflights(l.runner->kind)) check(l.c);
+}
+
 }  // namespace
 
 int cmd_check(const fs::path& case_file, const GlobalOptions& opt) {
@@ -73,16 +110,88 @@ int cmd_check(const fs::path& case_file, const GlobalOptions& opt) {
         std::cout << "#   [" << (p.included ? "x" : " ") << "] " << p.name
                   << (p.why.empty() ? "" : "  (" + p.why + ")") << "\n";
     }
+    preflight(l);
     std::cout << "# case OK\n";
     return kOk;
   } catch (const CaseError& e) {
     std::cerr << "error: " << one_line(e.what()) << "\n";
     return kCaseError;
+  } catch (const RunRefused& e) {
+    std::cerr << "error: refused: " << one_line(e.what()) << "\n";
+    return kRefused;
   }
 }
 
 namespace {
 int run_with(const fs::path& case_file, const GlobalOptions& opt, bool converge);
+
+/// An exclusive flock on OUTDIR/.focusjet.lock for the life of the run (closed on exec, so a
+/// child run of a batch does not inherit it).
+struct DirLock {
+  int fd = -1;
+  DirLock() = default;
+  DirLock(const DirLock&) = delete;
+  DirLock& operator=(const DirLock&) = delete;
+  ~DirLock() {
+    if (fd >= 0) ::close(fd);
+  }
+};
+
+/// Takes the lock on `out` and checks what it holds: the results of another case (by its hash)
+/// are refused unless `force`, which deletes them (`keep_old`: kept, for a batch whose runner
+/// checks each run). Prints the error and returns its exit code, or kOk.
+int claim_output_dir(const fs::path& out, const Case& c, bool force, DirLock& lock, bool keep_old) {
+  const fs::path lf = out / ".focusjet.lock";
+  lock.fd = ::open(lf.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (lock.fd < 0) {
+    std::cerr << "error: -o " << out.string() << ": cannot create " << lf.string() << ": "
+              << std::strerror(errno) << "\n";
+    return kCaseError;
+  }
+  if (::flock(lock.fd, LOCK_EX | LOCK_NB) != 0) {
+    std::cerr << "error: refused: -o " << out.string()
+              << ": another focusjet run is writing into this directory; wait for it to end or "
+                 "choose another -o\n";
+    return kRefused;
+  }
+  const std::string had = recorded_case_hash(out), now = c.hash();
+  if (had.empty() || had == now || keep_old) return kOk;
+  if (!force) {
+    std::cerr << "error: refused: -o " << out.string()
+              << " holds the results of a different case (case hash " << had << ", this case "
+              << now << "); choose another -o, or give --force to replace them\n";
+    return kRefused;
+  }
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(out, ec))
+    if (e.path().filename() != lf.filename()) fs::remove_all(e.path(), ec);
+  if (ec) {
+    std::cerr << "error: -o " << out.string() << ": cannot remove the old results: " << ec.message()
+              << "\n";
+    return kInternal;
+  }
+  return kOk;
+}
+}  // namespace
+
+std::string recorded_case_hash(const fs::path& dir) {
+  std::error_code ec;
+  if (fs::exists(dir / "case.resolved.toml", ec)) {
+    try {
+      return load_case(dir / "case.resolved.toml", {}, registry().schema()).hash();
+    } catch (const CaseError&) {
+      // a resolved case of another focusjet version: fall back to summary.json
+    }
+  }
+  std::ifstream in(dir / "summary.json");
+  if (!in) return fs::exists(dir / "case.resolved.toml", ec) ? "unreadable" : "";
+  try {
+    nlohmann::json j;
+    in >> j;
+    return j.value("case_hash", std::string("unknown"));
+  } catch (...) {
+    return "unreadable";
+  }
 }
 
 int cmd_run(const fs::path& case_file, const GlobalOptions& opt) {
@@ -142,6 +251,13 @@ int run_with(const fs::path& case_file, const GlobalOptions& opt, bool converge)
                    "\"comparison\" distribute over MPI ranks; run it without mpirun\n";
     return kCaseError;
   }
+  // A batch (sweep, comparison) may be changed and run again into its -o: its batch runner
+  // checks every run directory by its case hash. Any other run refuses another case's results.
+  const bool batch = kind == "sweep" || kind == "comparison";
+  DirLock lock;
+  if (rank == 0)
+    if (const int rc = claim_output_dir(out, l->c, opt.force || batch, lock, batch); rc != kOk)
+      return rc;
   if (opt.threads > 0) omp_set_num_threads(opt.threads);
   const int threads = omp_get_max_threads();
   const std::string rank_tag = rank == 0 ? "" : ".rank" + std::to_string(rank);
@@ -154,6 +270,7 @@ int run_with(const fs::path& case_file, const GlobalOptions& opt, bool converge)
     ctx.log.info("focusjet " FOCUSJET_VERSION " (" FOCUSJET_GIT_SHA ") run " + case_file.string() +
                  "  kind " + l->runner->kind + "  threads " + std::to_string(threads) + "  -> " +
                  out.string());
+    if (!converge) preflight(*l);
     if (converge) {
       l->runner->converge(ctx);
       plot_converge_table(ctx);
@@ -165,6 +282,10 @@ int run_with(const fs::path& case_file, const GlobalOptions& opt, bool converge)
     code = kCaseError;
   } catch (const RunRefused& e) {
     status = "refused";
+    reason = one_line(e.what());
+    code = kRefused;
+  } catch (const OutputError& e) {
+    status = "incomplete";
     reason = one_line(e.what());
     code = kRefused;
   } catch (const std::exception& e) {
@@ -179,6 +300,10 @@ int run_with(const fs::path& case_file, const GlobalOptions& opt, bool converge)
   ctx.summary.set("status", status);
   if (!reason.empty()) ctx.summary.set("error", reason);
   ctx.summary.set("run_kind", l->runner->kind);
+  ctx.summary.set("title", l->c.str("run.title"));
+  ctx.summary.set("case_file", case_file.string());
+  ctx.summary.set("overrides", opt.sets);
+  ctx.summary.set("case_hash", l->c.hash());
   ctx.summary.set("focusjet_version", FOCUSJET_VERSION);
   ctx.summary.set("git_sha", FOCUSJET_GIT_SHA);
   ctx.summary.set("threads", threads);
@@ -192,8 +317,8 @@ int run_with(const fs::path& case_file, const GlobalOptions& opt, bool converge)
   try {
     ctx.summary.write(ctx.path("summary" + rank_tag + ".json"));
   } catch (const std::exception& e) {
-    std::cerr << "error: cannot write summary.json: " << e.what() << "\n";
-    return kInternal;
+    std::cerr << "error: " << e.what() << "\n";
+    return code != kOk ? code : kRefused;
   }
   ctx.log.info(ctx.timers.table());
   return code;
@@ -229,35 +354,32 @@ int cmd_info() {
   return kOk;
 }
 
-int cmd_keys() {
-  for (const auto& k : registry().schema().keys()) {
-    std::cout << "| `" << k.path << "` | " << k.allowed() << " | ";
-    if (k.required)
-      std::cout << "required";
-    else if (k.def) {
-      Case c;  // format the default through the TOML writer
-      std::ostringstream v;
-      std::visit(
-          [&](const auto& x) {
-            using T = std::decay_t<decltype(x)>;
-            if constexpr (std::is_same_v<T, std::string>)
-              v << '"' << x << '"';
-            else if constexpr (std::is_same_v<T, bool>)
-              v << (x ? "true" : "false");
-            else if constexpr (std::is_same_v<T, double> || std::is_same_v<T, std::int64_t>)
-              v << x;
-            else if constexpr (std::is_same_v<T, std::vector<double>>) {
-              v << "[";
-              for (std::size_t i = 0; i < x.size(); ++i) v << (i ? ", " : "") << x[i];
-              v << "]";
-            } else
-              v << "[]";
-          },
-          *k.def);
-      std::cout << v.str();
-    }
-    std::cout << " | " << k.doc << " |\n";
+namespace {
+/// A Markdown table cell: '|' escaped, one line.
+std::string md_cell(const std::string& s) {
+  std::string o;
+  for (char ch : one_line(s)) {
+    if (ch == '|') o += '\\';
+    o += ch;
   }
+  return o;
+}
+
+void print_key_rows(const Schema& schema, const std::string& prefix) {
+  for (const auto& k : schema.keys()) {
+    std::string def = k.required ? "required" : "";
+    if (!k.required && k.def) def.append("`").append(toml_value(*k.def)).append("`");
+    std::cout << "| `" << prefix << k.path << "` | " << md_cell(k.allowed()) << " | "
+              << md_cell(def) << " | " << md_cell(k.doc) << " |\n";
+    if (k.type == ValueType::TableArray && k.sub) print_key_rows(*k.sub, prefix + k.path + "[].");
+  }
+}
+}  // namespace
+
+int cmd_keys() {
+  std::cout << "| key | allowed | default | description |\n"
+            << "|---|---|---|---|\n";
+  print_key_rows(registry().schema(), "");
   return kOk;
 }
 

@@ -40,7 +40,7 @@ int run_contact_angle_jobs(const Case& c, const fs::path& dir, const GlobalOptio
   int failed = 0;
   for (const auto& j : coupling::contact_angle_jobs(c, dir)) {
     nlohmann::json done;
-    if (finished_ok(j.dir, done)) continue;
+    if (finished_ok(j, registry().schema(), done)) continue;
     GlobalOptions o;
     o.outdir = j.dir;
     o.sets = j.sets;

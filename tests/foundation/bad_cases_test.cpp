@@ -1,9 +1,13 @@
 // Every kind of bad case file is refused with exit code 2 and a one-line message that names the
 // file and the key or the problem (issue: Foundation). Runs the real `focusjet` executable.
+#include <fcntl.h>
 #include <gtest/gtest.h>
+#include <sys/file.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <fstream>
+#include <sstream>
 
 #include "tests/support/run_binary.hpp"
 
@@ -121,6 +125,169 @@ TEST(BadCase, BadThreadCount) {
   const auto r = run_focusjet("--threads 0 check " + source_path("cases/demo.toml"));
   EXPECT_EQ(r.code, 2) << r.err;
   EXPECT_NE(r.err.find("threads"), std::string::npos) << r.err;
+}
+
+TEST(CommandLine, VersionFlag) {
+  const auto r = run_focusjet("--version");
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.out.rfind("focusjet ", 0), 0u) << r.out;
+}
+
+TEST(CommandLine, EverySubcommandHelpShowsItsOptions) {
+  for (const char* sub : {"run", "sweep", "converge", "figures"}) {
+    const auto r = run_focusjet(std::string(sub) + " --help");
+    EXPECT_EQ(r.code, 0) << sub;
+    for (const char* o : {"-o,--output", "--set", "-q,--quiet", "--threads"})
+      EXPECT_NE(r.out.find(o), std::string::npos) << sub << " --help lacks " << o << ":\n" << r.out;
+  }
+  EXPECT_NE(run_focusjet("check --help").out.find("--set"), std::string::npos);
+  EXPECT_NE(run_focusjet("run --help").out.find("--force"), std::string::npos);
+}
+
+TEST(CommandLine, SetBeforeTheCaseAndEachKeyOnce) {
+  const auto dir = fj::test::scratch_dir("set_first");
+  const auto r =
+      run_focusjet("run -q --set scene.drop_height_m=0.11 --set scene.fill_height_m=0.05 " +
+                   source_path("cases/demo.toml") + " -o " + dir.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(fj::test::read_file(dir / "summary.json").find("\"U0_m_per_s\": 1.469"),
+            std::string::npos);
+  expect_refused(source_path("cases/demo.toml") +
+                     " --set scene.drop_height_m=0.1 --set scene.drop_height_m=0.2",
+                 {"--set", "'scene.drop_height_m' given twice"});
+}
+
+TEST(CommandLine, SubnormalNumberIsAValue) {
+  const auto r =
+      run_focusjet("check " + source_path("cases/demo.toml") + " --set scene.drop_height_m=1e-320");
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("drop_height_m = 1e-320"), std::string::npos) << r.out;
+}
+
+TEST(CommandLine, KeysIsOneMarkdownTableWithTableArrayEntries) {
+  const auto r = run_focusjet("keys");
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::istringstream in(r.out);
+  std::string line;
+  std::vector<std::string> lines;
+  while (std::getline(in, line)) lines.push_back(line);
+  ASSERT_GT(lines.size(), 10u);
+  EXPECT_EQ(lines[0], "| key | allowed | default | description |");
+  EXPECT_EQ(lines[1], "|---|---|---|---|");
+  auto cells = [](const std::string& l) {  // unescaped '|'
+    int n = 0;
+    for (std::size_t i = 0; i < l.size(); ++i) n += l[i] == '|' && (i == 0 || l[i - 1] != '\\');
+    return n;
+  };
+  for (const auto& l : lines) EXPECT_EQ(cells(l), 5) << l;
+  for (const char* k : {"`granular.walls[].type`", "`sweep.axis[].values`", "`sweep.axis`"})
+    EXPECT_NE(r.out.find(k), std::string::npos) << k;
+}
+
+TEST(PhysicalChecks, CheckRefusesWhatRunRefuses) {
+  // A grain count inside the schema's range whose run cannot fit in memory: both refuse (exit 3)
+  // at once, naming the memory, instead of dying of std::bad_alloc.
+  const std::string big =
+      source_path("cases/granular/jet_ci.toml") + " --set granular.n_particles=100000000";
+  const auto dir = fj::test::scratch_dir("too_big");
+  for (const std::string& cmd : {"check " + big, "run -q -o " + dir.string() + " " + big}) {
+    const auto r = run_focusjet(cmd);
+    EXPECT_EQ(r.code, 3) << cmd << "\n" << r.err;
+    EXPECT_NE(r.err.find("GB of memory"), std::string::npos) << r.err;
+  }
+  // A time step above the stable limit.
+  const std::string dt =
+      source_path("cases/verification/chung_ooi_test1.toml") + " --set granular.dt_s=1e-3";
+  for (const std::string& cmd : {"check " + dt, "run -q -o " + dir.string() + "/dt " + dt}) {
+    const auto r = run_focusjet(cmd);
+    EXPECT_EQ(r.code, 3) << cmd << "\n" << r.err;
+    EXPECT_NE(r.err.find("exceeds the stable limit"), std::string::npos) << r.err;
+  }
+}
+
+TEST(BadInputFile, CorruptPackingCheckpointAndSidecarNameTheFile) {
+  const auto dir = fj::test::scratch_dir("bad_inputs");
+  const std::string jet = source_path("cases/granular/jet_ci.toml");
+  {  // an empty gzip stream, and bytes that are no gzip at all
+    std::ofstream(dir / "empty.data.gz", std::ios::binary)
+        .write("\x1f\x8b\x08\x00\x00\x00\x00\x00\x00\x03\x03\x00\x00\x00\x00\x00\x00\x00\x00\x00",
+               20);
+    std::ofstream(dir / "corrupt.data.gz", std::ios::binary) << "\x1f\x8b\x08garbage\xff\xfe";
+  }
+  for (const char* f : {"empty.data.gz", "corrupt.data.gz"}) {
+    const auto r = run_focusjet("run -q -o " + (dir / ("out_" + std::string(f))).string() + " " +
+                                jet + " --set granular_jet.packing_file=" + (dir / f).string());
+    EXPECT_EQ(r.code, 2) << r.err;
+    EXPECT_EQ(r.err.rfind("error: data file '" + (dir / f).string() + "'", 0), 0u) << r.err;
+  }
+  // A checkpoint whose sidecar is cut short.
+  std::ofstream(dir / "cut.restart") << "not read: the sidecar comes first";
+  std::ofstream(dir / "cut.json") << "{\"model\": \"hertz\", \"diam";
+  const auto r =
+      run_focusjet("run -q -o " + (dir / "out").string() + " " + jet +
+                   " --set granular_jet.from_checkpoint=" + (dir / "cut.restart").string());
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("checkpoint sidecar " + (dir / "cut.json").string()), std::string::npos)
+      << r.err;
+  // A truncated restart file of a granular.particles run.
+  const std::string co = source_path("cases/verification/chung_ooi_test1.toml");
+  ASSERT_EQ(run_focusjet("run -q -o " + (dir / "co").string() + " " + co +
+                         " --set granular.checkpoint_every_steps=10")
+                .code,
+            0);
+  std::filesystem::resize_file(dir / "co" / "checkpoint.bin", 200);
+  const auto t =
+      run_focusjet("run -q -o " + (dir / "co2").string() + " " + co +
+                   " --set granular.restart_from=" + (dir / "co" / "checkpoint.bin").string());
+  EXPECT_EQ(t.code, 2) << t.err;
+  EXPECT_NE(t.err.find((dir / "co" / "checkpoint.bin").string() + ": "), std::string::npos)
+      << t.err;
+  EXPECT_NE(t.err.find("truncated"), std::string::npos) << t.err;
+}
+
+TEST(OutputDirectory, OneRunAtATimeAndOneCasePerDirectory) {
+  const auto dir = fj::test::scratch_dir("own");
+  const std::string demo = source_path("cases/demo.toml"), o = " -o " + dir.string();
+  ASSERT_EQ(run_focusjet("run -q " + demo + o).code, 0);
+  const std::string summary = fj::test::read_file(dir / "summary.json");
+  // Another case into it is refused and leaves its results untouched; the same case re-runs.
+  const auto r = run_focusjet("run -q " + demo + o + " --set scene.drop_height_m=0.2");
+  EXPECT_EQ(r.code, 3) << r.err;
+  EXPECT_NE(r.err.find("holds the results of a different case"), std::string::npos) << r.err;
+  EXPECT_EQ(fj::test::read_file(dir / "summary.json"), summary);
+  EXPECT_EQ(run_focusjet("run -q " + demo + o).code, 0);
+  // --force replaces them.
+  std::ofstream(dir / "stale.csv") << "old\n";
+  const auto f = run_focusjet("run -q " + demo + o + " --set scene.drop_height_m=0.2 --force");
+  EXPECT_EQ(f.code, 0) << f.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "stale.csv"));
+  EXPECT_NE(fj::test::read_file(dir / "summary.json").find("\"U0_m_per_s\": 1.98"),
+            std::string::npos);
+  // A directory another run holds (its lock) is refused, and nothing is written into it.
+  const int fd = ::open((dir / ".focusjet.lock").c_str(), O_RDWR);
+  ASSERT_GE(fd, 0);
+  ASSERT_EQ(::flock(fd, LOCK_EX | LOCK_NB), 0);
+  const std::string before = fj::test::read_file(dir / "log.txt");
+  const auto b = run_focusjet("run -q " + demo + o + " --set scene.drop_height_m=0.2");
+  ::close(fd);
+  EXPECT_EQ(b.code, 3) << b.err;
+  EXPECT_NE(b.err.find("another focusjet run is writing into this directory"), std::string::npos)
+      << b.err;
+  EXPECT_EQ(fj::test::read_file(dir / "log.txt"), before);
+}
+
+TEST(OutputDirectory, SummaryRecordsWhatProducedIt) {
+  const auto dir = fj::test::scratch_dir("provenance");
+  ASSERT_EQ(run_focusjet("run -q " + source_path("cases/demo.toml") + " -o " + dir.string() +
+                         " --set scene.drop_height_m=0.11")
+                .code,
+            0);
+  const std::string s = fj::test::read_file(dir / "summary.json");
+  for (const char* k :
+       {"\"title\": \"scene numbers of the paper's falling tube\"", "\"case_file\": \"",
+        "cases/demo.toml\"", "\"overrides\": [\n    \"scene.drop_height_m=0.11\"\n  ]",
+        "\"case_hash\": \""})
+    EXPECT_NE(s.find(k), std::string::npos) << k << "\n" << s;
 }
 
 TEST(GoodCase, DemoRunWritesRunDirectory) {
