@@ -534,11 +534,11 @@ std::vector<StudyJob> plan_study(const Case& c, const fs::path& outdir, bool for
   return StudyPlanner(c, outdir, for_validation).plan();
 }
 
-std::vector<BatchResult> run_study(const std::vector<StudyJob>& jobs, int threads, RunContext& ctx,
-                                   BatchCounts& n) {
+std::vector<BatchResult> run_study(const std::vector<StudyJob>& jobs,
+                                   const std::vector<double>& expected_s, int threads,
+                                   RunContext& ctx, BatchCounts& n) {
   std::vector<BatchResult> res(jobs.size());
   for (const bool dependent : {false, true}) {
-    std::vector<BatchJob> part;
     std::vector<std::size_t> idx;
     for (std::size_t i = 0; i < jobs.size(); ++i) {
       if ((jobs[i].depends >= 0) != dependent) continue;
@@ -547,10 +547,14 @@ std::vector<BatchResult> run_study(const std::vector<StudyJob>& jobs, int thread
         ++n.failed;
         continue;
       }
-      part.push_back(batch_job(jobs[i]));
       idx.push_back(i);
     }
-    if (part.empty()) continue;
+    if (idx.empty()) continue;
+    // Longest first: dealt round-robin to the ranks, the runs then end at about the same time.
+    std::stable_sort(idx.begin(), idx.end(),
+                     [&](std::size_t a, std::size_t b) { return expected_s[a] > expected_s[b]; });
+    std::vector<BatchJob> part;
+    for (std::size_t i : idx) part.push_back(batch_job(jobs[i]));
     BatchCounts pn;
     const auto pres = run_batch(part, threads, ctx, &pn);
     for (std::size_t k = 0; k < idx.size(); ++k) res[idx[k]] = pres[k];
@@ -658,20 +662,26 @@ std::vector<ConvergeStudy> converge_studies(const Case& c) {
   return out;
 }
 
-std::pair<double, double> estimate_study_seconds(const Case& c, const Registry& reg, int threads) {
+std::pair<double, double> job_seconds(const Case& c, const Registry& reg, const StudyJob& j,
+                                      int threads) {
   const double rate = c.real("comparison.estimate_particle_steps_per_s") * std::max(1, threads);
   const double liquid_s = c.real("comparison.estimate_liquid_run_s");
+  const Case pc = load_case(j.case_file, to_set_arguments(j.overrides), *c.schema);
+  const Runner* r = reg.find(pc.str("run.kind"));
+  if (!r || !r->cost) return {0.0, 0.0};
+  const RunCost cost = r->cost(pc);
+  const bool prepared = j.depends >= 0;  // starts from another run's state: the impact only
+  const double lo = cost.measure_particle_steps + (prepared ? 0 : cost.prepare_particle_steps_lo);
+  const double hi = cost.measure_particle_steps + (prepared ? 0 : cost.prepare_particle_steps_hi);
+  return {cost.liquid_runs * liquid_s + lo / rate, cost.liquid_runs * liquid_s + hi / rate};
+}
+
+std::pair<double, double> estimate_study_seconds(const Case& c, const Registry& reg, int threads) {
   double lo = 0, hi = 0;
   for (const auto& j : plan_study(c, "/nonexistent", true)) {
-    const Case pc = load_case(j.case_file, to_set_arguments(j.overrides), *c.schema);
-    const Runner* r = reg.find(pc.str("run.kind"));
-    if (!r || !r->cost) continue;
-    const RunCost cost = r->cost(pc);
-    const bool prepared = j.depends >= 0;  // starts from another run's state: the impact only
-    lo += cost.liquid_runs * liquid_s +
-          (cost.measure_particle_steps + (prepared ? 0 : cost.prepare_particle_steps_lo)) / rate;
-    hi += cost.liquid_runs * liquid_s +
-          (cost.measure_particle_steps + (prepared ? 0 : cost.prepare_particle_steps_hi)) / rate;
+    const auto [a, b] = job_seconds(c, reg, j, threads);
+    lo += a;
+    hi += b;
   }
   return {lo, hi};
 }

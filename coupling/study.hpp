@@ -74,9 +74,12 @@ std::vector<StudyJob> plan_study(const Case& c, const fs::path& outdir,
                                  bool for_validation = false);
 
 /// Runs every job not finished yet: first those that prepare their own state, then those that
-/// start from one (a dependent job whose preparation failed is failed without running).
-std::vector<BatchResult> run_study(const std::vector<StudyJob>& jobs, int threads, RunContext& ctx,
-                                   BatchCounts& counts);
+/// start from one (a dependent job whose preparation failed is failed without running); within
+/// each, the longest expected first (`expected_s`, one per job), so that the round-robin deal to
+/// MPI ranks balances them.
+std::vector<BatchResult> run_study(const std::vector<StudyJob>& jobs,
+                                   const std::vector<double>& expected_s, int threads,
+                                   RunContext& ctx, BatchCounts& counts);
 
 /// Writes comparison.csv, comparison_timing.csv and comparison_stats.csv, and the mean
 /// V_jet/U0 of every medium into the study's summary.
@@ -99,6 +102,10 @@ struct ConvergeStudy {
   std::vector<std::string> sets;
 };
 std::vector<ConvergeStudy> converge_studies(const Case& c);
+
+/// Expected run time of one job [s], lower and upper bound (see estimate_study_seconds).
+std::pair<double, double> job_seconds(const Case& c, const Registry& reg, const StudyJob& j,
+                                      int threads);
 
 /// Expected run time of a comparison case [s], lower and upper bound, from each run's own cost
 /// estimate (Runner::cost of `reg`) at the throughputs comparison.estimate_particle_steps_per_s

@@ -73,7 +73,7 @@ void validate_comparison(const Case& c, const Registry& reg) {
   }
 }
 
-void run_comparison(RunContext& ctx) {
+void run_comparison(RunContext& ctx, const Registry& reg) {
   const Case& c = ctx.cfg;
   const auto jobs = plan_study(c, ctx.outdir);
   fs::create_directories(ctx.path("runs"));
@@ -83,8 +83,10 @@ void run_comparison(RunContext& ctx) {
   ctx.log.info("comparison: " + std::to_string(jobs.size()) + " runs on " +
                std::to_string(par::size()) + " rank(s), " + std::to_string(threads) +
                " thread(s) each");
+  std::vector<double> expected_s;
+  for (const auto& j : jobs) expected_s.push_back(job_seconds(c, reg, j, threads).first);
   BatchCounts n;
-  const auto res = run_study(jobs, threads, ctx, n);
+  const auto res = run_study(jobs, expected_s, threads, ctx, n);
   if (par::rank() != 0) return;  // rank 0 gathers and writes
   {
     ScopedTimer t(ctx.timers, "gather");
@@ -243,7 +245,7 @@ void register_study(Registry& r) {
       "side (resumable; MPI distributes the runs)";
   run.validate = [&r](const Case& c) { validate_comparison(c, r); };
   run.physics = comparison_physics;
-  run.run = run_comparison;
+  run.run = [&r](RunContext& ctx) { run_comparison(ctx, r); };
   r.add(std::move(run));
 }
 
