@@ -4,9 +4,10 @@ focusjet_add_gtest(NAME granular_jet_observables_test SOURCES observables_test.c
                    LABELS unit TIMEOUT 60)
 focusjet_add_gtest(NAME granular_jet_protocol_test SOURCES protocol_test.cpp
                    LABELS verification TIMEOUT 300)
-# Beds of 2572 to 10000 grains filled and settled by the protocol, 0.1-0.4 ms windows
+# Beds of 2572 to 10000 grains filled and settled by the protocol, 0.1-0.4 ms windows: about
+# 3 CPU-minutes per test (most of it the soft settle), 13 min wall on two cores shared by ~10 jobs
 focusjet_add_gtest(NAME granular_jet_validation_test SOURCES validation_test.cpp
-                   LABELS validation TIMEOUT 900)
+                   LABELS validation TIMEOUT 1500)
 # The paper's size from the LIGGGHTS baseline's packings (N = 10000, 20000, 35000, 3 ms windows;
 # FOCUSJET_DEM_BASELINE): ~5e9 particle-steps, 20-40 min on one core; label `anchor` keeps it out
 # of the default suite (ctest --preset anchor runs it).

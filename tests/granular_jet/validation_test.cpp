@@ -93,7 +93,7 @@ TEST(JetValidation, ConcaveMeniscusJetsFasterThanFlat) {
 }
 
 TEST(JetValidation, ImpulseRatioBelowTheLosslessBoundAndFallingWithFillHeight) {
-  // flat beds of about 8, 16 and 31 d (2572, 5145 and 10000 grains, each filled and settled);
+  // flat beds of 2572, 5145 and 10000 grains, each filled and settled (10.3, 15.9, 30.5 d);
   // the front reaches the surface within 25 us even at 31 d and the impulse window is 20 us, so
   // 0.1 ms suffice. The older impulse to the arrival at the meniscus is only checked to lie in
   // (0, 1): its trend with L_G is a sampling artefact (falling at 2 us samples, 0.024 / 0.019 /
