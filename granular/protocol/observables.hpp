@@ -9,7 +9,7 @@
 //    and its velocity the mean v_z of the same grains. This is the protocol's one tip (V_jet, the
 //    matched window, the tip history). Not the highest axial grain: the experiment images the front
 //    of a dense jet hundreds of grains across, not one grain; a single grain's height jumps when
-//    another takes the lead and runs ahead of the column once the jet thins (its V_jet then
+//    another overtakes it and runs ahead of the column once the jet thins (its V_jet then
 //    depends on the window: 0.824 against 0.734 U0 for the column on the same grains over 3 ms,
 //    docs/granular_jet.md "One tip estimator"); and the maximum picks up detached ejecta.
 //  * V_jet (the paper's Eq. 2): V_jet = [z_tip(t0 + dt) - z_tip(t0)] / dt, the tip displacement

@@ -25,7 +25,7 @@ bool is_png(const fs::path& p) {
 /// Runs analysis/plot_converge.py on `table` written to <name>.csv; returns its exit status.
 int plot(const fs::path& dir, const std::string& name, const std::string& table) {
   { std::ofstream(dir / (name + ".csv")) << table; }
-  const std::string cmd = "/usr/bin/python3 " + std::string(FOCUSJET_SOURCE_DIR) +
+  const std::string cmd = std::string("/usr/bin/python3 ") + FOCUSJET_SOURCE_DIR +
                           "/analysis/plot_converge.py " + (dir / (name + ".csv")).string() + " " +
                           (dir / (name + ".png")).string() + " 2>" +
                           (dir / (name + ".err")).string();
