@@ -103,20 +103,31 @@ Overrides extra_overrides(const Case& c, Medium m) {
   return o;
 }
 
+/// Sets `o` in `to`: replaces an override of the same key (a later one is the more specific:
+/// the point's scene, then [[comparison.set]], then what the study's step needs), or appends.
+void put(Overrides& to, const Override& o) {
+  for (auto& x : to)
+    if (x.key == o.key) {
+      x.value = o.value;
+      return;
+    }
+  to.push_back(o);
+}
+
 void append(Overrides& to, const Overrides& from) {
-  to.insert(to.end(), from.begin(), from.end());
+  for (const auto& o : from) put(to, o);
 }
 
 /// The checkpoint of `stage` in a granular jet run directory.
 fs::path stage_checkpoint(const fs::path& run_dir, const std::string& stage) {
-  const auto& names = dem::protocol::JetProtocol::stage_names();
-  const auto k = std::find(names.begin(), names.end(), stage) - names.begin() + 1;
-  return run_dir / "checkpoints" / (std::to_string(k) + "_" + stage + ".restart");
+  return dem::protocol::stage_checkpoint(run_dir, stage);
 }
 
-/// The stage whose checkpoint holds the prepared bed at rest before the stop.
+/// The stage whose checkpoint holds the prepared bed at rest before the stop (the last stage
+/// before the impact).
 std::string prepared_stage() {
-  return "withdraw";
+  const auto& names = dem::protocol::JetProtocol::stage_names();
+  return names[names.size() - 2];
 }
 
 /// The end time of the sequence runs of one medium: the key's value, or (0) the last of
@@ -211,7 +222,7 @@ class StudyPlanner {
     j.depends = k;
     j.start_stage = stage;
     if (!for_validation_)
-      j.overrides.push_back(
+      put(j.overrides,
           {"granular_jet.from_checkpoint",
            stage_checkpoint(absdir_ / "runs" / jobs_[static_cast<std::size_t>(k)].name, stage)
                .string()});
@@ -252,8 +263,8 @@ class StudyPlanner {
     if (has(Medium::liquid_cavitation) && contains(cavitation_drops_, H)) {
       StudyJob j = liquid_job(Medium::liquid_cavitation, p, "liquid_cavitation" + at);
       append(j.overrides, liquid_extra);  // the same jet numerics, then its own
-      j.overrides.push_back({"jet.compare_with_impulse",
-                             contains(liquid_drops_, H) && has(Medium::liquid) ? "false" : "true"});
+      put(j.overrides, {"jet.compare_with_impulse",
+                        contains(liquid_drops_, H) && has(Medium::liquid) ? "false" : "true"});
       append(j.overrides, extra_overrides(c_, Medium::liquid_cavitation));
       jobs_.push_back(j);
     }
@@ -271,7 +282,7 @@ class StudyPlanner {
     else
       start_from(j, first_of_.at(key), prepared_stage());
     if (r == 0 && H == drops_.front() && has(Medium::field))
-      j.overrides.push_back(
+      put(j.overrides,
           {"granular_jet.snapshot_interval_s", number_text(c_.real("comparison.field_time_s"))});
     append(j.overrides, extra_overrides(c_, Medium::granular));
     jobs_.push_back(j);
@@ -295,7 +306,7 @@ class StudyPlanner {
       j.name = "granular_flat" + twin.name.substr(std::string("granular").size());
       std::erase_if(j.overrides,
                     [](const Override& o) { return o.key == "granular_jet.snapshot_interval_s"; });
-      j.overrides.push_back({"granular.meniscus", "flat"});
+      put(j.overrides, {"granular.meniscus", "flat"});
       start_from(j, static_cast<long>(k), dem::protocol::JetProtocol::stage_names().front());
       jobs_.push_back(j);
     }
@@ -313,8 +324,8 @@ class StudyPlanner {
       StudyJob j = liquid_job(Medium::liquid_sequence, point(L, H, d),
                               "liquid_sequence_LG" + mm(L) + "_H" + mm(H));
       append(j.overrides, extra_overrides(c_, Medium::liquid));
-      j.overrides.push_back({"jet.measurement_time_s", number_text(liq_end)});
-      j.overrides.push_back(
+      put(j.overrides, {"jet.measurement_time_s", number_text(liq_end)});
+      put(j.overrides,
           {"jet.output_interval_s", number_text(sequence_interval_s(c_, liq_end, 1e-3))});
       jobs_.push_back(j);
     }
@@ -323,11 +334,11 @@ class StudyPlanner {
       j.name = "granular_sequence_LG" + mm(L) + "_H" + mm(H) + "_d" + um(d);
       append(j.overrides, extra_overrides(c_, Medium::granular));
       for (const std::string k : {"measurement_time_s", "vjet_window_s"})
-        j.overrides.push_back({"granular_jet." + k, number_text(gra_end)});
-      j.overrides.push_back({"granular_jet.vjet_window_start_s", "0"});
-      j.overrides.push_back({"granular_jet.slice_times_s", "[]"});
-      j.overrides.push_back({"granular_jet.snapshot_interval_s",
-                             number_text(sequence_interval_s(c_, gra_end, gra_end))});
+        put(j.overrides, {"granular_jet." + k, number_text(gra_end)});
+      put(j.overrides, {"granular_jet.vjet_window_start_s", "0"});
+      put(j.overrides, {"granular_jet.slice_times_s", "[]"});
+      put(j.overrides, {"granular_jet.snapshot_interval_s",
+                        number_text(sequence_interval_s(c_, gra_end, gra_end))});
       const auto it = first_of_.find(std::make_tuple(L, d, 0));
       if (reuse_ && it != first_of_.end()) start_from(j, it->second, prepared_stage());
       jobs_.push_back(j);

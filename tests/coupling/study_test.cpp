@@ -20,7 +20,7 @@ const fs::path kQuick = fs::path(FOCUSJET_SOURCE_DIR) / "cases/comparison/figure
 
 std::vector<StudyJob> plan(const std::vector<std::string>& sets = {}) {
   const fj::Case c = fj::load_case(kQuick, sets, fj::registry().schema());
-  return fj::coupling::plan_study(c, "/tmp/plan");
+  return fj::coupling::plan_study(c, fs::path("runs") / "plan");
 }
 
 std::string value_of(const StudyJob& j, const std::string& key) {
@@ -76,8 +76,9 @@ TEST(StudyPlan, EachPreparedBedServesTheOtherDropHeight) {
     EXPECT_EQ(p.pt.fill_height_m, j.pt.fill_height_m);
     EXPECT_EQ(value_of(p, "granular.seed"), value_of(j, "granular.seed"));
     EXPECT_EQ(j.start_stage, "withdraw");
-    EXPECT_NE(value_of(j, "granular_jet.from_checkpoint").find(p.name + "/checkpoints/"),
-              std::string::npos)
+    EXPECT_NE(
+        value_of(j, "granular_jet.from_checkpoint").find(p.name + "/checkpoints/withdraw.restart"),
+        std::string::npos)
         << value_of(j, "granular_jet.from_checkpoint");
   }
 }
