@@ -38,13 +38,34 @@ double ellip_E1(double m1) {
   return a - b * std::log(m1);
 }
 
+namespace {
+/// K and E of the complementary parameter m1 together (A&S 17.3.34/36 sharing one log, the
+/// kernel's hot spot; the same values as ellip_K1 and ellip_E1).
+void ellip_KE1(double m1, double& K, double& E) {
+  m1 = std::max(m1, 1e-300);
+  const double lg = std::log(m1);
+  const double ak =
+      1.38629436112 +
+      m1 * (0.09666344259 + m1 * (0.03590092383 + m1 * (0.03742563713 + m1 * 0.01451196212)));
+  const double bk =
+      0.5 + m1 * (0.12498593597 + m1 * (0.06880248576 + m1 * (0.03328355346 + m1 * 0.00441787012)));
+  const double ae =
+      1.0 + m1 * (0.44325141463 + m1 * (0.06260601220 + m1 * (0.04757383546 + m1 * 0.01736506451)));
+  const double be =
+      m1 * (0.24998368310 + m1 * (0.09200180037 + m1 * (0.04069697526 + m1 * 0.00526449639)));
+  K = ak - bk * lg;
+  E = ae - be * lg;
+}
+}  // namespace
+
 RingKernel ring_kernel(double r, double z, double rho, double zeta, double nrho, double nzeta) {
   const double dz = z - zeta;
   const double A = (r + rho) * (r + rho) + dz * dz;
   const double B = (r - rho) * (r - rho) + dz * dz;
   // 1 - m = B / A directly: 1 - 4 r rho / A loses all digits next to the singularity.
   const double m1 = B / A;
-  const double K = ellip_K1(m1), E = ellip_E1(m1);
+  double K, E;
+  ellip_KE1(m1, K, E);
   const double sA = std::sqrt(A);
   RingKernel k;
   k.G = rho * K / (std::numbers::pi * sA);
@@ -202,13 +223,15 @@ ElemInt element(const Chain& c, std::size_t e, double r, double z, long self, bo
 
 }  // namespace
 
-std::vector<double> wall_nodes_z(double z_cl, double h_cl, double h_max) {
+std::vector<double> wall_nodes_z(double z_cl, double h_cl, double h_max, double h_far,
+                                 double depth_far) {
   std::vector<double> z;
   double h = std::min(h_cl, h_max), zz = z_cl;
   while (zz - h > 0.5 * h) {
     zz -= h;
     z.push_back(zz);
-    h = std::min(h * 1.15, h_max);
+    const double cap = h_far > h_max && z_cl - zz > depth_far ? h_far : h_max;
+    h = std::min(h * 1.15, cap);
   }
   // Spread the remainder so the last node sits on z = 0.
   if (z.empty()) return {0.0};

@@ -73,7 +73,12 @@ std::vector<double> interior_phi(const BemProblem& p, const BemSolution& s,
                                  const std::vector<Node>& points);
 
 /// Wall node z-coordinates from the contact line z_cl [m] down to 0, graded so that the first
-/// spacing matches `h_cl` [m] and growing by at most 15 % per node to `h_max`.
-std::vector<double> wall_nodes_z(double z_cl, double h_cl, double h_max);
+/// spacing matches `h_cl` [m] and growing by at most 15 % per node to `h_max`. Deeper than
+/// `depth_far` [m] below the contact line the spacing keeps growing (15 % per node) to `h_far`
+/// [m] when h_far > h_max: there the disturbance of the free surface has decayed like
+/// exp(-j'_1 depth / R) (j'_1 = 3.83, the first tube mode), phi is nearly constant along the wall
+/// and linear elements carry it with few nodes.
+std::vector<double> wall_nodes_z(double z_cl, double h_cl, double h_max, double h_far = 0,
+                                 double depth_far = 0);
 
 }  // namespace fj::jet

@@ -37,7 +37,8 @@ BemProblem problem(const JetParams& p, const Curve& c, const std::vector<double>
   b.phi_s = phi;
   const std::size_t n = c.size();
   const double hcl = std::hypot(c.r[n - 1] - c.r[n - 2], c.z[n - 1] - c.z[n - 2]);
-  b.wall_z = wall_nodes_z(c.z.back(), hcl, p.wall_h_over_R * p.R_m);
+  b.wall_z = wall_nodes_z(c.z.back(), hcl, p.wall_h_over_R * p.R_m, p.wall_far_h_over_R * p.R_m,
+                          p.wall_far_depth_over_R * p.R_m);
   b.bottom_nodes = std::max(8, static_cast<int>(std::ceil(1.0 / p.wall_h_over_R)));
   return b;
 }

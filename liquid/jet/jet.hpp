@@ -35,10 +35,14 @@ struct JetParams {
   double points_per_radian = 8;            ///< redistribution: spacing <= 1/(ppr |kappa|)
   double h_min_over_R = 0.004;             ///< smallest marker spacing / R
   double wall_h_over_R = 0.25;             ///< largest wall element / R
-  double cfl = 0.25;                       ///< dt <= cfl h_min / |u|_max
-  double capillary_factor = 0.5;           ///< dt <= f sqrt(rho h_min^3 / (pi sigma))
-  double t_end_s = 10e-3;                  ///< measurement time dt of Eq. 2
-  double pinch_over_R = 0.01;              ///< neck radius / R that counts as pinch-off
+  /// Largest wall element / R deeper than wall_far_depth_over_R R below the contact line
+  /// (wall_nodes_z; <= wall_h_over_R: uniform cap, the former discretisation).
+  double wall_far_h_over_R = 0;
+  double wall_far_depth_over_R = 2;
+  double cfl = 0.25;              ///< dt <= cfl h_min / |u|_max
+  double capillary_factor = 0.5;  ///< dt <= f sqrt(rho h_min^3 / (pi sigma))
+  double t_end_s = 10e-3;         ///< measurement time dt of Eq. 2
+  double pinch_over_R = 0.01;     ///< neck radius / R that counts as pinch-off
   int max_markers = 1500;
   long max_steps = 200000;
   bool image_bottom = true;

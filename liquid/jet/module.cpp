@@ -40,6 +40,8 @@ JetParams params_from(const Case& c) {
   p.points_per_radian = c.real("jet.points_per_radian");
   p.h_min_over_R = c.real("jet.min_spacing_over_R");
   p.wall_h_over_R = c.real("jet.wall_spacing_over_R");
+  p.wall_far_h_over_R = c.real("jet.wall_far_spacing_over_R");
+  p.wall_far_depth_over_R = c.real("jet.wall_far_depth_over_R");
   p.cfl = c.real("jet.cfl");
   p.capillary_factor = c.real("jet.capillary_factor");
   p.t_end_s = c.real("jet.measurement_time_s");
@@ -368,6 +370,7 @@ void converge_jet(RunContext& ctx) {
     p.points_per_radian = base.points_per_radian * f[k];
     p.h_min_over_R = base.h_min_over_R / f[k];
     p.wall_h_over_R = base.wall_h_over_R / f[k];
+    p.wall_far_h_over_R = base.wall_far_h_over_R / f[k];
     p.cfl = base.cfl / f[k];
     p.max_markers = static_cast<int>(std::lround(base.max_markers * std::max(1.0, f[k])));
     p.max_steps = static_cast<long>(std::llround(base.max_steps * std::max(1.0, f[k])));
@@ -458,6 +461,13 @@ void register_module(Registry& r) {
   s.real("jet.min_spacing_over_R", 0.01, Range::open(0.0, 1.0), "smallest marker spacing / R [-]");
   s.real("jet.wall_spacing_over_R", 0.15, Range::left_open(0.0, 1.0),
          "largest wall element / R [-]");
+  s.real("jet.wall_far_spacing_over_R", 1.0, Range::closed(0.0, 5.0),
+         "largest wall element / R deeper than jet.wall_far_depth_over_R below the contact line, "
+         "reached by 15 % growth per node (the free-surface disturbance has decayed there; "
+         "<= jet.wall_spacing_over_R: one cap everywhere) [-]");
+  s.real("jet.wall_far_depth_over_R", 2.0, Range::positive(),
+         "depth below the contact line / R from which wall elements may grow to "
+         "jet.wall_far_spacing_over_R [-]");
   s.real("jet.cfl", 0.25, Range::left_open(0.0, 2.0), "dt <= cfl * h_min / |u|_max [-]");
   s.string("jet.contact_line_velocity", "corner_estimate", {"corner_estimate", "wall_tangential"},
            "fluid velocity at the contact-line marker: the one-sided corner estimate (default) or "
