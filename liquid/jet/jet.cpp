@@ -60,6 +60,23 @@ std::vector<double> reduced_phi(const Curve& c, const std::vector<double>& phi, 
   return q;
 }
 
+/// d^2 phi / dn^2 = du_n/dn on the surface [1/s] from Laplace's equation in surface coordinates,
+/// laplacian = phi_nn + (div n) phi_n + (1/r) d/ds (r phi_s), so phi_nn = -(div n) q - phi_ss -
+/// (t_r / r) phi_s (-> -(div n) q - 2 phi_ss on the axis). The uniform piston w z has none. The
+/// contact-line marker takes its neighbour's value, as for the curvature.
+std::vector<double> normal_strain_rate(const Curve& c, const Geometry& g,
+                                       const std::vector<double>& q, const std::vector<double>& d1,
+                                       const std::vector<double>& d2) {
+  const std::size_t n = c.size();
+  std::vector<double> v(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double lap_s = c.r[i] > 0 ? d2[i] + g.tr[i] * d1[i] / c.r[i] : 2 * d2[i];
+    v[i] = -g.kappa[i] * q[i] - lap_s;
+  }
+  if (n >= 3) v.back() = v[n - 2];
+  return v;
+}
+
 Rates rates(const JetParams& p, const Curve& c, const std::vector<double>& phi, double t) {
   const double w = bottom_w(p, t);
   const std::vector<double> phr = reduced_phi(c, phi, w);
@@ -79,6 +96,9 @@ Rates rates(const JetParams& p, const Curve& c, const std::vector<double>& phi, 
   // The one-sided 5-point curvature at the contact-line marker is noisy where the interface
   // kinks at the wall; the marker takes its neighbour's curvature (documented in docs/jet.md).
   if (c.size() >= 3) k.kappa.back() = k.kappa[c.size() - 2];
+  const std::vector<double> pnn = p.kinematic_viscosity_m2_per_s > 0
+                                      ? normal_strain_rate(c, g, sol.q_s, dphi, d2)
+                                      : std::vector<double>(n, 0.0);
   for (std::size_t i = 0; i < n; ++i) {
     double ur = sol.q_s[i] * g.nr[i] + dphi[i] * g.tr[i];
     double uz = sol.q_s[i] * g.nz[i] + dphi[i] * g.tz[i] + w;
@@ -102,8 +122,10 @@ Rates rates(const JetParams& p, const Curve& c, const std::vector<double>& phi, 
     k.dr[i] = vr;
     k.dz[i] = vz;
     // D phi / Dt along the marker path: d phi/dt = phi_t + v.u, phi_t = -u^2/2 - p/rho - g z.
-    k.dphi[i] = -0.5 * u2 - p.sigma_N_per_m * k.kappa[i] / p.rho_kg_per_m3 - geff * c.z[i] +
-                vr * ur + vz * uz;
+    // p/rho = sigma kappa / rho + 2 nu phi_nn: the normal stress balance with the viscous
+    // normal stress of the irrotational flow (viscous potential flow, see normal_strain_rate).
+    k.dphi[i] = -0.5 * u2 - p.sigma_N_per_m * k.kappa[i] / p.rho_kg_per_m3 -
+                2 * p.kinematic_viscosity_m2_per_s * pnn[i] - geff * c.z[i] + vr * ur + vz * uz;
     k.umax = std::max(k.umax, std::sqrt(u2));
   }
   return k;

@@ -27,6 +27,12 @@ struct JetParams {
   double gravity_m_per_s2 = 9.81;  ///< gravity in the tube frame after the stop
   double sigma_N_per_m = 20.1e-3;
   double rho_kg_per_m3 = 820;
+  /// Viscous normal stress 2 mu du_n/dn of the irrotational flow in the dynamic boundary
+  /// condition (viscous potential flow: Lundgren & Mansour 1988, JFM 194; Joseph & Liao 1994,
+  /// JFM 265; Joseph, Funada & Wang 2007). It damps a capillary wave of wavenumber k at the rate
+  /// nu k^2 (Lamb's exact small-viscosity rate is 2 nu k^2), so marker-scale waves (k ~ 1e5 1/m)
+  /// decay in ~0.01 ms while the jet scale (k ~ 1/R) is untouched over 10 ms. 0 = inviscid [m^2/s].
+  double kinematic_viscosity_m2_per_s = 0;
   double theta_rad = 0;  ///< contact angle (spherical cap / Young-Laplace meniscus)
   std::string meniscus = "spherical_cap";  ///< spherical_cap | flat | young_laplace
   double meniscus_gravity_m_per_s2 = 0;    ///< effective gravity of a young_laplace meniscus

@@ -32,6 +32,8 @@ JetParams params_from(const Case& c) {
   p.gravity_m_per_s2 = c.str("jet.gravity_after_stop") == "floor" ? sc.gravity_m_per_s2 : 0.0;
   p.sigma_N_per_m = c.real("liquid.surface_tension_N_per_m");
   p.rho_kg_per_m3 = c.real("liquid.density_kg_per_m3");
+  p.kinematic_viscosity_m2_per_s =
+      c.boolean("jet.viscous_normal_stress") ? c.real("liquid.kinematic_viscosity_m2_per_s") : 0.0;
   p.theta_rad = c.real("liquid.contact_angle_deg") * std::numbers::pi / 180;
   p.meniscus = c.str("jet.meniscus");
   p.meniscus_gravity_m_per_s2 = c.real("jet.meniscus_gravity_m_per_s2");
@@ -447,6 +449,12 @@ void register_module(Registry& r) {
   s.string("jet.gravity_after_stop", "floor", {"floor", "free_flight"},
            "gravity in the tube frame after the stop: floor (tube rests, g acts) or free_flight "
            "(tube rebounds ballistically, zero effective gravity)");
+  s.boolean(
+      "jet.viscous_normal_stress", false,
+      "the viscous normal stress 2 mu du_n/dn of the irrotational flow in the dynamic "
+      "boundary condition (viscous potential flow; liquid.kinematic_viscosity_m2_per_s): "
+      "damps capillary waves at nu k^2; lowers the impulsive V_jet/U0 at H = 30 mm by 1.45 %, "
+      "converged, docs/jet.md)");
   s.string("jet.contact_line", "free_slip", {"pinned", "free_slip"},
            "contact line: pinned, or free_slip (moves with the liquid along the wall, free angle)");
   s.string("jet.marker_motion", "normal", {"normal", "lagrangian"},
@@ -532,7 +540,9 @@ void register_module(Registry& r) {
     v.push_back({"surface tension", c.real("liquid.surface_tension_N_per_m") > 0, ""});
     v.push_back({"gravity after the stop", c.str("jet.gravity_after_stop") == "floor",
                  "tube frame at rest on the floor"});
-    v.push_back({"viscosity", false, "potential flow (Re = U0 R / nu ~ 500)"});
+    v.push_back({"viscous normal stress at the free surface (viscous potential flow)",
+                 c.boolean("jet.viscous_normal_stress"),
+                 "no vorticity: wall boundary layer and viscous jet deceleration left out"});
     v.push_back({"contact-line " + c.str("jet.contact_line"), true, ""});
     cav::append_incompressible_check(c, v);
     return v;

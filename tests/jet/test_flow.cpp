@@ -3,6 +3,7 @@
 // omega^2 = (g k + sigma k^3 / rho) tanh(k L) (Lamb, Hydrodynamics, sec. 257 and 267): gravity,
 // surface tension with the axisymmetric curvature (both principal curvatures, the axis limit),
 // the unsteady Bernoulli update and RK4 together.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <numbers>
@@ -26,7 +27,8 @@ double half_period(const JetResult& r) {
   return 0;
 }
 
-double run_wave(double g, double sigma, double expected_T, int n) {
+double run_wave(double g, double sigma, double expected_T, int n, double nu = 0,
+                double periods = 0.6, JetResult* out = nullptr) {
   JetParams p;
   p.R_m = 7.1e-3;
   p.fill_height_m = 20e-3;
@@ -40,9 +42,11 @@ double run_wave(double g, double sigma, double expected_T, int n) {
   p.points_per_radian = 1;  // curvature-based refinement off (flat surface)
   p.wall_h_over_R = 0.1;
   p.cfl = 0.25;
-  p.t_end_s = 0.6 * expected_T;
+  p.kinematic_viscosity_m2_per_s = nu;
+  p.t_end_s = periods * expected_T;
   const JetResult r = run_jet(p);
   EXPECT_TRUE(r.reached) << r.stop_reason;
+  if (out) *out = r;
   return 2 * half_period(r);
 }
 
@@ -65,4 +69,30 @@ TEST(JetFlow, CapillaryStandingWavePeriod) {
   const double T1 = run_wave(0, 20.1e-3, T, 48);
   std::printf("capillary wave: T = %.5f s, expected %.5f s, rel err %.2e\n", T1, T, T1 / T - 1);
   EXPECT_NEAR(T1 / T, 1.0, 1e-2);
+}
+
+// Viscous potential flow: the normal stress 2 mu phi_nn in the Bernoulli update turns the mode into
+// a damped oscillator eta'' + 2 nu k^2 eta' + omega0^2 eta = 0 (phi_nn = k^2 phi on the flat
+// surface). From rest at eta = a: eta(t) = a exp(-gamma t) (cos omega_d t + gamma/omega_d sin
+// omega_d t), gamma = nu k^2, whose first minimum is -a exp(-gamma pi/omega_d) at t = pi/omega_d.
+// The apex height is measured from the initial apex: z_min = -a (1 + exp(-gamma pi/omega_d)). The
+// inviscid run with the same discretisation (its amplitude error ~5 % at this resolution) is the
+// reference: ln((-z_min,0/a - 1) / (-z_min,nu/a - 1)) = gamma pi / omega_d.
+TEST(JetFlow, CapillaryStandingWaveViscousDecay) {
+  const double nu = 2e-5, R = 7.1e-3, a = 0.004 * R;
+  const double T = period(0, 20.1e-3, 820, R, 20e-3);
+  auto first_minimum = [&](double v) {
+    JetResult r;
+    run_wave(0, 20.1e-3, T, 48, v, 0.7, &r);
+    double zmin = 0;
+    for (const auto& h : r.history) zmin = std::min(zmin, h.z_tip_m);
+    return -zmin / a - 1;
+  };
+  const double k = gsl_sf_bessel_zero_J1(2) / R, gamma = nu * k * k;
+  const double wd = std::sqrt(std::pow(2 * std::numbers::pi / T, 2) - gamma * gamma);
+  const double expected = gamma * std::numbers::pi / wd;
+  const double measured = std::log(first_minimum(0) / first_minimum(nu));
+  std::printf("viscous decay over pi/omega_d: %.5f, expected %.5f, rel err %.2e\n", measured,
+              expected, measured / expected - 1);
+  EXPECT_NEAR(measured / expected, 1.0, 2e-2);
 }
