@@ -7,6 +7,7 @@
 
 #include "common/scene.hpp"
 #include "liquid/cavitation/acoustics.hpp"
+#include "liquid/cavitation/tube_impact.hpp"
 
 namespace fj::cav {
 
@@ -48,9 +49,15 @@ void register_keys(Schema& s) {
   s.real("cavitation.end_time_s", 1e-3, Range::positive(),
          "simulated time after contact [s] (column and bubbles)");
   // impact.*: the tube's deceleration.
-  s.string("impact.model", std::string("hertz"), {"hertz", "pulse", "table"},
-           "deceleration history a(t): Hertz contact of the rounded bottom on the floor, a pulse "
-           "of given shape and duration, or a measured table");
+  s.string("impact.model", std::string("hertz"), {"hertz", "pulse", "table", "tube"},
+           "deceleration history a(t): Hertz contact of the rounded bottom on the floor (tube and "
+           "contents one rigid mass), a pulse of given shape and duration, a measured table, or "
+           "tube: Hertz in series with the bottom shell's point-load stiffness driving the tube "
+           "wall, two-way coupled to the 1-D column (tube_impact.hpp)");
+  s.real("impact.shell_stiffness_N_per_m", 0.0, Range::nonnegative(),
+         "impact.model = tube: point-load stiffness of the bottom shell [N/m]; 0 = Reissner's "
+         "4 E h^2 / (R_m sqrt(3 (1 - nu^2))) with h = cavitation.tube_wall_thickness_m, "
+         "R_m = R + h/2");
   s.string("impact.pulse_shape", std::string("half_sine"), {"half_sine", "triangle", "rectangle"},
            "shape of the pulse (impact.model = pulse)");
   s.real("impact.duration_s", 1e-4, Range::positive(),
@@ -124,6 +131,50 @@ double effective_sound_speed(const Case& c) {
       c.real("cavitation.tube_wall_thickness_m"), c.real("cavitation.tube_youngs_modulus_Pa"));
 }
 
+/// impact.model = tube (tube_impact.hpp): the contact and column parameters of the case; the
+/// acceleration history is scaled so that its integral is U0 = sqrt(2 g H) + V' of the scene (the
+/// model's own elastic rebound is not used), its shape and duration are the model's.
+ImpactLoading tube_impact_from(const Case& c) {
+  const Scene sc = scene_from(c);
+  if (c.user_set("impact.restitution_coefficient"))
+    throw c.error("impact.restitution_coefficient", "only used with impact.model = hertz");
+  const double R = sc.tube_radius_m(), h = c.real("cavitation.tube_wall_thickness_m");
+  const double E = c.real("cavitation.tube_youngs_modulus_Pa");
+  const double nu = c.real("cavitation.tube_poisson_ratio");
+  TubeImpactParams q;
+  q.tube_mass_kg = c.real("impact.tube_mass_kg");
+  q.impact_speed_m_per_s = sc.impact_speed_m_per_s();
+  const double Es = hertz_effective_modulus(E, nu, c.real("impact.floor_youngs_modulus_Pa"),
+                                            c.real("impact.floor_poisson_ratio"));
+  q.hertz_K = 4.0 / 3.0 * Es * std::sqrt(R + h);
+  const double ks = c.real("impact.shell_stiffness_N_per_m");
+  q.shell_stiffness_N_per_m = ks > 0 ? ks : reissner_point_stiffness(E, nu, h, R + 0.5 * h);
+  q.fill_height_m = sc.fill_height_m;
+  q.rho_kg_per_m3 = c.real("liquid.density_kg_per_m3");
+  q.c_m_per_s = effective_sound_speed(c);
+  q.area_m2 = std::numbers::pi * R * R;
+  q.p_ref_Pa = c.real("cavitation.reference_pressure_Pa");
+  q.p_cav_Pa = c.real("cavitation.vapour_pressure_Pa");
+  q.cells = static_cast<int>(c.integer("cavitation.grid_cells"));
+  TubeImpactResult r;
+  try {
+    r = tube_impact(q);
+  } catch (const std::runtime_error& e) {
+    throw RunRefused(std::string("impact.model = tube: ") + e.what());
+  }
+  ImpactLoading L = r.loading;
+  const double U0 = sc.U0_m_per_s(), s = U0 / L.U0_m_per_s();
+  for (double& a : L.a_m_per_s2) a *= s;
+  for (double& d : L.dv_m_per_s) d *= s;
+  L.rebound_m_per_s = sc.rebound_velocity_m_per_s;
+  std::ostringstream os;
+  os << L.source << ", scaled x" << s << " to U0 (model rebound " << r.rebound_m_per_s
+     << " m/s, peak force " << r.peak_force_N << " N, shell deflection " << r.max_shell_deflection_m
+     << " m, Hertz approach " << r.max_hertz_approach_m << " m)";
+  L.source = os.str();
+  return L;
+}
+
 ImpactLoading impact_from(const Case& c) {
   const Scene sc = scene_from(c);
   const double v = sc.impact_speed_m_per_s();
@@ -157,6 +208,7 @@ ImpactLoading impact_from(const Case& c) {
     L.rebound_m_per_s = sc.rebound_velocity_m_per_s;
     return L;
   }
+  if (model == "tube") return tube_impact_from(c);
   // Hertz.
   const double e = c.real("impact.restitution_coefficient");
   if (e > 0 && sc.rebound_velocity_m_per_s > 0)

@@ -12,3 +12,5 @@ focusjet_add_gtest(NAME cavitation_validation_ca SOURCES test_validation_ca.cpp
                    LABELS validation TIMEOUT 120)
 focusjet_add_gtest(NAME cavitation_validation SOURCES test_validation.cpp
                    LABELS validation slow TIMEOUT 7200)
+focusjet_add_gtest(NAME cavitation_tube_impact_verification SOURCES test_tube_impact.cpp
+                   LABELS verification TIMEOUT 120)
