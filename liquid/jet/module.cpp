@@ -32,6 +32,8 @@ JetParams params_from(const Case& c) {
   p.gravity_m_per_s2 = c.str("jet.gravity_after_stop") == "floor" ? sc.gravity_m_per_s2 : 0.0;
   p.sigma_N_per_m = c.real("liquid.surface_tension_N_per_m");
   p.rho_kg_per_m3 = c.real("liquid.density_kg_per_m3");
+  p.kinematic_viscosity_m2_per_s =
+      c.boolean("jet.viscous_normal_stress") ? c.real("liquid.kinematic_viscosity_m2_per_s") : 0.0;
   p.theta_rad = c.real("liquid.contact_angle_deg") * std::numbers::pi / 180;
   p.meniscus = c.str("jet.meniscus");
   p.meniscus_gravity_m_per_s2 = c.real("jet.meniscus_gravity_m_per_s2");
@@ -40,6 +42,8 @@ JetParams params_from(const Case& c) {
   p.points_per_radian = c.real("jet.points_per_radian");
   p.h_min_over_R = c.real("jet.min_spacing_over_R");
   p.wall_h_over_R = c.real("jet.wall_spacing_over_R");
+  p.wall_far_h_over_R = c.real("jet.wall_far_spacing_over_R");
+  p.wall_far_depth_over_R = c.real("jet.wall_far_depth_over_R");
   p.cfl = c.real("jet.cfl");
   p.capillary_factor = c.real("jet.capillary_factor");
   p.t_end_s = c.real("jet.measurement_time_s");
@@ -393,6 +397,7 @@ void converge_jet(RunContext& ctx) {
     p.points_per_radian = base.points_per_radian * f[k];
     p.h_min_over_R = base.h_min_over_R / f[k];
     p.wall_h_over_R = base.wall_h_over_R / f[k];
+    p.wall_far_h_over_R = base.wall_far_h_over_R / f[k];
     p.cfl = base.cfl / f[k];
     p.max_markers = static_cast<int>(std::lround(base.max_markers * std::max(1.0, f[k])));
     p.max_steps = static_cast<long>(std::llround(base.max_steps * std::max(1.0, f[k])));
@@ -461,6 +466,12 @@ void register_module(Registry& r) {
   s.string("jet.gravity_after_stop", "floor", {"floor", "free_flight"},
            "gravity in the tube frame after the stop: floor (tube rests, g acts) or free_flight "
            "(tube rebounds ballistically, zero effective gravity)");
+  s.boolean(
+      "jet.viscous_normal_stress", false,
+      "the viscous normal stress 2 mu du_n/dn of the irrotational flow in the dynamic "
+      "boundary condition (viscous potential flow; liquid.kinematic_viscosity_m2_per_s): "
+      "damps capillary waves at nu k^2; lowers the impulsive V_jet/U0 at H = 30 mm by 1.45 %, "
+      "converged, docs/jet.md)");
   s.string("jet.contact_line", "free_slip", {"pinned", "free_slip"},
            "contact line: pinned, or free_slip (moves with the liquid along the wall, free angle)");
   s.string("jet.marker_motion", "normal", {"normal", "lagrangian"},
@@ -475,6 +486,13 @@ void register_module(Registry& r) {
   s.real("jet.min_spacing_over_R", 0.01, Range::open(0.0, 1.0), "smallest marker spacing / R [-]");
   s.real("jet.wall_spacing_over_R", 0.15, Range::left_open(0.0, 1.0),
          "largest wall element / R [-]");
+  s.real("jet.wall_far_spacing_over_R", 1.0, Range::closed(0.0, 5.0),
+         "largest wall element / R deeper than jet.wall_far_depth_over_R below the contact line, "
+         "reached by 15 % growth per node (the free-surface disturbance has decayed there; "
+         "<= jet.wall_spacing_over_R: one cap everywhere) [-]");
+  s.real("jet.wall_far_depth_over_R", 2.0, Range::positive(),
+         "depth below the contact line / R from which wall elements may grow to "
+         "jet.wall_far_spacing_over_R [-]");
   s.real("jet.cfl", 0.25, Range::left_open(0.0, 2.0), "dt <= cfl * h_min / |u|_max [-]");
   s.string("jet.contact_line_velocity", "corner_estimate", {"corner_estimate", "wall_tangential"},
            "fluid velocity at the contact-line marker: the one-sided corner estimate (default) or "
@@ -539,7 +557,9 @@ void register_module(Registry& r) {
     v.push_back({"surface tension", c.real("liquid.surface_tension_N_per_m") > 0, ""});
     v.push_back({"gravity after the stop", c.str("jet.gravity_after_stop") == "floor",
                  "tube frame at rest on the floor"});
-    v.push_back({"viscosity", false, "potential flow (Re = U0 R / nu ~ 500)"});
+    v.push_back({"viscous normal stress at the free surface (viscous potential flow)",
+                 c.boolean("jet.viscous_normal_stress"),
+                 "no vorticity: wall boundary layer and viscous jet deceleration left out"});
     v.push_back({"contact-line " + c.str("jet.contact_line"), true, ""});
     cav::append_incompressible_check(c, v);
     return v;
