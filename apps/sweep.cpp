@@ -11,6 +11,7 @@
 
 #include "common/batch.hpp"
 #include "common/parallel.hpp"
+#include "common/stats.hpp"
 
 namespace fj {
 
@@ -210,21 +211,15 @@ void run_sweep(RunContext& ctx) {
         os << p0.sets[a].substr(p0.sets[a].find('=') + 1) << ",";
       os << runs.size();
       for (const auto& k : keys) {
-        double sum = 0, sum2 = 0;
-        int n = 0;
+        std::vector<double> x;
         for (auto i : runs)
-          if (results[i].contains(k) && results[i][k].is_number()) {
-            const double x = results[i][k].get<double>();
-            sum += x;
-            sum2 += x * x;
-            ++n;
-          }
-        const double mean = n ? sum / n : NAN;
-        const double var = n > 1 ? std::max(0.0, (sum2 - n * mean * mean) / (n - 1)) : 0.0;
+          if (results[i].contains(k) && results[i][k].is_number())
+            x.push_back(results[i][k].get<double>());
+        const SampleStats st = sample_stats(x);
         os << ",";
-        if (n) os << mean;
+        if (st.n) os << st.mean;
         os << ",";
-        if (n) os << std::sqrt(var);
+        if (st.n) os << st.std;
       }
       os << "\n";
     }

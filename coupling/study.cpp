@@ -446,11 +446,11 @@ void write_stats_csv(const std::vector<StudyJob>& jobs, const std::vector<BatchR
     std::size_t n = 0;
     std::map<std::string, std::vector<double>> v;
   };
-  std::map<std::tuple<std::string, double, double, double>, Group> groups;
+  std::map<std::tuple<Medium, double, double, double>, Group> groups;
   for (std::size_t i = 0; i < jobs.size(); ++i) {
     if (!res[i].ok()) continue;
     const StudyJob& j = jobs[i];
-    auto& g = groups[{medium_name(j.medium), j.pt.fill_height_m, j.pt.drop_height_m,
+    auto& g = groups[{j.medium, j.pt.fill_height_m, j.pt.drop_height_m,
                       is_granular(j.medium) ? j.pt.particle_diameter_m : 0.0}];
     ++g.n;
     for (const auto& k : kCols)
@@ -462,8 +462,8 @@ void write_stats_csv(const std::vector<StudyJob>& jobs, const std::vector<BatchR
     os << "\n" << std::setprecision(10);
     for (const auto& [key, g] : groups) {
       const auto& [m, L, H, d] = key;
-      os << m << "," << L << "," << H << ",";
-      if (m.rfind("granular", 0) == 0) os << d;
+      os << medium_name(m) << "," << L << "," << H << ",";
+      if (is_granular(m)) os << d;
       os << "," << g.n;
       for (const auto& k : kCols) {
         const auto it = g.v.find(k);
