@@ -264,6 +264,10 @@ int run_with(const fs::path& case_file, const GlobalOptions& opt, bool converge)
     status = "refused";
     reason = one_line(e.what());
     code = kRefused;
+  } catch (const RunIncomplete& e) {
+    status = "incomplete";
+    reason = one_line(e.what());
+    code = kRefused;
   } catch (const OutputError& e) {
     status = "incomplete";
     reason = one_line(e.what());

@@ -15,7 +15,8 @@ struct GlobalOptions {
   bool force = false;             ///< --force: replace the results of a different case in -o
 };
 
-/// Exit codes: 0 success, 1 internal error, 2 case error, 3 run refused (outputs kept).
+/// Exit codes: 0 success, 1 internal error, 2 case error, 3 run refused or incomplete (outputs
+/// kept; summary.json says which and why).
 enum ExitCode { kOk = 0, kInternal = 1, kCaseError = 2, kRefused = 3 };
 
 int cmd_run(const std::filesystem::path& case_file, const GlobalOptions& opt);

@@ -20,6 +20,13 @@ class RunRefused : public std::runtime_error {
   explicit RunRefused(const std::string& msg) : std::runtime_error(msg) {}
 };
 
+/// A run that ended before reaching what it was asked to measure (a time step that collapsed, a
+/// step limit). Its outputs so far are kept; status "incomplete" with the reason, exit code 3.
+class RunIncomplete : public std::runtime_error {
+ public:
+  explicit RunIncomplete(const std::string& msg) : std::runtime_error(msg) {}
+};
+
 /// A write that failed (a full disk, a file-size limit, a removed directory). The message names
 /// the file and strerror(errno); nothing partial is left under the file's final name. The run
 /// ends with status "incomplete" (exit 3).

@@ -92,6 +92,16 @@ void validate_particles(const Case& c) {
   }
 }
 
+/// Steps of dt to granular.end_time_s; refuses a count no run can reach (it would overflow).
+std::int64_t steps_to_end(const Record& cfg, double dt_s) {
+  const double n = std::ceil(cfg.real("granular.end_time_s") / dt_s - 1e-9);
+  if (!(n < 1e15))
+    throw RunRefused("granular.end_time_s = " + fmt(cfg.real("granular.end_time_s")) + " s needs " +
+                     fmt(n) + " steps of dt = " + fmt(dt_s) +
+                     " s, more than 1e15; lower granular.end_time_s");
+  return static_cast<std::int64_t>(n);
+}
+
 void run_particles(RunContext& ctx) {
   const Case& cfg = ctx.cfg;
   auto sys = build_system(cfg);
@@ -111,7 +121,7 @@ void run_particles(RunContext& ctx) {
                " s), Hertz time " + fmt(sr.hertz_time_s) + " s at " +
                fmt(sr.max_impact_speed_m_per_s) + " m/s, threads " + std::to_string(s.threads));
   const double t_end = cfg.real("granular.end_time_s");
-  const auto n_total = static_cast<std::int64_t>(std::ceil(t_end / sr.dt_s - 1e-9));
+  const std::int64_t n_total = steps_to_end(cfg, sr.dt_s);
   const std::int64_t ckpt = cfg.integer("granular.checkpoint_every_steps");
   const bool probe_on = cfg.boolean("granular.impact_probe");
   if (probe_on) require_energy_tracking(cfg, "granular.impact_probe = true");
@@ -757,7 +767,7 @@ void register_module(Registry& r) {
     if (!c.str("granular.restart_from").empty()) sys->load(c.str("granular.restart_from"));
     sys->init();
     check_initial_overlaps(c, *sys);
-    choose_dt(c, *sys);
+    steps_to_end(c, choose_dt(c, *sys).dt_s);
   });
 }
 

@@ -329,7 +329,13 @@ void run(RunContext& ctx) {
                std::to_string(r.steps) + " steps");
   ctx.log.info("apex jump f = " + fmt(r.apex_jump_over_U0) + ", V_jet/U0 = " + fmt(vjet / U0) +
                " (tube frame), tip max " + fmt(r.tip_velocity_max_m_per_s / U0));
-  if (!r.reached) ctx.log.warn("jet stopped before the measurement time: " + r.stop_reason);
+  if (!r.reached) {
+    const std::string why = "jet stopped before the measurement time: " + r.stop_reason;
+    if (r.stop_reason.rfind("time_step_collapse", 0) == 0 ||
+        r.stop_reason.rfind("step_limit", 0) == 0)
+      throw RunIncomplete(why);  // a numerical stop: V_jet is not measured
+    ctx.log.warn(why);
+  }
 }
 
 /// `focusjet converge` on a liquid.jet case (issue 4, item 5): the impulsive-stop jet at the

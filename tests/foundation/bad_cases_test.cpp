@@ -290,6 +290,32 @@ TEST(OutputDirectory, SummaryRecordsWhatProducedIt) {
     EXPECT_NE(s.find(k), std::string::npos) << k << "\n" << s;
 }
 
+TEST(Status, ARunThatDidNotReachItsGoalIsNotOk) {
+  const auto dir = fj::test::scratch_dir("status");
+  auto status_of = [](const std::filesystem::path& d) {
+    const std::string s = fj::test::read_file(d / "summary.json");
+    const auto k = s.find("\"status\": \"");
+    return k == std::string::npos ? s : s.substr(k + 11, s.find('"', k + 11) - k - 11);
+  };
+  // granular.end_time_s = 1e308: 0 steps reported ok before; check refuses it too.
+  const std::string co =
+      source_path("cases/verification/chung_ooi_test1.toml") + " --set granular.end_time_s=1e308";
+  EXPECT_EQ(run_focusjet("check " + co).code, 3);
+  const auto r = run_focusjet("run -q -o " + (dir / "e308").string() + " " + co);
+  EXPECT_EQ(r.code, 3) << r.err;
+  EXPECT_EQ(status_of(dir / "e308"), "refused");
+  // A liquid jet whose time step collapses (a piston step limit of 1e-25 s).
+  std::string smoke = fj::test::read_file(source_path("cases/liquid/jet_cavitation.toml"));
+  smoke = smoke.substr(smoke.find("# smoke: ") + 9);
+  smoke = smoke.substr(0, smoke.find('\n'));
+  smoke.replace(smoke.find("jet.piston_max_dt_s=2e-5"), 24, "jet.piston_max_dt_s=1e-25");
+  const auto j = run_focusjet("run -q -o " + (dir / "collapse").string() + " " +
+                              source_path("cases/liquid/jet_cavitation.toml") + " " + smoke);
+  EXPECT_EQ(j.code, 3) << j.err;
+  EXPECT_EQ(status_of(dir / "collapse"), "incomplete");
+  EXPECT_NE(j.err.find("time_step_collapse"), std::string::npos) << j.err;
+}
+
 TEST(GoodCase, DemoRunWritesRunDirectory) {
   const auto dir = fj::test::scratch_dir("demo");
   const auto r = run_focusjet("run -q -o " + dir.string() + " " + source_path("cases/demo.toml") +
