@@ -7,6 +7,7 @@
 #include <omp.h>
 
 #include <fcntl.h>
+#include <signal.h>
 #include <sys/file.h>
 #include <sys/resource.h>
 #include <unistd.h>
@@ -105,6 +106,51 @@ int cmd_check(const fs::path& case_file, const GlobalOptions& opt) {
 
 namespace {
 int run_with(const fs::path& case_file, const GlobalOptions& opt, bool converge);
+
+/// What SIGINT/SIGTERM write as summary.json, prepared before the run (the handler may only make
+/// async-signal-safe calls: open, write, close, rename, _exit).
+struct InterruptNote {
+  std::string text_int, text_term;  ///< summary.json for each signal
+  std::string tmp, final_path;
+};
+InterruptNote* g_interrupt = nullptr;
+
+extern "C" void on_interrupt(int sig) {
+  if (InterruptNote* n = g_interrupt) {
+    const std::string& t = sig == SIGINT ? n->text_int : n->text_term;
+    const int fd = ::open(n->tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (fd >= 0) {
+      const bool ok = ::write(fd, t.data(), t.size()) == static_cast<ssize_t>(t.size());
+      ::close(fd);
+      if (ok) ::rename(n->tmp.c_str(), n->final_path.c_str());
+    }
+  }
+  ::_exit(128 + sig);
+}
+
+/// Makes SIGINT and SIGTERM leave summary.json with status "interrupted" (and exit 128 + signal).
+void note_interrupts(InterruptNote& note, const Case& c, const std::string& kind,
+                     const fs::path& summary) {
+  for (int sig : {SIGINT, SIGTERM}) {
+    nlohmann::ordered_json j;
+    j["status"] = "interrupted";
+    j["error"] = std::string("interrupted by ") + (sig == SIGINT ? "SIGINT" : "SIGTERM") +
+                 " before the run ended; run it again to redo it";
+    j["run_kind"] = kind;
+    j["case_hash"] = c.hash();
+    j["focusjet_version"] = FOCUSJET_VERSION;
+    j["git_sha"] = FOCUSJET_GIT_SHA;
+    (sig == SIGINT ? note.text_int : note.text_term) = j.dump(2) + "\n";
+  }
+  note.final_path = summary.string();
+  note.tmp = temporary_name(summary).string();
+  g_interrupt = &note;
+  struct sigaction sa {};
+  sa.sa_handler = on_interrupt;
+  sigemptyset(&sa.sa_mask);
+  ::sigaction(SIGINT, &sa, nullptr);
+  ::sigaction(SIGTERM, &sa, nullptr);
+}
 
 /// An exclusive flock on OUTDIR/.focusjet.lock for the life of the run (closed on exec, so a
 /// child run of a batch does not inherit it).
@@ -243,6 +289,8 @@ int run_with(const fs::path& case_file, const GlobalOptions& opt, bool converge)
   const int threads = omp_get_max_threads();
   const std::string rank_tag = rank == 0 ? "" : ".rank" + std::to_string(rank);
   RunContext ctx(l->c, out, threads, opt.quiet || rank != 0);
+  static InterruptNote note;  // lives past the run: the handler may fire until exit
+  note_interrupts(note, l->c, kind, ctx.path("summary" + rank_tag + ".json"));
   int code = kOk;
   std::string status = "ok", reason;
   try {
@@ -300,6 +348,7 @@ int run_with(const fs::path& case_file, const GlobalOptions& opt, bool converge)
   ctx.summary.set("wall_time_s", ctx.timers.total_s());
   try {
     ctx.summary.write(ctx.path("summary" + rank_tag + ".json"));
+    g_interrupt = nullptr;  // the run's own summary stands
   } catch (const std::exception& e) {
     std::cerr << "error: " << e.what() << "\n";
     return code != kOk ? code : kRefused;

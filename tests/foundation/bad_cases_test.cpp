@@ -2,7 +2,9 @@
 // file and the key or the problem (issue: Foundation). Runs the real `focusjet` executable.
 #include <fcntl.h>
 #include <gtest/gtest.h>
+#include <signal.h>
 #include <sys/file.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -314,6 +316,34 @@ TEST(Status, ARunThatDidNotReachItsGoalIsNotOk) {
   EXPECT_EQ(j.code, 3) << j.err;
   EXPECT_EQ(status_of(dir / "collapse"), "incomplete");
   EXPECT_NE(j.err.find("time_step_collapse"), std::string::npos) << j.err;
+}
+
+TEST(Status, SigintAndSigtermLeaveInterrupted) {
+  for (int sig : {SIGINT, SIGTERM}) {
+    const auto dir = fj::test::scratch_dir("interrupted");
+    const std::string bin = std::string(FOCUSJET_BINARY_DIR) + "/focusjet";
+    std::vector<std::string> args = {
+        bin,  "-q",         "run",   source_path("cases/verification/chung_ooi_test1.toml"),
+        "-o", dir.string(), "--set", "granular.end_time_s=1000"};  // hours of steps
+    const pid_t pid = ::fork();
+    if (pid == 0) {
+      std::vector<char*> a;
+      for (auto& x : args) a.push_back(x.data());
+      a.push_back(nullptr);
+      ::execv(bin.c_str(), a.data());
+      ::_exit(127);
+    }
+    for (int t = 0; t < 200 && !std::filesystem::exists(dir / "log.txt"); ++t) ::usleep(10000);
+    ::usleep(300000);
+    ::kill(pid, sig);
+    int st = 0;
+    ::waitpid(pid, &st, 0);
+    ASSERT_TRUE(WIFEXITED(st)) << "died of signal " << WTERMSIG(st);
+    EXPECT_EQ(WEXITSTATUS(st), 128 + sig);
+    const std::string s = fj::test::read_file(dir / "summary.json");
+    EXPECT_NE(s.find("\"status\": \"interrupted\""), std::string::npos) << s;
+    EXPECT_NE(s.find(sig == SIGINT ? "SIGINT" : "SIGTERM"), std::string::npos) << s;
+  }
 }
 
 TEST(GoodCase, DemoRunWritesRunDirectory) {
