@@ -343,8 +343,8 @@ void XdmfIndex::write(const fs::path& path) const {
            << (a.cols == 1 ? "Scalar" : "Vector") << "\" Center=\"" << (a.cell ? "Cell" : "Node")
            << "\">\n     <DataItem Dimensions=\"" << a.rows;
         if (a.cols > 1) os << " " << a.cols;
-        os << "\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">" << a.h5path
-           << "</DataItem>\n    </Attribute>\n";
+        os << "\" NumberType=\"" << (a.integer ? "Int" : "Float")
+           << "\" Precision=\"8\" Format=\"HDF\">" << a.h5path << "</DataItem>\n    </Attribute>\n";
       }
       os << "   </Grid>\n";
     }

@@ -159,6 +159,7 @@ class XdmfIndex {
     std::string h5path;  ///< "file.h5:/group/dataset"
     std::size_t rows, cols;
     bool cell = false;
+    bool integer = false;  ///< an int64 dataset (NumberType Int), else double (Float)
   };
   struct Grid {
     std::string name;

@@ -634,7 +634,7 @@ JetResults JetProtocol::run() {
         {"velocity_m_per_s", nm.str() + ":/velocity_m_per_s", n, 3, false},
         {"contact_force_N", nm.str() + ":/contact_force_N", n, 3, false},
         {"contact_force_magnitude_N", nm.str() + ":/contact_force_magnitude_N", n, 1, false},
-        {"id", nm.str() + ":/id", n, 1, false}};
+        {"id", nm.str() + ":/id", n, 1, false, true}};
     xdmf.add(g);
     xdmf.write(M.outdir / "grains.xdmf");
   };

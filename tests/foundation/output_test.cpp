@@ -233,4 +233,24 @@ TEST(DiskFull, ARunEndsIncompleteNamingTheFile) {
   EXPECT_TRUE(no_temporaries(dir));
 }
 
+TEST(Xdmf, IntegerAttributesAreDeclaredInt) {
+  const auto dir = fj::test::scratch_dir("xdmf_int");
+  fj::XdmfIndex x;
+  fj::XdmfIndex::Grid g;
+  g.name = "grains";
+  g.topology = "Polyvertex";
+  g.geometry_h5 = "g.h5:/position_m";
+  g.n_points = 2;
+  g.attributes = {{"speed", "g.h5:/speed", 2, 1, false}, {"id", "g.h5:/id", 2, 1, false, true}};
+  x.add(g);
+  x.write(dir / "g.xdmf");
+  const std::string t = fj::test::read_file(dir / "g.xdmf");
+  EXPECT_NE(t.find("NumberType=\"Int\" Precision=\"8\" Format=\"HDF\">g.h5:/id<"),
+            std::string::npos)
+      << t;
+  EXPECT_NE(t.find("NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">g.h5:/speed<"),
+            std::string::npos)
+      << t;
+}
+
 }  // namespace
