@@ -110,37 +110,77 @@ void Log::status(const std::string& line) {
 // ---------------------------------------------------------------------------------------- Timers
 Timers::Timers() : start_(std::chrono::steady_clock::now()) {}
 
-void Timers::add(const std::string& section, double seconds) {
+std::size_t Timers::slot(const std::string& section) {
   auto it = index_.find(section);
-  if (it == index_.end()) {
-    index_[section] = order_.size();
-    order_.emplace_back(section, seconds);
-  } else {
-    order_[it->second].second += seconds;
-  }
+  if (it != index_.end()) return it->second;
+  index_[section] = order_.size();
+  order_.emplace_back(section, 0.0);
+  parent_[section] = open_.empty() || open_.back() == section ? "" : open_.back();
+  return order_.size() - 1;
+}
+
+void Timers::add(const std::string& section, double seconds) {
+  order_[slot(section)].second += seconds;
   ++calls_[section];
+  const std::string here = open_.empty() ? "" : open_.back();
+  if (here != section && here != parent_.at(section)) mixed_.insert(section);
+}
+
+void Timers::enter(const std::string& section) {
+  slot(section);
+  open_.push_back(section);
+}
+
+void Timers::leave() {
+  if (!open_.empty()) open_.pop_back();
+}
+
+std::string Timers::parent(const std::string& section) const {
+  auto it = parent_.find(section);
+  return it == parent_.end() ? "" : it->second;
 }
 
 double Timers::total_s() const {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
 }
 
+void Timers::rows(std::ostream& os, const std::string& parent, int depth, double total) const {
+  for (const auto& [n, s] : order_) {
+    if (parent_.at(n) != parent || mixed_.count(n)) continue;
+    const auto c = calls_.find(n);
+    os << std::left << std::setw(28) << (std::string(2 * depth, ' ') + n) << std::right
+       << std::setw(12) << std::fixed << std::setprecision(4) << s << std::setw(9)
+       << std::setprecision(1) << 100.0 * s / total << std::setw(10)
+       << (c == calls_.end() ? 0 : c->second) << "\n";
+    rows(os, n, depth + 1, total);
+  }
+}
+
 std::string Timers::table() const {
   const double total = std::max(total_s(), 1e-12);
-  double sum = 0;
-  for (const auto& [n, s] : order_) sum += s;
+  double top = 0;  // the top-level sections; a child's time is inside its parent's
+  for (const auto& [n, s] : order_)
+    if (parent_.at(n).empty() && !mixed_.count(n)) top += s;
   std::ostringstream os;
-  os << "Timing breakdown (wall seconds)\n";
+  os << "Timing breakdown (wall seconds; an indented section is part of the one above it)\n";
   os << std::left << std::setw(28) << "section" << std::right << std::setw(12) << "seconds"
      << std::setw(9) << "%" << std::setw(10) << "calls"
      << "\n";
-  auto row = [&](const std::string& n, double s, std::int64_t c) {
-    os << std::left << std::setw(28) << n << std::right << std::setw(12) << std::fixed
-       << std::setprecision(4) << s << std::setw(9) << std::setprecision(1) << 100.0 * s / total
-       << std::setw(10) << c << "\n";
-  };
-  for (const auto& [n, s] : order_) row(n, s, calls_.at(n));
-  row("other", std::max(0.0, total - sum), 0);
+  rows(os, "", 0, total);
+  if (!mixed_.empty()) {  // timed inside different sections: part of the rows above
+    os << "(within several of the sections above)\n";
+    for (const auto& [n, s] : order_)
+      if (mixed_.count(n)) {
+        const auto c = calls_.find(n);
+        os << std::left << std::setw(28) << ("  " + n) << std::right << std::setw(12) << std::fixed
+           << std::setprecision(4) << s << std::setw(9) << std::setprecision(1) << 100.0 * s / total
+           << std::setw(10) << (c == calls_.end() ? 0 : c->second) << "\n";
+        rows(os, n, 2, total);
+      }
+  }
+  os << std::left << std::setw(28) << "other" << std::right << std::setw(12) << std::fixed
+     << std::setprecision(4) << std::max(0.0, total - top) << std::setw(9) << std::setprecision(1)
+     << 100.0 * std::max(0.0, total - top) / total << std::setw(10) << 0 << "\n";
   os << std::left << std::setw(28) << "total" << std::right << std::setw(12) << std::fixed
      << std::setprecision(4) << total << "\n";
   return os.str();

@@ -9,6 +9,7 @@
 #include <functional>
 #include <map>
 #include <memory>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -51,28 +52,44 @@ class Log {
   bool quiet_ = false;
 };
 
-/// Section timers. `ScopedTimer t(timers, "pair forces");` accumulates wall seconds.
+/// Section timers. `ScopedTimer t(timers, "pair forces");` accumulates wall seconds. A section
+/// first timed inside another (a ScopedTimer open, or add() called, while another is open) is
+/// its child: the table indents it under its parent and "other" counts the top level only. A
+/// section timed inside different sections is listed apart, as part of the rows above it.
 class Timers {
  public:
   Timers();
   void add(const std::string& section, double seconds);
-  double total_s() const;  ///< wall seconds since construction
-  /// The end-of-run table: section, seconds, %, calls, with "other" = total - sum.
+  void enter(const std::string& section);  ///< a ScopedTimer opens (records the nesting)
+  void leave();                            ///< a ScopedTimer closes
+  double total_s() const;                  ///< wall seconds since construction
+  /// The end-of-run table: section (children indented under their parent), seconds, % of the
+  /// total, calls, with "other" = total - the top-level sections.
   std::string table() const;
   const std::vector<std::pair<std::string, double>>& sections() const { return order_; }
+  /// The section `section` was first timed inside ("" at the top level).
+  std::string parent(const std::string& section) const;
 
  private:
+  std::size_t slot(const std::string& section);
+  void rows(std::ostream& os, const std::string& parent, int depth, double total) const;
   std::chrono::steady_clock::time_point start_;
   std::vector<std::pair<std::string, double>> order_;
   std::map<std::string, std::size_t> index_;
   std::map<std::string, std::int64_t> calls_;
+  std::map<std::string, std::string> parent_;
+  std::set<std::string> mixed_;  ///< timed inside different sections: no single parent
+  std::vector<std::string> open_;
 };
 
 class ScopedTimer {
  public:
   ScopedTimer(Timers& t, std::string section)
-      : t_(t), s_(std::move(section)), t0_(std::chrono::steady_clock::now()) {}
+      : t_(t), s_(std::move(section)), t0_(std::chrono::steady_clock::now()) {
+    t_.enter(s_);
+  }
   ~ScopedTimer() {
+    t_.leave();
     t_.add(s_, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count());
   }
   ScopedTimer(const ScopedTimer&) = delete;

@@ -136,6 +136,40 @@ TEST(Timers, TableListsSectionsAndOther) {
   EXPECT_NE(s.find("total"), std::string::npos);
 }
 
+TEST(Timers, NestedSectionsAreIndentedAndNotCountedTwice) {
+  fj::Timers t;
+  {
+    fj::ScopedTimer outer(t, "stage");
+    {
+      fj::ScopedTimer inner(t, "pair forces");
+      t.add("neighbour", 0.0);
+    }
+  }
+  t.add("stage", 1e3);  // the stage is long; its children are inside it
+  t.add("pair forces", 6e2);
+  EXPECT_EQ(t.parent("stage"), "");
+  EXPECT_EQ(t.parent("pair forces"), "stage");
+  EXPECT_EQ(t.parent("neighbour"), "pair forces");
+  const std::string s = t.table();
+  EXPECT_NE(s.find("\nstage "), std::string::npos) << s;
+  EXPECT_NE(s.find("\n  pair forces "), std::string::npos) << s;
+  EXPECT_NE(s.find("\n    neighbour "), std::string::npos) << s;
+  // "other" is the total less the top level only (0 here: the stage exceeds the wall time).
+  EXPECT_NE(s.find("\nother                             0.0000"), std::string::npos) << s;
+  // A section timed inside different sections has no single parent: listed apart, not summed.
+  fj::Timers u;
+  u.add("integrate", 0.0);
+  {
+    fj::ScopedTimer a(u, "stage settle");
+    u.add("integrate", 0.0);
+  }
+  u.add("stage settle", 2e3);
+  u.add("integrate", 3e3);
+  const std::string m = u.table();
+  EXPECT_NE(m.find("(within several of the sections above)\n  integrate "), std::string::npos) << m;
+  EXPECT_NE(m.find("\nother                             0.0000"), std::string::npos) << m;
+}
+
 TEST(Progress, FormatsDurations) {
   EXPECT_EQ(fj::Progress::format_duration(3.25), "3.2s");
   EXPECT_EQ(fj::Progress::format_duration(125), "2m05s");
