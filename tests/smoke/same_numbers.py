@@ -2,11 +2,17 @@
 """Compares two summary.json files: the same status and case hash, and every number the same
 (timings, thread counts and the run's own bookkeeping excepted). Usage: same_numbers.py A B"""
 import json
+import re
 import sys
 
 
+# Wall-clock measures of the run itself (time_<section>_s, *_wall_s, assembly/solve times,
+# step rates), which differ between any two runs.
+WALL_CLOCK = re.compile(r"^time_.*_s$|(^|_)wall(_|$)|^(assembly|solve)_time_s$|steps_per_s$")
+
+
 def is_timing(key):
-    return key in ("wall_time_s", "threads") or (key.startswith("time_") and key.endswith("_s"))
+    return key == "threads" or WALL_CLOCK.search(key) is not None
 
 
 def main(a_path, b_path):
