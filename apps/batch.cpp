@@ -5,6 +5,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <csignal>
 #include <fstream>
 
@@ -25,7 +26,15 @@ int run_child(const BatchJob& j, int threads) {
                                    "--threads",
                                    std::to_string(threads),
                                    "--force"};  // the batch owns its run dirs
-  for (const auto& s : j.sets) {
+  // The job's overrides may repeat a key (a study's later set wins); the command line may not.
+  std::vector<std::string> sets;
+  for (auto s = j.sets.rbegin(); s != j.sets.rend(); ++s) {
+    const std::string key = s->substr(0, s->find('='));
+    if (std::none_of(sets.begin(), sets.end(),
+                     [&](const std::string& t) { return t.substr(0, t.find('=')) == key; }))
+      sets.insert(sets.begin(), *s);
+  }
+  for (const auto& s : sets) {
     args.push_back("--set");
     args.push_back(s);
   }

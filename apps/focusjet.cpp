@@ -5,6 +5,7 @@
 #include "apps/driver.hpp"
 #include "common/build_info.hpp"
 #include "common/parallel.hpp"
+#include "common/schema.hpp"
 
 namespace {
 
@@ -83,6 +84,12 @@ int main(int argc, char** argv) {
     return rc == 0 ? 0 : fj::kCaseError;
   }
   const fj::GlobalOptions opt = merged(gopt, gout, sopt, sout);
+  try {
+    fj::check_unique_overrides(opt.sets);
+  } catch (const fj::CaseError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return fj::kCaseError;
+  }
   // MPI (when built with it and started by mpirun) distributes the runs of a sweep or a
   // comparison study over the ranks; everything else runs on one process.
   fj::par::init(&argc, &argv);

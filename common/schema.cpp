@@ -496,16 +496,7 @@ class CaseLoader {
     c.schema = &schema_;
     c.file = file_;
     walk(root, "", schema_, c, "");
-    std::map<std::string, std::string> given;  // key -> the first --set that gave it
-    for (const auto& ov : overrides) {
-      std::string key = ov.substr(0, ov.find('='));
-      key.erase(key.find_last_not_of(" \t") + 1);
-      const auto [it, fresh] = given.emplace(key, ov);
-      if (!fresh)
-        throw CaseError("--set " + ov + ": key '" + key + "' given twice (first --set " +
-                        it->second + "); give each key once");
-      apply_override(ov, c);
-    }
+    for (const auto& ov : overrides) apply_override(ov, c);  // a later one wins
     fill_defaults(schema_, c, "", 0);
     return c;
   }
@@ -635,6 +626,18 @@ std::string Case::hash() const {
   char buf[17];
   std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
   return buf;
+}
+
+void check_unique_overrides(const std::vector<std::string>& overrides) {
+  std::map<std::string, std::string> given;  // key -> the first --set that gave it
+  for (const auto& ov : overrides) {
+    std::string key = ov.substr(0, ov.find('='));
+    key.erase(key.find_last_not_of(" \t") + 1);
+    const auto [it, fresh] = given.emplace(key, ov);
+    if (!fresh)
+      throw CaseError("--set " + ov + ": key '" + key + "' given twice (first --set " + it->second +
+                      "); give each key once");
+  }
 }
 
 }  // namespace fj

@@ -142,6 +142,9 @@ class Case : public Record {
 /// Throws CaseError (one line: file:line: key: problem; allowed ...).
 Case load_case(const std::filesystem::path& file, const std::vector<std::string>& overrides,
                const Schema& schema);
+/// Refuses the same key in two `--set`s of the command line (CaseError naming both); overrides
+/// composed by the program (a study's runs) may repeat a key, the later one winning.
+void check_unique_overrides(const std::vector<std::string>& overrides);
 /// The same from a string (used by the fuzzer and by tests); `name` stands for the file name.
 Case load_case_string(const std::string& text, const std::string& name,
                       const std::vector<std::string>& overrides, const Schema& schema);

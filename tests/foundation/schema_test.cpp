@@ -136,8 +136,12 @@ TEST(Schema, StringsWithControlCharactersRoundTrip) {
 }
 
 TEST(Schema, TheSameOverrideKeyTwiceIsRefused) {
-  const std::string m =
-      message_of("[run]\nkind=\"a\"\n", {"x.length_m=2", "x.count=4", "x.length_m = 3"});
+  std::string m;
+  try {
+    fj::check_unique_overrides({"x.length_m=2", "x.count=4", "x.length_m = 3"});
+  } catch (const fj::CaseError& e) {
+    m = e.what();
+  }
   EXPECT_NE(m.find("'x.length_m' given twice"), std::string::npos) << m;
   EXPECT_NE(m.find("x.length_m=2"), std::string::npos) << m;
 }
