@@ -724,15 +724,23 @@ def granular_groups(gra, key="vjet_over_U0_matched"):
 
 
 def claim_liquid_alpha(rows):
-    pts = [(L, v, note) for m, H, L, v, _, note in liquid_points(rows)
-           if m == "liquid" and 0.020 < L <= 0.060]
-    if not pts:
-        return ("liquid alpha ~ 1.95 for 20 < L_G <= 60 mm", "no run", "n/a")
-    a = float(np.mean([v for _, v, _ in pts]))
-    txt = (f"mean V_jet/U0 (matched window, 10 ms) = {a:.3f} over {len(pts)} runs: "
-           + ", ".join(f"{v:.3f} at {L * 1e3:.0f} mm{n}" for L, v, n in sorted(pts)))
-    return ("liquid alpha ~ 1.95 for 20 < L_G <= 60 mm", txt,
-            "pass" if abs(a - ALPHA_PAPER) <= LIQUID_BAND else "FAIL")
+    """alpha ~ 1.95 at every drop height: each H's mean over 20 < L_G <= 60 mm within the band."""
+    c = "liquid alpha ~ 1.95 for 20 < L_G <= 60 mm"
+    by_H = {}
+    for m, H, L, v, _, note in liquid_points(rows):
+        if m == "liquid" and 0.020 < L <= 0.060:
+            by_H.setdefault(H, []).append((L, v, note))
+    if not by_H:
+        return (c, "no run", "n/a")
+    parts, ok = [], True
+    for H, pts in sorted(by_H.items()):
+        a = float(np.mean([v for _, v, _ in pts]))
+        ok = ok and abs(a - ALPHA_PAPER) <= LIQUID_BAND
+        parts.append(f"H = {H * 1e3:.0f} mm: mean {a:.3f} ("
+                     + ", ".join(f"{v:.3f} at {L * 1e3:.0f} mm{n}" for L, v, n in sorted(pts))
+                     + ")")
+    return (c, "V_jet/U0 over the matched window (10 ms), impulsive: " + "; ".join(parts)
+            + f" (band 1.95 +- {LIQUID_BAND})", "pass" if ok else "FAIL")
 
 
 def claim_granular_two(groups, gate):
