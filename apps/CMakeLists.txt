@@ -1,4 +1,4 @@
-add_library(focusjet_modules STATIC modules.cpp driver.cpp sweep.cpp figures.cpp)
+add_library(focusjet_modules STATIC modules.cpp driver.cpp figures.cpp)
 target_link_libraries(focusjet_modules PUBLIC focusjet_common focusjet_granular focusjet_liquid
                       focusjet_coupling focusjet_analysis)
 target_include_directories(focusjet_modules SYSTEM PUBLIC ${EIGEN3_INCLUDE_DIR} ${GSL_INCLUDE_DIRS})

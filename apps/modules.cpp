@@ -1,8 +1,8 @@
 // focusjet: the registry of every module in this build. Each module declares its case keys and
 // run kinds in its own register_module(); this is the one place that lists them.
-#include "apps/sweep.hpp"
 #include "common/scene.hpp"
 #include "coupling/study.hpp"
+#include "coupling/sweep.hpp"
 #include "granular/module.hpp"
 #include "liquid/module.hpp"
 #if __has_include("liquid/cavitation/module.hpp")

@@ -1,4 +1,4 @@
-// The comparison study (run.kind = "comparison", apps/comparison.hpp): killed at random points and
+// The comparison study (run.kind = "comparison", coupling/study.hpp): killed at random points and
 // started again it finishes with exactly the tables of an uninterrupted study; 2 MPI ranks give
 // the tables of 1; bad input is refused before any run; `focusjet figures` draws from it.
 #include <gtest/gtest.h>

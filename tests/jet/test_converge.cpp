@@ -60,7 +60,9 @@ TEST(JetConverge, NonImpulsiveForcingAndTooFewFactorsAreRefused) {
   r = run_focusjet("-q converge " + kJet + " --set jet.bottom_forcing=impact -o " + dir.string());
   EXPECT_EQ(r.code, 2);  // ... but not a convergence study of the jet solver
   EXPECT_NE(r.err.find("jet.bottom_forcing"), std::string::npos) << r.err;
-  r = run_focusjet("-q converge " + kJet + " --set jet.converge_factors=[1,2] -o " + dir.string());
+  // (another directory: the first holds the results of another case, which a run refuses)
+  const auto dir2 = fj::test::scratch_dir("jet_converge_bad_factors");
+  r = run_focusjet("-q converge " + kJet + " --set jet.converge_factors=[1,2] -o " + dir2.string());
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("jet.converge_factors"), std::string::npos) << r.err;
 }

@@ -1,5 +1,5 @@
 // focusjet: parameter sweeps (see sweep.hpp).
-#include "apps/sweep.hpp"
+#include "coupling/sweep.hpp"
 
 #include <cmath>
 #include <iomanip>
@@ -115,7 +115,7 @@ std::vector<Point> points_of(const Case& c, const std::vector<Axis>& axes) {
   return pts;
 }
 
-void validate_sweep(const Case& c) {
+void validate_sweep(const Case& c, const Registry& reg) {
   const Schema& schema = *c.schema;
   const auto axes = axes_of(c, schema);
   const fs::path base = base_case_path(c);
@@ -131,7 +131,7 @@ void validate_sweep(const Case& c) {
       const Case pc = load_case(base, p.sets, schema);
       if (pc.str("run.kind") == "sweep")
         throw c.error("sweep.case", "the base case is itself a sweep");
-      const Runner* r = registry().find(pc.str("run.kind"));
+      const Runner* r = reg.find(pc.str("run.kind"));
       if (r && r->validate) r->validate(pc);
     } catch (const CaseError& e) {
       throw c.error("sweep.case", "point " + p.name + ": " + e.what());
@@ -251,9 +251,9 @@ void register_sweep(Registry& r) {
   Runner run;
   run.kind = "sweep";
   run.doc = "a grid of runs of a base case over case keys, with repeats; resumable";
-  run.validate = [](const Case& c) {
+  run.validate = [&r](const Case& c) {
     if (c.str("sweep.case").empty()) throw c.error("sweep.case", "a sweep needs a base case");
-    validate_sweep(c);
+    validate_sweep(c, r);
   };
   run.physics = [](const Case& c) {
     std::vector<PhysicsItem> items;
