@@ -941,6 +941,18 @@ def matched_table(rows):
             + "\n".join(out) + "\n\n")
 
 
+def dem_prestop_line(rows):
+    """The rms grain speed at the stop (the state the relax stage leaves), by L_G and H."""
+    g = granular_groups([r for r in rows if r["medium"] == "granular" and r["status"] == "ok"
+                         and paper_size(r)], "prestop_rms_speed_over_U0")
+    parts = [f"{L * 1e3:.0f} mm, H = {H * 1e3:.0f} mm: {st[0]:.3f}"
+             for (H, d), by in sorted(g.items()) for L, st in sorted(by.items())
+             if st[0] is not None]
+    return ("DEM rms grain speed at the stop / U0 (mean over the seeds; the relax stage's "
+            "residual motion, granular_jet.relax_rms_speed_over_U0): " + "; ".join(parts)
+            + ".\n\n") if parts else ""
+
+
 def dem_time_step_line(study, rows, converge_dirs):
     gra = [r for r in rows if r["medium"] == "granular" and r["status"] == "ok" and paper_size(r)]
     if not gra:
@@ -1007,6 +1019,7 @@ def main():
                     (f" FEM error estimate (largest): {max(e):.2g}." if e else "") + "\n\n")
         f.write(matched_table(rows))
         f.write(dem_time_step_line(a.study, rows, a.converge))
+        f.write(dem_prestop_line(rows))
         f.write("## The paper's claims\n\n| claim | focusjet | verdict |\n|---|---|---|\n")
         for c, v, verdict in claims(a.study, rows, a.converge):
             f.write(f"| {c} | {v} | {verdict} |\n")
