@@ -81,8 +81,22 @@ void TriangleMeshWall::build_topology(const TriangleList& tris) {
     throw std::invalid_argument("triangle mesh wall '" + opt_.name + "': all vertices coincide");
   info_.lo_m = lo;
   info_.hi_m = hi;
+  std::vector<Vec3> tri_n;  // unit normals
+  std::vector<double> tri_area;
+  weld_vertices(tris, lo, diag, tri_n, tri_area);
+  build_adjacency(tri_n);
+  build_patches(tri_n, tri_area, diag);
+  mark_active_features();
+  info_.n_triangles = tri_v_.size();
+  info_.n_vertices = verts_.size();
+  info_.n_edges = edges_.size();
+  info_.n_patches = patches_.size();
+}
 
-  // 1. Weld vertices closer than tol (hash grid of cell tol, 27-neighbour search).
+// Welds vertices closer than tol (hash grid of cell tol, 27-neighbour search) and keeps the
+// triangles of non-zero area, with their unit normals and areas.
+void TriangleMeshWall::weld_vertices(const TriangleList& tris, const Vec3& lo, double diag,
+                                     std::vector<Vec3>& tri_n, std::vector<double>& tri_area) {
   const double tol = std::max(opt_.weld_tolerance_rel * diag, 1e-300);
   std::unordered_map<std::array<std::int64_t, 3>, std::vector<std::uint32_t>, KeyHash> buckets;
   auto key = [&](const Vec3& v) {
@@ -105,8 +119,6 @@ void TriangleMeshWall::build_topology(const TriangleList& tris) {
     buckets[k].push_back(id);
     return id;
   };
-  std::vector<Vec3> tri_n;  // unit normals
-  std::vector<double> tri_area;
   for (const Triangle& t : tris) {
     std::array<std::uint32_t, 3> ids{weld(t[0]), weld(t[1]), weld(t[2])};
     if (ids[0] == ids[1] || ids[1] == ids[2] || ids[0] == ids[2]) {
@@ -125,12 +137,15 @@ void TriangleMeshWall::build_topology(const TriangleList& tris) {
     tri_n.push_back(n / nn);
     tri_area.push_back(0.5 * nn);
   }
-  const std::size_t nt = tri_v_.size();
-  if (nt == 0)
+  if (tri_v_.empty())
     throw std::invalid_argument("triangle mesh wall '" + opt_.name +
                                 "': every triangle is degenerate (zero area)");
+}
 
-  // 2. Edges (unique vertex pairs) and the edge -> triangle adjacency.
+// Edges (unique vertex pairs), the edge -> triangle adjacency with the in-plane edge normals, and
+// the vertex -> triangle adjacency.
+void TriangleMeshWall::build_adjacency(const std::vector<Vec3>& tri_n) {
+  const std::size_t nt = tri_v_.size();
   std::unordered_map<std::uint64_t, std::uint32_t> edge_of;
   tri_e_.resize(nt);
   std::vector<std::uint32_t> edge_count;
@@ -180,9 +195,13 @@ void TriangleMeshWall::build_topology(const TriangleList& tris) {
     for (std::size_t t = 0; t < nt; ++t)
       for (std::uint32_t v : tri_v_[t]) vert_tri_[fill[v]++] = static_cast<std::uint32_t>(t);
   }
+}
 
-  // 3. Flat patches: grown from a seed triangle over manifold edges to neighbours coplanar with
-  //    the SEED's plane (no drift along a gently curved surface).
+// Flat patches: grown from a seed triangle over manifold edges to neighbours coplanar with the
+// SEED's plane (no drift along a gently curved surface).
+void TriangleMeshWall::build_patches(const std::vector<Vec3>& tri_n,
+                                     const std::vector<double>& tri_area, double diag) {
+  const std::size_t nt = tri_v_.size();
   constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
   tri_patch_.assign(nt, kNone);
   const double sin_tol = opt_.coplanar_angle_rad;
@@ -194,8 +213,6 @@ void TriangleMeshWall::build_topology(const TriangleList& tris) {
     const Vec3 xs = verts_[tri_v_[s][0]];
     tri_patch_[s] = p;
     stack.assign(1, static_cast<std::uint32_t>(s));
-    Vec3 nsum{};
-    double asum = 0.0, osum = 0.0;
     std::vector<std::uint32_t> members;
     while (!stack.empty()) {
       const std::uint32_t t = stack.back();
@@ -218,29 +235,40 @@ void TriangleMeshWall::build_topology(const TriangleList& tris) {
         }
       }
     }
-    // Patch plane: area-weighted normal (oriented like the seed), area-weighted offset.
-    for (std::uint32_t t : members) {
-      const double w = tri_area[t] * (dot(tri_n[t], ns) >= 0.0 ? 1.0 : -1.0);
-      nsum += tri_n[t] * w;
-    }
-    // offset: n . (seed vertex) plus the area-weighted mean deviation of the patch corners
-    // (exactly n . x when the patch is exactly planar, e.g. axis-aligned)
-    const Vec3 pn = nsum / norm(nsum);
-    const double o0 = dot(pn, xs);
-    for (std::uint32_t t : members) {
-      double dev = 0.0;
-      for (std::uint32_t v : tri_v_[t]) dev += dot(pn, verts_[v]) - o0;
-      osum += tri_area[t] * dev / 3.0;
-      asum += tri_area[t];
-    }
-    const double off = o0 + osum / asum;
-    double dev = 0.0;
-    for (std::uint32_t t : members)
-      for (std::uint32_t v : tri_v_[t]) dev = std::max(dev, std::abs(dot(pn, verts_[v]) - off));
-    patches_.push_back({pn, off, dev});
+    patches_.push_back(fit_patch_plane(members, ns, xs, tri_n, tri_area));
   }
+}
 
-  // 4. Active flags and owner patches.
+// Patch plane: area-weighted normal (oriented like the seed's normal ns), area-weighted offset.
+TriangleMeshWall::Patch TriangleMeshWall::fit_patch_plane(
+    const std::vector<std::uint32_t>& members, const Vec3& ns, const Vec3& xs,
+    const std::vector<Vec3>& tri_n, const std::vector<double>& tri_area) const {
+  Vec3 nsum{};
+  double asum = 0.0, osum = 0.0;
+  for (std::uint32_t t : members) {
+    const double w = tri_area[t] * (dot(tri_n[t], ns) >= 0.0 ? 1.0 : -1.0);
+    nsum += tri_n[t] * w;
+  }
+  // offset: n . (seed vertex xs) plus the area-weighted mean deviation of the patch corners
+  // (exactly n . x when the patch is exactly planar, e.g. axis-aligned)
+  const Vec3 pn = nsum / norm(nsum);
+  const double o0 = dot(pn, xs);
+  for (std::uint32_t t : members) {
+    double dev = 0.0;
+    for (std::uint32_t v : tri_v_[t]) dev += dot(pn, verts_[v]) - o0;
+    osum += tri_area[t] * dev / 3.0;
+    asum += tri_area[t];
+  }
+  const double off = o0 + osum / asum;
+  double dev = 0.0;
+  for (std::uint32_t t : members)
+    for (std::uint32_t v : tri_v_[t]) dev = std::max(dev, std::abs(dot(pn, verts_[v]) - off));
+  return {pn, off, dev};
+}
+
+// Active flags and owner patches of the edges and vertices.
+void TriangleMeshWall::mark_active_features() {
+  const std::size_t nt = tri_v_.size(), ne = edges_.size(), nv = verts_.size();
   for (std::size_t e = 0; e < ne; ++e) {
     const std::uint32_t b = edge_tri_start_[e], n = edge_tri_start_[e + 1] - b;
     const std::uint32_t p0 = tri_patch_[edge_tri_[b]];
@@ -270,10 +298,6 @@ void TriangleMeshWall::build_topology(const TriangleList& tris) {
     vert_owner_patch_[v] = same ? static_cast<std::int32_t>(p0) : -1;
     if (vert_active_[v]) ++info_.n_active_vertices;
   }
-  info_.n_triangles = nt;
-  info_.n_vertices = nv;
-  info_.n_edges = ne;
-  info_.n_patches = patches_.size();
 }
 
 void TriangleMeshWall::build_grid() {

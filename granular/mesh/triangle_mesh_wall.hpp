@@ -148,6 +148,15 @@ class TriangleMeshWall final : public Wall {
   };
 
   void build_topology(const TriangleList& tris);
+  // Phases of build_topology (see the .cpp).
+  void weld_vertices(const TriangleList& tris, const Vec3& lo, double diag,
+                     std::vector<Vec3>& tri_n, std::vector<double>& tri_area);
+  void build_adjacency(const std::vector<Vec3>& tri_n);
+  void build_patches(const std::vector<Vec3>& tri_n, const std::vector<double>& tri_area,
+                     double diag);
+  Patch fit_patch_plane(const std::vector<std::uint32_t>& members, const Vec3& ns, const Vec3& xs,
+                        const std::vector<Vec3>& tri_n, const std::vector<double>& tri_area) const;
+  void mark_active_features();
   void build_grid();
   bool query_box(const Vec3& p, double reach, std::array<int, 6>& box) const;
   template <class F>
