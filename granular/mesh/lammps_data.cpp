@@ -85,19 +85,12 @@ bool numbers(const std::string& s, std::vector<double>& out) {
   }
 }
 
-}  // namespace
-
-Packing read_lammps_data(const std::string& path) {
-  LineReader in(path);
-  Packing pk;
+// Reads the header (counts and box bounds) into pk; returns the atom count and leaves the first
+// section's title line in section.
+long long read_header(LineReader& in, Packing& pk, std::string& section) {
   std::string line;
-  if (!in.next(line)) in.fail("empty file");
-  pk.title = line;
   long long n_atoms = -1;
   bool have_box[3] = {false, false, false};
-  std::vector<double> v;
-  std::string section;
-  // header
   while (in.next(line)) {
     const std::string s = strip(line);
     if (s.empty()) continue;
@@ -151,91 +144,118 @@ Packing read_lammps_data(const std::string& path) {
   }
   if (n_atoms < 0) in.fail("no 'atoms' count in the header");
   if (!(have_box[0] && have_box[1] && have_box[2])) in.fail("missing box bounds in the header");
-  const auto n = static_cast<std::size_t>(n_atoms);
+  return n_atoms;
+}
+
+// Reads the n lines of the Atoms section into pk and the id -> index map; returns the title line
+// of the next section (empty at the end of the file).
+std::string read_atoms_section(LineReader& in, std::size_t n, Packing& pk,
+                               std::unordered_map<std::int64_t, std::size_t>& index) {
+  std::string line, next_section;
+  std::vector<double> v;
+  pk.id.reserve(n);
+  pk.type.reserve(n);
+  pk.diameter_m.reserve(n);
+  pk.density_kg_per_m3.reserve(n);
+  pk.position_m.reserve(n);
+  pk.image.reserve(n);
+  while (in.next(line)) {
+    const std::string s = strip(line);
+    if (s.empty()) continue;
+    if (!numbers(s, v)) {
+      next_section = s;
+      break;
+    }
+    if (v.size() != 7 && v.size() != 10)
+      in.fail(
+          "Atoms line needs 7 or 10 columns (id type diameter density x y z [ix iy iz]),"
+          " got " +
+          std::to_string(v.size()));
+    for (double x : v)
+      if (!std::isfinite(x)) in.fail("non-finite number in Atoms line");
+    if (!(v[2] > 0.0)) in.fail("diameter must be > 0 (point particles are not spheres)");
+    if (!(v[3] > 0.0)) in.fail("density must be > 0");
+    const auto id = static_cast<std::int64_t>(v[0]);
+    if (static_cast<double>(id) != v[0] || id <= 0) in.fail("atom id must be a positive integer");
+    if (!index.emplace(id, pk.id.size()).second) in.fail("duplicate atom id " + std::to_string(id));
+    pk.id.push_back(id);
+    pk.type.push_back(static_cast<int>(v[1]));
+    pk.diameter_m.push_back(v[2]);
+    pk.density_kg_per_m3.push_back(v[3]);
+    pk.position_m.push_back({v[4], v[5], v[6]});
+    if (v.size() == 10)
+      pk.image.push_back({static_cast<int>(v[7]), static_cast<int>(v[8]), static_cast<int>(v[9])});
+    else
+      pk.image.push_back({0, 0, 0});
+  }
+  if (pk.id.size() != n)
+    in.fail("Atoms section has " + std::to_string(pk.id.size()) + " lines, header says " +
+            std::to_string(n));
+  return next_section;
+}
+
+// Reads the Velocities section (one line per atom of the Atoms section) into pk; returns the
+// title line of the next section (empty at the end of the file).
+std::string read_velocities_section(LineReader& in, std::size_t n, Packing& pk,
+                                    const std::unordered_map<std::int64_t, std::size_t>& index) {
+  std::string line, next_section;
+  std::vector<double> v;
+  pk.velocity_m_per_s.assign(n, Vec3{});
+  pk.omega_rad_per_s.assign(n, Vec3{});
+  std::vector<char> seen(n, 0);
+  std::size_t count = 0;
+  while (in.next(line)) {
+    const std::string s = strip(line);
+    if (s.empty()) continue;
+    if (!numbers(s, v)) {
+      next_section = s;
+      break;
+    }
+    if (v.size() != 4 && v.size() != 7)
+      in.fail("Velocities line needs 4 or 7 columns (id vx vy vz [wx wy wz]), got " +
+              std::to_string(v.size()));
+    for (double x : v)
+      if (!std::isfinite(x)) in.fail("non-finite number in Velocities line");
+    const auto it = index.find(static_cast<std::int64_t>(v[0]));
+    if (it == index.end()) in.fail("velocity of unknown atom id " + std::to_string(v[0]));
+    if (seen[it->second]) in.fail("second velocity of atom id " + std::to_string(v[0]));
+    seen[it->second] = 1;
+    ++count;
+    pk.velocity_m_per_s[it->second] = {v[1], v[2], v[3]};
+    if (v.size() == 7) pk.omega_rad_per_s[it->second] = {v[4], v[5], v[6]};
+  }
+  if (count != n)
+    in.fail("Velocities section has " + std::to_string(count) + " lines, header says " +
+            std::to_string(n) + " atoms");
+  pk.has_velocities = true;
+  return next_section;
+}
+
+}  // namespace
+
+Packing read_lammps_data(const std::string& path) {
+  LineReader in(path);
+  Packing pk;
+  std::string line;
+  if (!in.next(line)) in.fail("empty file");
+  pk.title = line;
+  std::string section;
+  const auto n = static_cast<std::size_t>(read_header(in, pk, section));
   std::unordered_map<std::int64_t, std::size_t> index;
   index.reserve(n);
   bool have_atoms = false;
   while (!section.empty()) {
     const std::string name = section.substr(0, section.find_first_of(" \t"));
-    std::string next_section;
     if (name == "Atoms") {
       if (have_atoms) in.fail("second Atoms section");
       have_atoms = true;
-      pk.id.reserve(n);
-      pk.type.reserve(n);
-      pk.diameter_m.reserve(n);
-      pk.density_kg_per_m3.reserve(n);
-      pk.position_m.reserve(n);
-      pk.image.reserve(n);
-      while (in.next(line)) {
-        const std::string s = strip(line);
-        if (s.empty()) continue;
-        if (!numbers(s, v)) {
-          next_section = s;
-          break;
-        }
-        if (v.size() != 7 && v.size() != 10)
-          in.fail(
-              "Atoms line needs 7 or 10 columns (id type diameter density x y z [ix iy iz]),"
-              " got " +
-              std::to_string(v.size()));
-        for (double x : v)
-          if (!std::isfinite(x)) in.fail("non-finite number in Atoms line");
-        if (!(v[2] > 0.0)) in.fail("diameter must be > 0 (point particles are not spheres)");
-        if (!(v[3] > 0.0)) in.fail("density must be > 0");
-        const auto id = static_cast<std::int64_t>(v[0]);
-        if (static_cast<double>(id) != v[0] || id <= 0)
-          in.fail("atom id must be a positive integer");
-        if (!index.emplace(id, pk.id.size()).second)
-          in.fail("duplicate atom id " + std::to_string(id));
-        pk.id.push_back(id);
-        pk.type.push_back(static_cast<int>(v[1]));
-        pk.diameter_m.push_back(v[2]);
-        pk.density_kg_per_m3.push_back(v[3]);
-        pk.position_m.push_back({v[4], v[5], v[6]});
-        if (v.size() == 10)
-          pk.image.push_back(
-              {static_cast<int>(v[7]), static_cast<int>(v[8]), static_cast<int>(v[9])});
-        else
-          pk.image.push_back({0, 0, 0});
-      }
-      if (pk.id.size() != n)
-        in.fail("Atoms section has " + std::to_string(pk.id.size()) + " lines, header says " +
-                std::to_string(n));
+      section = read_atoms_section(in, n, pk, index);
     } else if (name == "Velocities") {
       if (!have_atoms) in.fail("Velocities before Atoms is not supported");
-      pk.velocity_m_per_s.assign(n, Vec3{});
-      pk.omega_rad_per_s.assign(n, Vec3{});
-      std::vector<char> seen(n, 0);
-      std::size_t count = 0;
-      while (in.next(line)) {
-        const std::string s = strip(line);
-        if (s.empty()) continue;
-        if (!numbers(s, v)) {
-          next_section = s;
-          break;
-        }
-        if (v.size() != 4 && v.size() != 7)
-          in.fail("Velocities line needs 4 or 7 columns (id vx vy vz [wx wy wz]), got " +
-                  std::to_string(v.size()));
-        for (double x : v)
-          if (!std::isfinite(x)) in.fail("non-finite number in Velocities line");
-        const auto it = index.find(static_cast<std::int64_t>(v[0]));
-        if (it == index.end()) in.fail("velocity of unknown atom id " + std::to_string(v[0]));
-        if (seen[it->second]) in.fail("second velocity of atom id " + std::to_string(v[0]));
-        seen[it->second] = 1;
-        ++count;
-        pk.velocity_m_per_s[it->second] = {v[1], v[2], v[3]};
-        if (v.size() == 7) pk.omega_rad_per_s[it->second] = {v[4], v[5], v[6]};
-      }
-      if (count != n)
-        in.fail("Velocities section has " + std::to_string(count) + " lines, header says " +
-                std::to_string(n) + " atoms");
-      pk.has_velocities = true;
+      section = read_velocities_section(in, n, pk, index);
     } else {
       in.fail("unsupported section '" + section + "' (only Atoms and Velocities)");
     }
-    section = next_section;
   }
   if (!have_atoms) in.fail("no Atoms section");
   if (!pk.has_velocities) {
