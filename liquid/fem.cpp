@@ -132,37 +132,58 @@ void edge_load(const Mesh& m, const std::vector<Mesh::Edge>& edges, const Fn& g,
   }
 }
 
-}  // namespace
+using Trip = Eigen::Triplet<double>;
 
-bool petsc_available() {
-  return petsc_backend_available();
+// Numbering of the mesh nodes: free unknowns (not Dirichlet) and surface (Dirichlet) nodes.
+struct DofMap {
+  std::vector<int> fidx, didx;  // free / surface index of each node, -1 if it has none
+  std::size_t nf = 0, nd = 0;   // numbers of free and surface nodes
+  std::vector<double> ud;       // Dirichlet values at the surface nodes, 0 elsewhere
+};
+
+DofMap number_dofs(const Mesh& m, const LaplaceData& data) {
+  DofMap d;
+  const std::size_t n = m.nodes.size();
+  d.fidx.assign(n, -1);
+  d.didx.assign(n, -1);
+  for (std::size_t i = 0; i < n; ++i)
+    if (!m.dirichlet[i]) d.fidx[i] = static_cast<int>(d.nf++);
+  d.nd = m.surface_nodes.size();
+  for (std::size_t k = 0; k < d.nd; ++k) d.didx[m.surface_nodes[k]] = static_cast<int>(k);
+  d.ud.assign(n, 0.0);
+  if (data.surface_value)
+    for (int s : m.surface_nodes) d.ud[s] = data.surface_value(m.nodes[s].r, m.nodes[s].z);
+  return d;
 }
 
-FemSolution solve_laplace(const Mesh& m, const LaplaceData& data, const SolverOptions& opt) {
-  FemSolution sol;
-  const auto t0 = Clock::now();
+// Element contributions, one list per assembly thread: free-free triplets tf, surface-row triplets
+// td (every column) and the load bt (source minus the Dirichlet lift).
+struct ElementParts {
+  std::vector<std::vector<Trip>> tf, td;
+  std::vector<std::vector<double>> bt;
+};
+
+// The element stiffness r (grad N_a . grad N_c) and source loads over the mesh, in parallel.
+// CHOLMOD reads only the lower triangle (Eigen::Lower below): with lower_only only that half is
+// stored, which halves the triplet memory that dominates the assembly of multi-million-dof
+// meshes. PETSc needs both.
+ElementParts assemble_elements(const Mesh& m, const LaplaceData& data, const DofMap& d,
+                               int nthreads, bool lower_only) {
   const std::size_t n = m.nodes.size();
   const int np = m.nodes_per_tri();
-  std::vector<int> fidx(n, -1), didx(n, -1);
-  std::size_t nf = 0;
-  for (std::size_t i = 0; i < n; ++i)
-    if (!m.dirichlet[i]) fidx[i] = static_cast<int>(nf++);
-  const std::size_t nd = m.surface_nodes.size();
-  for (std::size_t k = 0; k < nd; ++k) didx[m.surface_nodes[k]] = static_cast<int>(k);
-  std::vector<double> ud(n, 0.0);
-  if (data.surface_value)
-    for (int s : m.surface_nodes) ud[s] = data.surface_value(m.nodes[s].r, m.nodes[s].z);
-
-  using Trip = Eigen::Triplet<double>;
-  const int nthreads = std::max(1, opt.threads);
-  std::vector<std::vector<Trip>> tf(nthreads), td(nthreads);
-  std::vector<std::vector<double>> bt(nthreads, std::vector<double>(n, 0.0));
+  const std::vector<int>& fidx = d.fidx;
+  const std::vector<int>& didx = d.didx;
+  const std::vector<double>& ud = d.ud;
+  ElementParts parts;
+  std::vector<std::vector<Trip>>& tf = parts.tf;
+  std::vector<std::vector<Trip>>& td = parts.td;
+  std::vector<std::vector<double>>& bt = parts.bt;
+  tf.resize(nthreads);
+  td.resize(nthreads);
+  bt.assign(nthreads, std::vector<double>(n, 0.0));
   bool bad = false;
   Point2 bad_at{};
   const long ntri = static_cast<long>(m.tri.size());
-  // CHOLMOD reads only the lower triangle (Eigen::Lower below): store only that half, which halves
-  // the triplet memory that dominates the assembly of multi-million-dof meshes. PETSc needs both.
-  const bool lower_only = opt.backend == Backend::Cholmod;
   for (int th = 0; th < nthreads; ++th)
     tf[th].reserve(static_cast<std::size_t>(ntri / nthreads + 1) *
                    (lower_only ? np * (np + 1) / 2 : np * np));
@@ -213,15 +234,39 @@ FemSolution solve_laplace(const Mesh& m, const LaplaceData& data, const SolverOp
     throw RunRefused("FEM element with a non-positive Jacobian near (r, z) = (" +
                      std::to_string(bad_at.r) + ", " + std::to_string(bad_at.z) +
                      ") m: the mapped mesh is too coarse for this meniscus; refine it");
+  return parts;
+}
+
+// The global system: free-free matrix A and load bf, the surface rows Kd of the full stiffness
+// and the full load b (for the residual at the Dirichlet nodes).
+struct LinearSystem {
+  Eigen::SparseMatrix<double> A, Kd;
+  Eigen::VectorXd bf;
+  std::vector<double> b;
+};
+
+// Sums the threads' parts (their triplet lists are released on the way) and adds the Neumann
+// loads.
+LinearSystem gather_system(const Mesh& m, const LaplaceData& data, const DofMap& d,
+                           ElementParts& parts, int nthreads) {
+  const std::size_t n = m.nodes.size();
+  const std::size_t nf = d.nf, nd = d.nd;
+  const std::vector<int>& fidx = d.fidx;
+  std::vector<std::vector<Trip>>& tf = parts.tf;
+  std::vector<std::vector<Trip>>& td = parts.td;
+  std::vector<std::vector<double>>& bt = parts.bt;
+  LinearSystem sys;
   // Neumann loads; a Dirichlet node's b entry (used only in the residual) keeps the full load.
   std::vector<double> bneu(n, 0.0);
   edge_load(m, m.bottom, data.bottom_flux, bneu);
   edge_load(m, m.wall, data.wall_flux, bneu);
-  std::vector<double> b(n, 0.0);
+  std::vector<double>& b = sys.b;
+  b.assign(n, 0.0);
   for (int th = 0; th < nthreads; ++th)
     for (std::size_t i = 0; i < n; ++i) b[i] += bt[th][i];
   for (std::size_t i = 0; i < n; ++i) b[i] += bneu[i];
-  Eigen::VectorXd bf(nf);
+  Eigen::VectorXd& bf = sys.bf;
+  bf.resize(nf);
   for (std::size_t i = 0; i < n; ++i)
     if (fidx[i] >= 0) bf[fidx[i]] = b[i];
   std::size_t ntf = 0, ntd = 0;
@@ -229,19 +274,21 @@ FemSolution solve_laplace(const Mesh& m, const LaplaceData& data, const SolverOp
   std::vector<Trip> all;
   all.reserve(ntf);
   for (auto& v : tf) all.insert(all.end(), v.begin(), v.end()), std::vector<Trip>().swap(v);
-  Eigen::SparseMatrix<double> A(nf, nf);
-  A.setFromTriplets(all.begin(), all.end());
+  sys.A.resize(nf, nf);
+  sys.A.setFromTriplets(all.begin(), all.end());
   std::vector<Trip>().swap(all);
   all.reserve(ntd);
   for (auto& v : td) all.insert(all.end(), v.begin(), v.end());
-  Eigen::SparseMatrix<double> Kd(nd, n);
-  Kd.setFromTriplets(all.begin(), all.end());
-  sol.dofs = nf;
-  const auto stored = static_cast<std::size_t>(A.nonZeros());
-  sol.nnz = lower_only ? 2 * stored - nf : stored;  // of the full matrix
-  sol.assembly_s = since(t0);
+  sys.Kd.resize(nd, n);
+  sys.Kd.setFromTriplets(all.begin(), all.end());
+  return sys;
+}
 
-  const auto t1 = Clock::now();
+// Solves A x = bf with the chosen backend; CHOLMOD's analysis time and factor size go to sol.
+Eigen::VectorXd solve_free_dofs(const LinearSystem& sys, const SolverOptions& opt,
+                                Clock::time_point t1, FemSolution& sol) {
+  const Eigen::SparseMatrix<double>& A = sys.A;
+  const Eigen::VectorXd& bf = sys.bf;
   Eigen::VectorXd x;
   if (opt.backend == Backend::Cholmod) {
     Eigen::CholmodDecomposition<Eigen::SparseMatrix<double>, Eigen::Lower> chol;
@@ -261,15 +308,24 @@ FemSolution solve_laplace(const Mesh& m, const LaplaceData& data, const SolverOp
   } else {
     x = petsc_solve(A, bf, opt.petsc_options, opt.rtol, &sol.iterations);
   }
-  sol.solve_s = since(t1);
+  return x;
+}
 
-  const auto t2 = Clock::now();
-  sol.u = ud;
+// The nodal solution sol.u, the residual at the Dirichlet nodes and, from the r-weighted
+// boundary mass system, the surface flux lambda.
+void recover_surface_flux(const Mesh& m, const DofMap& d, const LinearSystem& sys,
+                          const Eigen::VectorXd& x, FemSolution& sol) {
+  const std::size_t n = m.nodes.size();
+  const std::size_t nd = d.nd;
+  const std::vector<int>& fidx = d.fidx;
+  const std::vector<int>& didx = d.didx;
+  const std::vector<double>& b = sys.b;
+  sol.u = d.ud;
   for (std::size_t i = 0; i < n; ++i)
     if (fidx[i] >= 0) sol.u[i] = x[fidx[i]];
   // Residual at the Dirichlet nodes, then the r-weighted boundary mass system for lambda.
   Eigen::Map<const Eigen::VectorXd> uall(sol.u.data(), n);
-  Eigen::VectorXd res = Kd * uall;
+  Eigen::VectorXd res = sys.Kd * uall;
   for (std::size_t k = 0; k < nd; ++k) res[k] -= b[m.surface_nodes[k]];
   sol.surface_residual.assign(res.data(), res.data() + nd);
   std::vector<Trip> mt;
@@ -294,6 +350,33 @@ FemSolution solve_laplace(const Mesh& m, const LaplaceData& data, const SolverOp
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(Ms);
   const Eigen::VectorXd lam = ldlt.solve(res);
   sol.surface_flux.assign(lam.data(), lam.data() + nd);
+}
+
+}  // namespace
+
+bool petsc_available() {
+  return petsc_backend_available();
+}
+
+FemSolution solve_laplace(const Mesh& m, const LaplaceData& data, const SolverOptions& opt) {
+  FemSolution sol;
+  const auto t0 = Clock::now();
+  const DofMap d = number_dofs(m, data);
+  const int nthreads = std::max(1, opt.threads);
+  const bool lower_only = opt.backend == Backend::Cholmod;
+  ElementParts parts = assemble_elements(m, data, d, nthreads, lower_only);
+  const LinearSystem sys = gather_system(m, data, d, parts, nthreads);
+  sol.dofs = d.nf;
+  const auto stored = static_cast<std::size_t>(sys.A.nonZeros());
+  sol.nnz = lower_only ? 2 * stored - d.nf : stored;  // of the full matrix
+  sol.assembly_s = since(t0);
+
+  const auto t1 = Clock::now();
+  const Eigen::VectorXd x = solve_free_dofs(sys, opt, t1, sol);
+  sol.solve_s = since(t1);
+
+  const auto t2 = Clock::now();
+  recover_surface_flux(m, d, sys, x, sol);
   sol.recovery_s = since(t2);
   return sol;
 }
