@@ -280,6 +280,121 @@ std::string check_surface(const JetParams& p, const Curve& c, const std::vector<
   return "";
 }
 
+/// The time step at time t from the state c whose fastest marker moves at umax [m/s]: the CFL
+/// limit, the capillary-wave and gravity limits, the forcing and piston limits, and the end of
+/// the measurement window.
+double time_step(const JetParams& p, const Curve& c, double umax, double t) {
+  const double h = min_spacing(c);
+  double dt = p.cfl * h / std::max(umax, 1e-12);
+  if (p.sigma_N_per_m > 0)
+    dt = std::min(dt, p.capillary_factor * std::sqrt(p.rho_kg_per_m3 * h * h * h /
+                                                     (std::numbers::pi * p.sigma_N_per_m)));
+  if (p.gravity_m_per_s2 > 0) dt = std::min(dt, p.cfl * std::sqrt(h / p.gravity_m_per_s2));
+  if (t < p.forcing_end_s) dt = std::min(dt, p.forcing_dt_max_s);
+  if (t < p.piston_end_s) dt = std::min(dt, p.piston_dt_max_s);
+  if (t + dt > p.t_end_s) dt = p.t_end_s - t;
+  return dt;
+}
+
+/// An RK4 stage state (cc, pp) = (c, phi) + a k.
+void rk_stage(const Curve& c, const std::vector<double>& phi, const Rates& k, double a, Curve& cc,
+              std::vector<double>& pp) {
+  cc = c;
+  pp = phi;
+  for (std::size_t i = 0; i < c.size(); ++i) {
+    cc.r[i] += a * k.dr[i];
+    cc.z[i] += a * k.dz[i];
+    pp[i] += a * k.dphi[i];
+  }
+}
+
+/// Where the interface meets the wall below the contact line (the theta -> 0 cusp closing as the
+/// liquid next to the wall keeps its downward velocity), the contact line moves down to that
+/// point: the wetting film above it carries no liquid. Counted in moves (contact_line_moves).
+void merge_wall(const JetParams& p, const Redistribution& red, Curve& cc, std::vector<double>& pp,
+                long& moves) {
+  const double r_wall = p.R_m * (1 - std::max(1e-6, p.wall_film_cutoff_over_R));
+  for (std::size_t i = 1; i + 1 < cc.size(); ++i)
+    if (cc.r[i] >= r_wall) {
+      cc.r.resize(i + 1);
+      cc.z.resize(i + 1);
+      pp.resize(i + 1);
+      cc.r[i] = p.R_m;
+      // No sliver element at the new contact line: drop the marker before it if too close.
+      if (i >= 3 && std::hypot(cc.r[i] - cc.r[i - 1], cc.z[i] - cc.z[i - 1]) < 0.5 * red.h_min_m) {
+        cc.r.erase(cc.r.begin() + static_cast<long>(i) - 1);
+        cc.z.erase(cc.z.begin() + static_cast<long>(i) - 1);
+        pp.erase(pp.begin() + static_cast<long>(i) - 1);
+      }
+      ++moves;
+      return;
+    }
+}
+
+/// Free-slip potential flow is singular at a contact-line corner whose angle in the liquid
+/// exceeds 90 deg (phi ~ rho^(pi / (2 alpha)), Dirichlet-Neumann corner). Such a corner appears
+/// where the wetting wedge closes on the wall (merge_wall) and the interface meets the wall from
+/// above. For the wetting liquid (theta <= 90 deg) capillarity relaxes it on the time scale of
+/// one element; the limiter raises the contact line to the height of its neighbour (corner angle
+/// 90 deg) and counts it in limited (contact_angle_limited).
+void limit_corner(const JetParams& p, Curve& cc, long& limited) {
+  if (!p.limit_corner_angle || cc.size() < 3 || p.contact_line == "pinned") return;
+  const std::size_t m = cc.size();
+  if (cc.z[m - 2] > cc.z[m - 1]) {
+    cc.z[m - 1] = cc.z[m - 2];
+    ++limited;
+  }
+}
+
+/// One RK4 step of length dt_s from (c, phi) at time t, k1 the rates there; returns why the new
+/// state is not acceptable (empty: accepted, state in cs / ps, contact-line moves and corner
+/// limits of the step in moves / limited).
+std::string rk4_step(const JetParams& p, const Redistribution& red, const Curve& c,
+                     const std::vector<double>& phi, const Rates& k1, double t, double dt_s,
+                     Curve& cs, std::vector<double>& ps, long& moves, long& limited) {
+  moves = 0;
+  limited = 0;
+  std::string bad;
+  // Stages may put a near-wall marker up to 1e-3 R beyond the wall (theta -> 0 cusp); the
+  // completed step resolves it by moving the contact line (below).
+  constexpr double kStageTol = 1e-3;
+  rk_stage(c, phi, k1, 0.5 * dt_s, cs, ps);
+  bad = check_surface(p, cs, ps, kStageTol);
+  Rates k2, k3, k4;
+  if (bad.empty()) {
+    k2 = rates(p, cs, ps, t + 0.5 * dt_s);
+    rk_stage(c, phi, k2, 0.5 * dt_s, cs, ps);
+    bad = check_surface(p, cs, ps, kStageTol);
+  }
+  if (bad.empty()) {
+    k3 = rates(p, cs, ps, t + 0.5 * dt_s);
+    rk_stage(c, phi, k3, dt_s, cs, ps);
+    bad = check_surface(p, cs, ps, kStageTol);
+  }
+  if (bad.empty()) {
+    k4 = rates(p, cs, ps, t + dt_s);
+    for (std::size_t i = 0; i < c.size(); ++i) {
+      cs.r[i] = c.r[i] + dt_s / 6 * (k1.dr[i] + 2 * k2.dr[i] + 2 * k3.dr[i] + k4.dr[i]);
+      cs.z[i] = c.z[i] + dt_s / 6 * (k1.dz[i] + 2 * k2.dz[i] + 2 * k3.dz[i] + k4.dz[i]);
+      ps[i] = phi[i] + dt_s / 6 * (k1.dphi[i] + 2 * k2.dphi[i] + 2 * k3.dphi[i] + k4.dphi[i]);
+    }
+    cs.r[0] = 0;
+    merge_wall(p, red, cs, ps, moves);
+    limit_corner(p, cs, limited);
+    bad = cs.size() < 4 ? "lost_mesh_quality: fewer than 4 surface markers left"
+                        : check_surface(p, cs, ps);
+  }
+  if (bad.empty()) {
+    redistribute(cs, {&ps}, red);
+    merge_wall(p, red, cs, ps, moves);
+    limit_corner(p, cs, limited);
+    bad = cs.size() < 4 ? "lost_mesh_quality: fewer than 4 surface markers left"
+                        : check_surface(p, cs, ps);
+    if (!bad.empty()) bad += " (after redistribution)";
+  }
+  return bad;
+}
+
 }  // namespace
 
 Curve initial_meniscus(const JetParams& p, int n) {
@@ -382,8 +497,6 @@ JetResult run_jet(const JetParams& p, double snapshot_dt_s, const Snapshot& snap
   double t = 0, next_snap = 0;
   const double u_ref = p.U0_m_per_s + std::sqrt(p.gravity_m_per_s2 * p.R_m) +
                        std::sqrt(p.sigma_N_per_m / (p.rho_kg_per_m3 * red.h_min_m));
-  const std::size_t n0 = c.size();
-  (void)n0;
   while (true) {
     Rates k1 = rates(p, c, phi, t);
     if (!finite(k1.dr) || !finite(k1.dz) || !finite(k1.dphi) || k1.umax > 50 * u_ref) {
@@ -410,115 +523,21 @@ JetResult run_jet(const JetParams& p, double snapshot_dt_s, const Snapshot& snap
       res.stop_reason = "step_limit: jet.max_steps reached before the measurement time";
       break;
     }
-    const double h = min_spacing(c);
-    double dt = p.cfl * h / std::max(k1.umax, 1e-12);
-    if (p.sigma_N_per_m > 0)
-      dt = std::min(dt, p.capillary_factor * std::sqrt(p.rho_kg_per_m3 * h * h * h /
-                                                       (std::numbers::pi * p.sigma_N_per_m)));
-    if (p.gravity_m_per_s2 > 0) dt = std::min(dt, p.cfl * std::sqrt(h / p.gravity_m_per_s2));
-    if (t < p.forcing_end_s) dt = std::min(dt, p.forcing_dt_max_s);
-    if (t < p.piston_end_s) dt = std::min(dt, p.piston_dt_max_s);
-    if (t + dt > p.t_end_s) dt = p.t_end_s - t;
+    double dt = time_step(p, c, k1.umax, t);
     if (!(dt > 1e-14 * std::max(p.t_end_s, 1e-30))) {
       res.stop_reason = "time_step_collapse: dt fell below 1e-14 t_end";
       break;
     }
-    // One RK4 step of length dt from (c, phi); returns why the new state is not acceptable (empty:
-    // accepted, state in cs / ps). A step whose stage or result puts a marker outside the tube is
-    // retried with half the step, up to kMaxRetries times (counted in step_retries): near the wall
-    // a large marker displacement per step (the cavitation piston drives the near-wall interface
-    // at a few m/s) can carry a marker through the wall within one stage, before the completed
-    // step can move the contact line to it (merge_wall). Steps that pass are unchanged.
+    // A step whose stage or result puts a marker outside the tube is retried with half the step,
+    // up to kMaxRetries times (counted in step_retries): near the wall a large marker
+    // displacement per step (the cavitation piston drives the near-wall interface at a few m/s)
+    // can carry a marker through the wall within one stage, before the completed step can move
+    // the contact line to it (merge_wall). Steps that pass are unchanged.
     Curve cs;
     std::vector<double> ps;
     long moves = 0, limited = 0;
-    auto attempt = [&](double dt_s) -> std::string {
-      moves = 0;
-      limited = 0;
-      auto stage = [&](const Rates& k, double a, Curve& cc, std::vector<double>& pp) {
-        cc = c;
-        pp = phi;
-        for (std::size_t i = 0; i < c.size(); ++i) {
-          cc.r[i] += a * k.dr[i];
-          cc.z[i] += a * k.dz[i];
-          pp[i] += a * k.dphi[i];
-        }
-      };
-      std::string bad;
-      // Where the interface meets the wall below the contact line (the theta -> 0 cusp closing as
-      // the liquid next to the wall keeps its downward velocity), the contact line moves down to
-      // that point: the wetting film above it carries no liquid. Counted in contact_line_moves.
-      auto merge_wall = [&](Curve& cc, std::vector<double>& pp) {
-        const double r_wall = p.R_m * (1 - std::max(1e-6, p.wall_film_cutoff_over_R));
-        for (std::size_t i = 1; i + 1 < cc.size(); ++i)
-          if (cc.r[i] >= r_wall) {
-            cc.r.resize(i + 1);
-            cc.z.resize(i + 1);
-            pp.resize(i + 1);
-            cc.r[i] = p.R_m;
-            // No sliver element at the new contact line: drop the marker before it if too close.
-            if (i >= 3 &&
-                std::hypot(cc.r[i] - cc.r[i - 1], cc.z[i] - cc.z[i - 1]) < 0.5 * red.h_min_m) {
-              cc.r.erase(cc.r.begin() + static_cast<long>(i) - 1);
-              cc.z.erase(cc.z.begin() + static_cast<long>(i) - 1);
-              pp.erase(pp.begin() + static_cast<long>(i) - 1);
-            }
-            ++moves;
-            return;
-          }
-      };
-      // Free-slip potential flow is singular at a contact-line corner whose angle in the liquid
-      // exceeds 90 deg (phi ~ rho^(pi / (2 alpha)), Dirichlet-Neumann corner). Such a corner
-      // appears where the wetting wedge closes on the wall (merge_wall) and the interface meets
-      // the wall from above. For the wetting liquid (theta <= 90 deg) capillarity relaxes it on
-      // the time scale of one element; the limiter raises the contact line to the height of its
-      // neighbour (corner angle 90 deg) and counts it (contact_angle_limited).
-      auto limit_corner = [&](Curve& cc) {
-        if (!p.limit_corner_angle || cc.size() < 3 || p.contact_line == "pinned") return;
-        const std::size_t m = cc.size();
-        if (cc.z[m - 2] > cc.z[m - 1]) {
-          cc.z[m - 1] = cc.z[m - 2];
-          ++limited;
-        }
-      };
-      // Stages may put a near-wall marker up to 1e-3 R beyond the wall (theta -> 0 cusp); the
-      // completed step resolves it by moving the contact line (below).
-      constexpr double kStageTol = 1e-3;
-      stage(k1, 0.5 * dt_s, cs, ps);
-      bad = check_surface(p, cs, ps, kStageTol);
-      Rates k2, k3, k4;
-      if (bad.empty()) {
-        k2 = rates(p, cs, ps, t + 0.5 * dt_s);
-        stage(k2, 0.5 * dt_s, cs, ps);
-        bad = check_surface(p, cs, ps, kStageTol);
-      }
-      if (bad.empty()) {
-        k3 = rates(p, cs, ps, t + 0.5 * dt_s);
-        stage(k3, dt_s, cs, ps);
-        bad = check_surface(p, cs, ps, kStageTol);
-      }
-      if (bad.empty()) {
-        k4 = rates(p, cs, ps, t + dt_s);
-        for (std::size_t i = 0; i < c.size(); ++i) {
-          cs.r[i] = c.r[i] + dt_s / 6 * (k1.dr[i] + 2 * k2.dr[i] + 2 * k3.dr[i] + k4.dr[i]);
-          cs.z[i] = c.z[i] + dt_s / 6 * (k1.dz[i] + 2 * k2.dz[i] + 2 * k3.dz[i] + k4.dz[i]);
-          ps[i] = phi[i] + dt_s / 6 * (k1.dphi[i] + 2 * k2.dphi[i] + 2 * k3.dphi[i] + k4.dphi[i]);
-        }
-        cs.r[0] = 0;
-        merge_wall(cs, ps);
-        limit_corner(cs);
-        bad = cs.size() < 4 ? "lost_mesh_quality: fewer than 4 surface markers left"
-                            : check_surface(p, cs, ps);
-      }
-      if (bad.empty()) {
-        redistribute(cs, {&ps}, red);
-        merge_wall(cs, ps);
-        limit_corner(cs);
-        bad = cs.size() < 4 ? "lost_mesh_quality: fewer than 4 surface markers left"
-                            : check_surface(p, cs, ps);
-        if (!bad.empty()) bad += " (after redistribution)";
-      }
-      return bad;
+    auto attempt = [&](double dt_s) {
+      return rk4_step(p, red, c, phi, k1, t, dt_s, cs, ps, moves, limited);
     };
     constexpr int kMaxRetries = 8;
     std::string bad = attempt(dt);
