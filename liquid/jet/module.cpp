@@ -167,6 +167,129 @@ std::string apply_forcing(RunContext& ctx, JetParams& p) {
          (tw ? ", cavity piston to " + fmt(t_cav) + " s (then frozen)" : "");
 }
 
+/// One frame of the interface series: the surface of revolution (triangles) with velocity,
+/// potential, curvature, and its grid in the XDMF index.
+void write_interface_frame(H5Writer& h5, XdmfIndex& xdmf, int frame, double t, const Curve& c,
+                           const std::vector<double>& phi, const std::vector<double>& ur,
+                           const std::vector<double>& uz, const std::vector<double>& kappa) {
+  const int nth = 32;
+  std::vector<double> pts, vel, ph, ka, prof;
+  std::vector<std::int64_t> tri;
+  const std::size_t n = c.size();
+  for (std::size_t i = 0; i < n; ++i)
+    for (int j = 0; j < nth; ++j) {
+      const double a = 2 * std::numbers::pi * j / nth, ca = std::cos(a), sa = std::sin(a);
+      pts.insert(pts.end(), {c.r[i] * ca, c.r[i] * sa, c.z[i]});
+      vel.insert(vel.end(), {ur[i] * ca, ur[i] * sa, uz[i]});
+      ph.push_back(phi[i]);
+      ka.push_back(kappa[i]);
+    }
+  for (std::size_t i = 0; i + 1 < n; ++i)
+    for (int j = 0; j < nth; ++j) {
+      const std::int64_t a = static_cast<std::int64_t>(i) * nth + j;
+      const std::int64_t b = static_cast<std::int64_t>(i) * nth + (j + 1) % nth;
+      tri.insert(tri.end(), {a, b + nth, b, a, a + nth, b + nth});
+    }
+  for (std::size_t i = 0; i < n; ++i) prof.insert(prof.end(), {c.r[i], c.z[i], ur[i], uz[i]});
+  const std::string g = "/frame_" + std::to_string(frame);
+  h5.write(g + "/points", pts, 3);
+  h5.write(g + "/triangles", tri, 3);
+  h5.write(g + "/velocity_m_per_s", vel, 3);
+  h5.write(g + "/phi_m2_per_s", ph);
+  h5.write(g + "/curvature_per_m", ka);
+  h5.write(g + "/profile_r_z_ur_uz", prof, 4);
+  XdmfIndex::Grid gr;
+  gr.name = "interface_" + std::to_string(frame);
+  gr.time = t;
+  gr.topology = "Triangle";
+  gr.topology_h5 = "interface.h5:" + g + "/triangles";
+  gr.n_cells = tri.size() / 3;
+  gr.nodes_per_cell = 3;
+  gr.geometry_h5 = "interface.h5:" + g + "/points";
+  gr.n_points = pts.size() / 3;
+  gr.attributes.push_back(
+      {"velocity_m_per_s", "interface.h5:" + g + "/velocity_m_per_s", pts.size() / 3, 3, false});
+  gr.attributes.push_back(
+      {"phi_m2_per_s", "interface.h5:" + g + "/phi_m2_per_s", ph.size(), 1, false});
+  gr.attributes.push_back(
+      {"curvature_per_m", "interface.h5:" + g + "/curvature_per_m", ka.size(), 1, false});
+  xdmf.add(gr);
+}
+
+/// One frame of the velocity grid series: the interior velocity on the regular (r, z) grid of
+/// grid_cells cells across the radius, meridian plane x = r, y = z (tube frame = lab frame after
+/// the stop; velocity_jump = u + U0 e_z, the change from the pre-impact state, i.e. grad of the
+/// pressure impulse / rho at t = 0+). Cells: two triangles each.
+void write_velocity_grid_frame(H5Writer& h5, XdmfIndex& grid_xdmf, int frame, const JetParams& p,
+                               int grid_cells, double t, const Curve& c,
+                               const std::vector<double>& phi) {
+  const VelocityGrid vg =
+      velocity_grid(p, c, phi, grid_cells, 1e-3, p.bottom_velocity ? p.bottom_velocity(t) : 0.0);
+  std::vector<double> gp, gu, gj, gphi, gin;
+  std::vector<std::int64_t> gt;
+  for (int j = 0; j < vg.nz; ++j)
+    for (int i = 0; i < vg.nr; ++i) {
+      const std::size_t m = static_cast<std::size_t>(j) * vg.nr + i;
+      gp.insert(gp.end(), {vg.r_m[i], vg.z_m[j], 0.0});
+      gu.insert(gu.end(), {vg.ur[m], vg.uz[m], 0.0});
+      gj.insert(gj.end(), {vg.ur[m], vg.inside[m] ? vg.uz[m] + p.U0_m_per_s : 0.0, 0.0});
+      gphi.push_back(vg.phi[m]);
+      gin.push_back(vg.inside[m]);
+    }
+  for (int j = 0; j + 1 < vg.nz; ++j)
+    for (int i = 0; i + 1 < vg.nr; ++i) {
+      const std::int64_t a = static_cast<std::int64_t>(j) * vg.nr + i, b = a + vg.nr;
+      gt.insert(gt.end(), {a, a + 1, b + 1, a, b + 1, b});
+    }
+  const std::string q = "/velocity_grid_" + std::to_string(frame);
+  h5.write(q + "/r_m", vg.r_m);
+  h5.write(q + "/z_m", vg.z_m);
+  h5.write(q + "/points", gp, 3);
+  h5.write(q + "/velocity_m_per_s", gu, 3);
+  h5.write(q + "/velocity_jump_m_per_s", gj, 3);
+  h5.write(q + "/phi_m2_per_s", gphi);
+  h5.write(q + "/inside", gin);
+  h5.write(q + "/time_s", std::vector<double>{t});
+  if (!gt.empty()) {
+    h5.write(q + "/triangles", gt, 3);
+    XdmfIndex::Grid vgx;
+    vgx.name = "velocity_grid_" + std::to_string(frame);
+    vgx.time = t;
+    vgx.topology = "Triangle";
+    vgx.topology_h5 = "interface.h5:" + q + "/triangles";
+    vgx.n_cells = gt.size() / 3;
+    vgx.nodes_per_cell = 3;
+    vgx.geometry_h5 = "interface.h5:" + q + "/points";
+    vgx.n_points = gp.size() / 3;
+    for (const char* a : {"velocity_m_per_s", "velocity_jump_m_per_s"})
+      vgx.attributes.push_back({a, "interface.h5:" + q + "/" + a, gp.size() / 3, 3, false});
+    for (const char* a : {"phi_m2_per_s", "inside"})
+      vgx.attributes.push_back({a, "interface.h5:" + q + "/" + a, gp.size() / 3, 1, false});
+    grid_xdmf.add(vgx);
+  }
+}
+
+/// jet.compare_with_impulse: the same case under the impulsive stop at the scene's U0 (U0_scene)
+/// beside the forced run r, over its own window and over the window r reached.
+void compare_with_impulsive_run(RunContext& ctx, const JetResult& r, double U0_scene) {
+  ScopedTimer tm(ctx.timers, "reference impulsive run (BEM)");
+  JetParams q = params_from(ctx.cfg);
+  q.U0_m_per_s = U0_scene;
+  const JetResult ri = run_jet(q);
+  ctx.summary.set("vjet_over_U0_incompressible",
+                  ri.t_end_s > 0 ? ri.L_jet_m / ri.t_end_s / q.U0_m_per_s : 0.0);
+  ctx.summary.set("stop_reason_incompressible", ri.stop_reason);
+  // The same over the window the forced run reached (when it stopped early): z_tip of the
+  // impulsive run at that time, linearly interpolated in its tip history.
+  if (r.t_end_s > 0) {
+    const double z = tip_displacement_at(ri.history, r.t_end_s);
+    if (std::isfinite(z))
+      ctx.summary.set("vjet_over_U0_incompressible_same_window", z / r.t_end_s / q.U0_m_per_s);
+  }
+  ctx.log.info("reference impulsive run: V_jet/U0 = " +
+               fmt(ri.L_jet_m / ri.t_end_s / q.U0_m_per_s) + " (" + ri.stop_reason + ")");
+}
+
 void run(RunContext& ctx) {
   JetParams p = params_from(ctx.cfg);
   if (!(p.U0_m_per_s > 0))
@@ -187,7 +310,6 @@ void run(RunContext& ctx) {
   XdmfIndex xdmf;
   xdmf.temporal = true;
   int frame = 0, grid_frames = 0;
-  const int nth = 32;
   XdmfIndex grid_xdmf;
   grid_xdmf.temporal = true;
   const int grid_cells = static_cast<int>(ctx.cfg.integer("jet.velocity_grid_r_cells"));
@@ -196,96 +318,10 @@ void run(RunContext& ctx) {
                       const std::vector<double>& ur, const std::vector<double>& uz,
                       const std::vector<double>& kappa) {
     ScopedTimer tm(ctx.timers, "output");
-    std::vector<double> pts, vel, ph, ka, prof;
-    std::vector<std::int64_t> tri;
-    const std::size_t n = c.size();
-    for (std::size_t i = 0; i < n; ++i)
-      for (int j = 0; j < nth; ++j) {
-        const double a = 2 * std::numbers::pi * j / nth, ca = std::cos(a), sa = std::sin(a);
-        pts.insert(pts.end(), {c.r[i] * ca, c.r[i] * sa, c.z[i]});
-        vel.insert(vel.end(), {ur[i] * ca, ur[i] * sa, uz[i]});
-        ph.push_back(phi[i]);
-        ka.push_back(kappa[i]);
-      }
-    for (std::size_t i = 0; i + 1 < n; ++i)
-      for (int j = 0; j < nth; ++j) {
-        const std::int64_t a = static_cast<std::int64_t>(i) * nth + j;
-        const std::int64_t b = static_cast<std::int64_t>(i) * nth + (j + 1) % nth;
-        tri.insert(tri.end(), {a, b + nth, b, a, a + nth, b + nth});
-      }
-    for (std::size_t i = 0; i < n; ++i) prof.insert(prof.end(), {c.r[i], c.z[i], ur[i], uz[i]});
-    const std::string g = "/frame_" + std::to_string(frame);
-    h5.write(g + "/points", pts, 3);
-    h5.write(g + "/triangles", tri, 3);
-    h5.write(g + "/velocity_m_per_s", vel, 3);
-    h5.write(g + "/phi_m2_per_s", ph);
-    h5.write(g + "/curvature_per_m", ka);
-    h5.write(g + "/profile_r_z_ur_uz", prof, 4);
-    XdmfIndex::Grid gr;
-    gr.name = "interface_" + std::to_string(frame);
-    gr.time = t;
-    gr.topology = "Triangle";
-    gr.topology_h5 = "interface.h5:" + g + "/triangles";
-    gr.n_cells = tri.size() / 3;
-    gr.nodes_per_cell = 3;
-    gr.geometry_h5 = "interface.h5:" + g + "/points";
-    gr.n_points = pts.size() / 3;
-    gr.attributes.push_back(
-        {"velocity_m_per_s", "interface.h5:" + g + "/velocity_m_per_s", pts.size() / 3, 3, false});
-    gr.attributes.push_back(
-        {"phi_m2_per_s", "interface.h5:" + g + "/phi_m2_per_s", ph.size(), 1, false});
-    gr.attributes.push_back(
-        {"curvature_per_m", "interface.h5:" + g + "/curvature_per_m", ka.size(), 1, false});
-    xdmf.add(gr);
+    write_interface_frame(h5, xdmf, frame, t, c, phi, ur, uz, kappa);
     if (grid_cells > 0 && (frame == 0 || grid_all)) {
-      // Interior velocity on the regular (r, z) grid, meridian plane x = r, y = z (tube frame =
-      // lab frame after the stop; velocity_jump = u + U0 e_z, the change from the pre-impact
-      // state, i.e. grad of the pressure impulse / rho at t = 0+). Cells: two triangles each.
-      const VelocityGrid vg = velocity_grid(p, c, phi, grid_cells, 1e-3,
-                                            p.bottom_velocity ? p.bottom_velocity(t) : 0.0);
-      std::vector<double> gp, gu, gj, gphi, gin;
-      std::vector<std::int64_t> gt;
-      for (int j = 0; j < vg.nz; ++j)
-        for (int i = 0; i < vg.nr; ++i) {
-          const std::size_t m = static_cast<std::size_t>(j) * vg.nr + i;
-          gp.insert(gp.end(), {vg.r_m[i], vg.z_m[j], 0.0});
-          gu.insert(gu.end(), {vg.ur[m], vg.uz[m], 0.0});
-          gj.insert(gj.end(), {vg.ur[m], vg.inside[m] ? vg.uz[m] + p.U0_m_per_s : 0.0, 0.0});
-          gphi.push_back(vg.phi[m]);
-          gin.push_back(vg.inside[m]);
-        }
-      for (int j = 0; j + 1 < vg.nz; ++j)
-        for (int i = 0; i + 1 < vg.nr; ++i) {
-          const std::int64_t a = static_cast<std::int64_t>(j) * vg.nr + i, b = a + vg.nr;
-          gt.insert(gt.end(), {a, a + 1, b + 1, a, b + 1, b});
-        }
-      const std::string q = "/velocity_grid_" + std::to_string(frame);
-      h5.write(q + "/r_m", vg.r_m);
-      h5.write(q + "/z_m", vg.z_m);
-      h5.write(q + "/points", gp, 3);
-      h5.write(q + "/velocity_m_per_s", gu, 3);
-      h5.write(q + "/velocity_jump_m_per_s", gj, 3);
-      h5.write(q + "/phi_m2_per_s", gphi);
-      h5.write(q + "/inside", gin);
-      h5.write(q + "/time_s", std::vector<double>{t});
+      write_velocity_grid_frame(h5, grid_xdmf, frame, p, grid_cells, t, c, phi);
       ++grid_frames;
-      if (!gt.empty()) {
-        h5.write(q + "/triangles", gt, 3);
-        XdmfIndex::Grid vgx;
-        vgx.name = "velocity_grid_" + std::to_string(frame);
-        vgx.time = t;
-        vgx.topology = "Triangle";
-        vgx.topology_h5 = "interface.h5:" + q + "/triangles";
-        vgx.n_cells = gt.size() / 3;
-        vgx.nodes_per_cell = 3;
-        vgx.geometry_h5 = "interface.h5:" + q + "/points";
-        vgx.n_points = gp.size() / 3;
-        for (const char* a : {"velocity_m_per_s", "velocity_jump_m_per_s"})
-          vgx.attributes.push_back({a, "interface.h5:" + q + "/" + a, gp.size() / 3, 3, false});
-        for (const char* a : {"phi_m2_per_s", "inside"})
-          vgx.attributes.push_back({a, "interface.h5:" + q + "/" + a, gp.size() / 3, 1, false});
-        grid_xdmf.add(vgx);
-      }
     }
     ++frame;
   };
@@ -298,22 +334,7 @@ void run(RunContext& ctx) {
   prog.finish(r.steps, r.t_end_s);
   if (ctx.cfg.str("jet.bottom_forcing") != "impulse" &&
       ctx.cfg.boolean("jet.compare_with_impulse")) {
-    ScopedTimer tm(ctx.timers, "reference impulsive run (BEM)");
-    JetParams q = params_from(ctx.cfg);
-    q.U0_m_per_s = U0_scene;
-    const JetResult ri = run_jet(q);
-    ctx.summary.set("vjet_over_U0_incompressible",
-                    ri.t_end_s > 0 ? ri.L_jet_m / ri.t_end_s / q.U0_m_per_s : 0.0);
-    ctx.summary.set("stop_reason_incompressible", ri.stop_reason);
-    // The same over the window the forced run reached (when it stopped early): z_tip of the
-    // impulsive run at that time, linearly interpolated in its tip history.
-    if (r.t_end_s > 0) {
-      const double z = tip_displacement_at(ri.history, r.t_end_s);
-      if (std::isfinite(z))
-        ctx.summary.set("vjet_over_U0_incompressible_same_window", z / r.t_end_s / q.U0_m_per_s);
-    }
-    ctx.log.info("reference impulsive run: V_jet/U0 = " +
-                 fmt(ri.L_jet_m / ri.t_end_s / q.U0_m_per_s) + " (" + ri.stop_reason + ")");
+    compare_with_impulsive_run(ctx, r, U0_scene);
   }
   h5.commit();
   xdmf.write(ctx.path("interface.xdmf"));
