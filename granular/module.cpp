@@ -94,6 +94,103 @@ std::int64_t steps_to_end(const Record& cfg, double dt_s) {
   return static_cast<std::int64_t>(n);
 }
 
+/// Steps s to step n_total: the impact probe around each step, a checkpoint every ckpt steps
+/// (0: none), the finite-state check and the progress every 1000 steps and at the end.
+void step_to_end(RunContext& ctx, System& s, const StepReport& sr, std::int64_t n_total,
+                 std::int64_t ckpt, bool probe_on, ImpactProbe& probe, Progress& prog) {
+  while (s.steps < n_total) {
+    if (probe_on) probe.before_step(s);
+    s.step();
+    if (probe_on) probe.after_step(s);
+    if (ckpt > 0 && s.steps % ckpt == 0) {
+      ScopedTimer t(ctx.timers, "output");
+      s.save(ctx.path("checkpoint.bin"));
+    }
+    if (s.steps % 1000 == 0 || s.steps == n_total) {
+      const Energies e = s.energies();
+      if (!std::isfinite(e.mechanical()) || !std::isfinite(e.dissipated.total()))
+        throw RunRefused("non-finite state at t = " + fmt(s.t_s) + " s (step " +
+                         std::to_string(s.steps) + "): dt = " + fmt(sr.dt_s / sr.rayleigh_time_s) +
+                         " T_R is above the stability limit of this contact; lower "
+                         "granular.dt_rayleigh_fraction");
+      prog.update(s.steps, s.t_s);
+    }
+  }
+}
+
+/// The run's summary: the grains, the time step, the neighbour list, the energies (with the
+/// balance against e0 when tracked) and the speed over the wall_s seconds since start_step.
+void summarize_run(Summary& S, const System& s, const StepReport& sr, const Energies& e0,
+                   double wall_s, std::int64_t start_step) {
+  const Energies e = s.energies();
+  S.set("n_particles", s.p.size());
+  S.set("model", s.prm.model);
+  S.set("steps", s.steps);
+  S.set("time_s", s.t_s);
+  S.set("dt_s", sr.dt_s);
+  S.set("rayleigh_time_s", sr.rayleigh_time_s);
+  S.set("dt_over_rayleigh_time", sr.dt_s / sr.rayleigh_time_s);
+  if (std::isfinite(sr.hertz_time_s)) S.set("hertz_time_s", sr.hertz_time_s);
+  S.set("max_impact_speed_m_per_s", sr.max_impact_speed_m_per_s);
+  S.set("neighbour_rebuilds", s.rebuilds);
+  S.set("dangerous_builds", s.dangerous_builds);
+  S.set("lost_particles", s.lost_count);
+  S.set("energy_tracking", s.prm.energy_tracking);
+  S.set("kinetic_energy_J", e.kinetic);
+  S.set("rotational_energy_J", e.rotational);
+  S.set("gravitational_energy_J", e.gravitational);
+  if (e.exact && e0.exact) {  // (else not known: granular.energy_tracking = false)
+    S.set("elastic_energy_J", e.elastic);
+    S.set("dissipated_normal_damping_J", e.dissipated.normal_damping);
+    S.set("dissipated_tangential_damping_J", e.dissipated.tangential_damping);
+    S.set("dissipated_sliding_J", e.dissipated.sliding);
+    S.set("dissipated_rolling_J", e.dissipated.rolling);
+    S.set("dissipated_cohesion_J", e.dissipated.cohesion);
+    S.set("dissipated_stiffness_change_J", e.dissipated.stiffness_change);
+    S.set("energy_balance_error_J",
+          e.mechanical() + e.dissipated.total() - e0.mechanical() - e0.dissipated.total());
+  }
+  S.set("contacts_at_end", s.n_contacts());
+  const double ps = static_cast<double>(s.p.size()) * static_cast<double>(s.steps - start_step);
+  if (wall_s > 0) S.set("particle_steps_per_s", ps / wall_s);
+}
+
+/// The impact probe's observables (granular.impact_probe), or why there are none.
+void summarize_impact(Summary& S, bool probe_on, const ImpactProbe& probe) {
+  if (probe_on && probe.result().complete) {
+    const ImpactResult& r = probe.result();
+    S.set("max_normal_force_N", r.max_normal_force_N);
+    S.set("max_overlap_m", r.max_overlap_m);
+    S.set("contact_duration_s", r.contact_duration_s);
+    S.set("restitution_normal", r.restitution_normal);
+    S.set("incident_angle_deg", r.incident_angle_deg);
+    S.set("rebound_angle_deg", r.rebound_angle_deg);
+    S.set("rebound_angular_velocity_rad_s", r.rebound_angular_velocity_rad_s);
+    S.set("rebound_spin_rad_s", r.rebound_spin_rad_s);
+    S.set("normal_speed_in_m_per_s", r.normal_speed_in_m_per_s);
+    S.set("tangential_velocity_in_m_per_s", r.tangential_velocity_in_m_per_s);
+    S.set("tangential_velocity_out_m_per_s", r.tangential_velocity_out_m_per_s);
+    S.set("restitution_normal_mean_frame", r.restitution_normal_mid);
+    S.set("tangential_velocity_out_mean_frame_m_per_s", r.tangential_velocity_out_mid_m_per_s);
+    S.set("normal_turn_deg", r.normal_turn_deg);
+  } else if (probe_on) {
+    S.set("impact_complete", probe.started() ? "in contact at the end" : "no contact");
+  }
+}
+
+/// Warns of the grains that left the domain (the first 20 ids).
+void warn_lost_grains(Log& log, const System& s) {
+  if (s.lost_count > 0) {
+    std::string ids;
+    for (std::size_t k = 0; k < s.lost_ids.size() && k < 20; ++k) {
+      if (k) ids += ' ';
+      ids += std::to_string(s.lost_ids[k]);
+    }
+    log.warn(std::to_string(s.lost_count) + " grains left the domain (ids " + ids +
+             (s.lost_ids.size() > 20 ? " ..." : "") + "); frozen and excluded");
+  }
+}
+
 void run_particles(RunContext& ctx) {
   const Case& cfg = ctx.cfg;
   auto sys = build_system(cfg);
@@ -122,24 +219,7 @@ void run_particles(RunContext& ctx) {
   Progress prog(ctx.log, "granular", t_end, n_total);
   const auto t0 = std::chrono::steady_clock::now();
   const std::int64_t start_step = s.steps;
-  while (s.steps < n_total) {
-    if (probe_on) probe.before_step(s);
-    s.step();
-    if (probe_on) probe.after_step(s);
-    if (ckpt > 0 && s.steps % ckpt == 0) {
-      ScopedTimer t(ctx.timers, "output");
-      s.save(ctx.path("checkpoint.bin"));
-    }
-    if (s.steps % 1000 == 0 || s.steps == n_total) {
-      const Energies e = s.energies();
-      if (!std::isfinite(e.mechanical()) || !std::isfinite(e.dissipated.total()))
-        throw RunRefused("non-finite state at t = " + fmt(s.t_s) + " s (step " +
-                         std::to_string(s.steps) + "): dt = " + fmt(sr.dt_s / sr.rayleigh_time_s) +
-                         " T_R is above the stability limit of this contact; lower "
-                         "granular.dt_rayleigh_fraction");
-      prog.update(s.steps, s.t_s);
-    }
-  }
+  step_to_end(ctx, s, sr, n_total, ckpt, probe_on, probe, prog);
   prog.finish(s.steps, s.t_s);
   const double wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -150,66 +230,9 @@ void run_particles(RunContext& ctx) {
   {
     ScopedTimer t(ctx.timers, "output");
     if (cfg.boolean("granular.write_checkpoint")) s.save(ctx.path("checkpoint.bin"));
-    const Energies e = s.energies();
-    auto& S = ctx.summary;
-    S.set("n_particles", s.p.size());
-    S.set("model", s.prm.model);
-    S.set("steps", s.steps);
-    S.set("time_s", s.t_s);
-    S.set("dt_s", sr.dt_s);
-    S.set("rayleigh_time_s", sr.rayleigh_time_s);
-    S.set("dt_over_rayleigh_time", sr.dt_s / sr.rayleigh_time_s);
-    if (std::isfinite(sr.hertz_time_s)) S.set("hertz_time_s", sr.hertz_time_s);
-    S.set("max_impact_speed_m_per_s", sr.max_impact_speed_m_per_s);
-    S.set("neighbour_rebuilds", s.rebuilds);
-    S.set("dangerous_builds", s.dangerous_builds);
-    S.set("lost_particles", s.lost_count);
-    S.set("energy_tracking", s.prm.energy_tracking);
-    S.set("kinetic_energy_J", e.kinetic);
-    S.set("rotational_energy_J", e.rotational);
-    S.set("gravitational_energy_J", e.gravitational);
-    if (e.exact && e0.exact) {  // (else not known: granular.energy_tracking = false)
-      S.set("elastic_energy_J", e.elastic);
-      S.set("dissipated_normal_damping_J", e.dissipated.normal_damping);
-      S.set("dissipated_tangential_damping_J", e.dissipated.tangential_damping);
-      S.set("dissipated_sliding_J", e.dissipated.sliding);
-      S.set("dissipated_rolling_J", e.dissipated.rolling);
-      S.set("dissipated_cohesion_J", e.dissipated.cohesion);
-      S.set("dissipated_stiffness_change_J", e.dissipated.stiffness_change);
-      S.set("energy_balance_error_J",
-            e.mechanical() + e.dissipated.total() - e0.mechanical() - e0.dissipated.total());
-    }
-    S.set("contacts_at_end", s.n_contacts());
-    const double ps = static_cast<double>(s.p.size()) * static_cast<double>(s.steps - start_step);
-    if (wall_s > 0) S.set("particle_steps_per_s", ps / wall_s);
-    if (probe_on && probe.result().complete) {
-      const ImpactResult& r = probe.result();
-      S.set("max_normal_force_N", r.max_normal_force_N);
-      S.set("max_overlap_m", r.max_overlap_m);
-      S.set("contact_duration_s", r.contact_duration_s);
-      S.set("restitution_normal", r.restitution_normal);
-      S.set("incident_angle_deg", r.incident_angle_deg);
-      S.set("rebound_angle_deg", r.rebound_angle_deg);
-      S.set("rebound_angular_velocity_rad_s", r.rebound_angular_velocity_rad_s);
-      S.set("rebound_spin_rad_s", r.rebound_spin_rad_s);
-      S.set("normal_speed_in_m_per_s", r.normal_speed_in_m_per_s);
-      S.set("tangential_velocity_in_m_per_s", r.tangential_velocity_in_m_per_s);
-      S.set("tangential_velocity_out_m_per_s", r.tangential_velocity_out_m_per_s);
-      S.set("restitution_normal_mean_frame", r.restitution_normal_mid);
-      S.set("tangential_velocity_out_mean_frame_m_per_s", r.tangential_velocity_out_mid_m_per_s);
-      S.set("normal_turn_deg", r.normal_turn_deg);
-    } else if (probe_on) {
-      S.set("impact_complete", probe.started() ? "in contact at the end" : "no contact");
-    }
-    if (s.lost_count > 0) {
-      std::string ids;
-      for (std::size_t k = 0; k < s.lost_ids.size() && k < 20; ++k) {
-        if (k) ids += ' ';
-        ids += std::to_string(s.lost_ids[k]);
-      }
-      ctx.log.warn(std::to_string(s.lost_count) + " grains left the domain (ids " + ids +
-                   (s.lost_ids.size() > 20 ? " ..." : "") + "); frozen and excluded");
-    }
+    summarize_run(ctx.summary, s, sr, e0, wall_s, start_step);
+    summarize_impact(ctx.summary, probe_on, probe);
+    warn_lost_grains(ctx.log, s);
     if (cfg.boolean("granular.write_particles")) {
       std::vector<double> x, v, w, r;
       std::vector<std::int64_t> id;
@@ -458,7 +481,6 @@ void converge_particles(RunContext& ctx) {
 }
 
 }  // namespace
-
 
 void register_module(Registry& r) {
   Schema& s = r.schema();
