@@ -154,7 +154,8 @@ void run_particles(RunContext& ctx) {
     auto& S = ctx.summary;
     S.set("n_particles", s.p.size());
     S.set("model", s.prm.model);
-    S.set("steps", s.steps);
+    S.set("steps", s.steps);                    // the clock (a restart counts on)
+    S.set("time_steps", s.steps - start_step);  // the steps this run took
     S.set("time_s", s.t_s);
     S.set("dt_s", sr.dt_s);
     S.set("rayleigh_time_s", sr.rayleigh_time_s);
@@ -458,7 +459,6 @@ void converge_particles(RunContext& ctx) {
 }
 
 }  // namespace
-
 
 void register_module(Registry& r) {
   Schema& s = r.schema();

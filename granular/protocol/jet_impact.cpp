@@ -125,7 +125,7 @@ struct JetProtocol::Impl::ImpactSampler {
     ScopedTimerOpt t(M.timers, "snapshots");
     relative(S.t_s);
     const std::size_t n = S.p.size();
-    std::vector<double> X(3 * n), V(3 * n), F(3 * n), FM(n);
+    std::vector<double> X(3 * n), V(3 * n), F(3 * n), FM(n), RAD(n);
     std::vector<std::int64_t> ID(n);
     const Vec3 vw = M.tube_sched->velocity(S.t_s);
     for (std::size_t i = 0; i < n; ++i) {
@@ -135,6 +135,7 @@ struct JetProtocol::Impl::ImpactSampler {
       V[3 * i] = v.x, V[3 * i + 1] = v.y, V[3 * i + 2] = v.z;
       F[3 * i] = f.x, F[3 * i + 1] = f.y, F[3 * i + 2] = f.z;
       FM[i] = fmag[i];
+      RAD[i] = S.p.r_m[i];
       ID[i] = static_cast<std::int64_t>(S.p.id[i]);
     }
     std::ostringstream nm;
@@ -144,6 +145,7 @@ struct JetProtocol::Impl::ImpactSampler {
     h5.write("/velocity_m_per_s", V, 3);
     h5.write("/contact_force_N", F, 3);
     h5.write("/contact_force_magnitude_N", FM, 1);
+    h5.write("/radius_m", RAD, 1);
     h5.write("/id", ID, 1);
     h5.attribute("time_s", static_cast<double>(k) * S.prm.dt_s);
     h5.commit();
@@ -157,6 +159,7 @@ struct JetProtocol::Impl::ImpactSampler {
         {"velocity_m_per_s", nm.str() + ":/velocity_m_per_s", n, 3, false},
         {"contact_force_N", nm.str() + ":/contact_force_N", n, 3, false},
         {"contact_force_magnitude_N", nm.str() + ":/contact_force_magnitude_N", n, 1, false},
+        {"radius_m", nm.str() + ":/radius_m", n, 1, false},
         {"id", nm.str() + ":/id", n, 1, false, true}};
     xdmf.add(g);
     xdmf.write(M.outdir / "grains.xdmf");
@@ -309,7 +312,11 @@ JetResults JetProtocol::Impl::results() {
   res.bed_mean_vz_end_m_per_s = mm > 0 ? mv / mm : 0.0;
   derive_jet_observables(res, cfg, cfg.impact_time_s(), log);
   res.lost = S.lost_count;
-  res.steps_total = S.steps;
+  // the steps of the stages this run ran (a run from a checkpoint leaves out the stages the
+  // checkpoint had done, `restored:...`); S.steps is the clock, restarted at each change of dt
+  res.steps_total = 0;
+  for (const StageRecord& rec : records)
+    if (rec.ended_by.rfind("restored:", 0) != 0) res.steps_total += rec.steps;
   res.carved = carved;
   res.press_jammed = press_jammed;
   res.stages = records;

@@ -66,11 +66,10 @@ void JetProtocol::Impl::stage(const std::string& name, Stage body) {
   const auto& names = stage_names();
   const auto k = std::find(names.begin(), names.end(), name) - names.begin() + 1;
   if (stages_done >= k) return;  // done before the checkpoint this run started from
-  StageRecord rec = (this->*body)();
+  records.push_back((this->*body)());
   ++stages_done;
-  checkpoint(*sys, rec);
-  records.push_back(rec);
-  if (on_stage) on_stage(rec.name, *sys);
+  checkpoint(*sys, records.back());  // its sidecar holds every record, this stage's too
+  if (on_stage) on_stage(records.back().name, *sys);
 }
 
 void JetProtocol::Impl::restore(const std::string& restart) {

@@ -1,13 +1,17 @@
 // The granular.jet run kind through the focusjet binary on a tiny bed: the summary's matched-window
 // and missing-observable keys, the refusals of a DEM step above the stable limit, of a second
-// impact from an impact-stage checkpoint and of a fill that cannot fit below the rim.
+// impact from an impact-stage checkpoint and of a fill that cannot fit below the rim (by check
+// and run alike), time_steps against the stage steps, the radius in the grain snapshots.
 #include <gtest/gtest.h>
 
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "analysis/h5read.hpp"
 #include "tests/support/run_binary.hpp"
 
 using fj::test::run_focusjet;
@@ -37,15 +41,37 @@ nlohmann::json summary(const fs::path& dir) {
   return nlohmann::json::parse(in);
 }
 
+/// The sum of a summary's stage_<name>_steps: of every stage, or (skip_restored) of the stages
+/// this run ran, leaving out those a checkpoint had done (ended_by "restored:...").
+std::int64_t stage_steps(const nlohmann::json& j, bool skip_restored) {
+  std::int64_t n = 0;
+  for (const char* st : {"settle", "meniscus", "relax", "withdraw", "impact"}) {
+    const std::string by = j.at(std::string("stage_") + st + "_ended_by");
+    if (skip_restored && by.rfind("restored:", 0) == 0) continue;
+    n += j.at(std::string("stage_") + st + "_steps").get<std::int64_t>();
+  }
+  return n;
+}
+
 }  // namespace
 
 TEST(JetCli, SummaryHasTheMatchedWindowAndARefusedSecondImpact) {
   const auto dir = scratch_dir("jet_cli");
-  const auto r = run_focusjet("-q --threads 1 run " + jet_ci() + tiny_sets() + " -o " +
-                              (dir / "run").string());
+  const auto r =
+      run_focusjet("-q --threads 1 run " + jet_ci() + tiny_sets() +
+                   " --set granular_jet.snapshot_interval_s=3e-5 -o " + (dir / "run").string());
   ASSERT_EQ(r.code, 0) << r.err;
   const auto j = summary(dir / "run");
   EXPECT_EQ(j.at("status"), "ok");
+  EXPECT_EQ(j.at("time_steps").get<std::int64_t>(), stage_steps(j, false));
+  // the grain snapshots carry the radius, declared in grains.xdmf
+  const auto rad = fj::analysis::h5_read(dir / "run" / "grains_00000.h5", "/radius_m");
+  EXPECT_EQ(rad.rows, j.at("n_particles").get<std::size_t>());
+  for (double v : rad.data) EXPECT_DOUBLE_EQ(v, 22.5e-6);
+  std::ifstream xin(dir / "run" / "grains.xdmf");
+  const std::string xdmf{std::istreambuf_iterator<char>(xin), {}};
+  EXPECT_NE(xdmf.find("Name=\"radius_m\""), std::string::npos) << xdmf;
+  EXPECT_NE(xdmf.find("grains_00000.h5:/radius_m"), std::string::npos) << xdmf;
   EXPECT_NEAR(j.at("matched_window_s").get<double>(), 2.3667e-3 * 0.36e-3 / 14.2e-3, 1e-12);
   EXPECT_TRUE(j.at("vjet_over_U0_matched").is_number());
   EXPECT_TRUE(j.at("prestop_rms_speed_over_U0").is_number());
@@ -71,7 +97,29 @@ TEST(JetCli, SummaryHasTheMatchedWindowAndARefusedSecondImpact) {
                                  (dir / "run" / "checkpoints" / "withdraw.restart").string() +
                                  " -o " + (dir / "prep").string());
   EXPECT_EQ(prep.code, 0) << prep.err;
-  EXPECT_EQ(summary(dir / "prep").at("vjet_over_U0_matched"), j.at("vjet_over_U0_matched"));
+  const auto p = summary(dir / "prep");
+  EXPECT_EQ(p.at("vjet_over_U0_matched"), j.at("vjet_over_U0_matched"));
+  // from the prepared bed this run ran the impact only: time_steps counts that stage alone
+  EXPECT_EQ(p.at("stage_relax_ended_by").get<std::string>().rfind("restored:", 0), 0u);
+  EXPECT_EQ(p.at("time_steps").get<std::int64_t>(), stage_steps(p, true));
+  EXPECT_EQ(p.at("time_steps"), p.at("stage_impact_steps"));
+}
+
+TEST(JetCli, CheckRefusesWhatRunRefusesWithTheSameMessage) {
+  // a million grains in the CI tube, and a lattice taller than the tube that cannot fit below its
+  // rim even at random close packing: check and run give the same exit code and message
+  for (const std::string& sets : {std::string(" --set granular.n_particles=1000000"),
+                                  tiny_sets() + " --set granular_jet.tube_length_m=2e-4"}) {
+    SCOPED_TRACE(sets);
+    const auto dir = scratch_dir("jet_cli_same");
+    const auto c = run_focusjet("check " + jet_ci() + sets);
+    const auto r = run_focusjet("-q --threads 1 run " + jet_ci() + sets + " -o " + dir.string());
+    EXPECT_NE(c.code, 0) << c.out << c.err;
+    EXPECT_EQ(c.code, r.code) << c.err << r.err;
+    EXPECT_EQ(c.err, r.err);
+    EXPECT_NE(r.err.find("random close packing"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(dir / "checkpoints"));
+  }
 }
 
 TEST(JetCli, DemStepAboveTheStableLimitIsRefused) {
