@@ -83,15 +83,21 @@ def window_note(r):
     return ""
 
 
+def reported(r):
+    """A run the figures show: ok, or incomplete (stopped before its window with a stated reason,
+    e.g. a liquid jet that pinched off; its window is noted beside it)."""
+    return r["status"] in ("ok", "incomplete")
+
+
 def liquid_points(rows):
     """(medium label, H, L, V_jet/U0 matched, run, note) of every liquid point: the impulsive runs,
     the cavitating runs, and the incompressible twins the cavitating runs carry where no impulsive
     run was planned at the same point."""
     out = []
     imp = {(r["fill_height_m"], r["drop_height_m"]) for r in rows
-           if r["medium"] == "liquid" and r["status"] == "ok"}
+           if r["medium"] == "liquid" and reported(r)}
     for r in rows:
-        if r["status"] != "ok" or r["medium"] not in ("liquid", "liquid_cavitation"):
+        if not reported(r) or r["medium"] not in ("liquid", "liquid_cavitation"):
             continue
         H, L = fnum(r["drop_height_m"]), fnum(r["fill_height_m"])
         if vjet_matched(r) is not None:
@@ -177,7 +183,7 @@ def tip_history(run_dir, medium):
 
 def fig_tip_history(study, rows, out, captions):
     """Tip velocity (tube frame) / U0 against t U0 / R_T, both media, at the first H."""
-    Hs = sorted({fnum(r["drop_height_m"]) for r in rows if r["status"] == "ok"
+    Hs = sorted({fnum(r["drop_height_m"]) for r in rows if reported(r)
                  and r["medium"] in ("liquid", "granular")})
     if not Hs:
         return
@@ -186,7 +192,7 @@ def fig_tip_history(study, rows, out, captions):
     srcs = []
     colours = {}
     for r in sorted(rows, key=lambda r: fnum(r["fill_height_m"])):
-        if (r["status"] != "ok" or fnum(r["drop_height_m"]) != H or r["medium"] not in
+        if (not reported(r) or fnum(r["drop_height_m"]) != H or r["medium"] not in
                 ("liquid", "granular") or r["repeat"] not in ("0", "0.0")):
             continue
         h = tip_history(os.path.join(study, "runs", r["run"]), r["medium"])
@@ -356,7 +362,7 @@ def fig8(study, rows, out, captions):
 
 
 def fig_liquid_ca(rows, out, captions):
-    pts = [r for r in rows if r["medium"] in ("liquid", "liquid_cavitation") and r["status"] == "ok"
+    pts = [r for r in rows if r["medium"] in ("liquid", "liquid_cavitation") and reported(r)
            and fnum(r["vjet_over_U0"]) is not None]
     if not pts:
         return
@@ -457,8 +463,8 @@ def sequence_ms(study):
 def sequence_rows(rows, medium):
     """The dedicated sequence runs of `medium` (comparison.sequence_*) when the study has them,
     otherwise the study's own runs of that medium (their frames end with the V_jet window)."""
-    seq = [r for r in rows if r["medium"] == medium + "_sequence" and r["status"] == "ok"]
-    own = [r for r in rows if r["medium"] == medium and r["status"] == "ok"]
+    seq = [r for r in rows if r["medium"] == medium + "_sequence" and reported(r)]
+    own = [r for r in rows if r["medium"] == medium and reported(r)]
     runs = seq if seq else own
     runs.sort(key=lambda r: (fnum(r["fill_height_m"]), fnum(r["drop_height_m"])))
     return runs, bool(seq)
@@ -794,7 +800,7 @@ def claim_grain_size(gra, gate):
 
 def claim_liquid_rise(rows):
     c = "liquid rise past ~60 mm with Ca < 1"
-    cav = [r for r in rows if r["medium"] == "liquid_cavitation" and r["status"] == "ok"
+    cav = [r for r in rows if r["medium"] == "liquid_cavitation" and reported(r)
            and vjet_matched(r) is not None]
     if not cav:
         return (c, "no cavitating liquid run", "n/a")

@@ -340,6 +340,7 @@ int run_with(const fs::path& case_file, const GlobalOptions& opt, bool converge)
     status = "incomplete";
     reason = one_line(e.what());
     code = kRefused;
+    ctx.summary.set("output_failed", true);  // a batch runs it again (common/batch.hpp)
   } catch (const std::exception& e) {
     status = "internal_error";
     reason = one_line(e.what());

@@ -228,6 +228,7 @@ void run_sweep(RunContext& ctx) {
   ctx.summary.set("sweep_runs_reused", reused);
   ctx.summary.set("sweep_runs_run", ran);
   ctx.summary.set("sweep_runs_failed", failed);
+  ctx.summary.set("sweep_runs_incomplete", cnt.incomplete);  // results, reported as such
   ctx.log.info("sweep: " + std::to_string(pts.size()) + " runs (" + std::to_string(reused) +
                " reused, " + std::to_string(ran) + " run, " + std::to_string(failed) +
                " failed) -> " + ctx.path("sweep.csv").string());

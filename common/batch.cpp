@@ -55,17 +55,37 @@ int run_child(const BatchJob& j, int threads) {
   return WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
 }
 
-}  // namespace
-
-bool finished_ok(const fs::path& dir, nlohmann::json& out) {
+/// Reads dir/summary.json into `out` (cleared when it is missing or unreadable).
+bool read_summary(const fs::path& dir, nlohmann::json& out) {
+  out = nlohmann::json();
   std::ifstream in(dir / "summary.json");
   if (!in) return false;
   try {
     in >> out;
   } catch (...) {
+    out = nlohmann::json();
     return false;
   }
-  return out.value("status", "") == "ok";
+  return out.is_object();
+}
+
+}  // namespace
+
+bool summary_finished(const nlohmann::json& summary) {
+  if (!summary.is_object()) return false;
+  const std::string st = summary.value("status", "");
+  return st == "ok" || (st == "incomplete" && !summary.value("output_failed", false));
+}
+
+std::string classify_run(int exit_code, const nlohmann::json& summary) {
+  const std::string st = summary.is_object() ? summary.value("status", "") : "";
+  if (exit_code == 0 && st == "ok") return "ok";
+  if (exit_code == 3 && st == "incomplete" && summary_finished(summary)) return "incomplete";
+  return "failed (exit " + std::to_string(exit_code) + ")";
+}
+
+bool finished_ok(const fs::path& dir, nlohmann::json& out) {
+  return read_summary(dir, out) && out.value("status", "") == "ok";
 }
 
 std::string job_case_hash(const BatchJob& j, const Schema& schema) {
@@ -88,14 +108,15 @@ std::vector<BatchResult> run_batch(const std::vector<BatchJob>& jobs, int thread
   // Every rank decides what is left to do from the same state of the disk.
   std::vector<std::size_t> todo;
   for (std::size_t i = 0; i < jobs.size(); ++i) {
-    if (!finished_ok(jobs[i].dir, res[i].summary)) {
+    if (!read_summary(jobs[i].dir, res[i].summary) || !summary_finished(res[i].summary)) {
       todo.push_back(i);
       continue;
     }
     const std::string had = res[i].summary.value("case_hash", std::string("none")),
                       now = job_case_hash(jobs[i], *ctx.cfg.schema);
     if (had == now) {
-      res[i].status = "reused";
+      res[i].reused = true;
+      res[i].status = res[i].summary.value("status", "") == "ok" ? "reused" : "incomplete";
       continue;
     }
     if (rank == 0)
@@ -120,27 +141,35 @@ std::vector<BatchResult> run_batch(const std::vector<BatchJob>& jobs, int thread
       ctx.log.info("run " + jobs[i].name + " -> " + jobs[i].dir.string());
       codes[i] = run_child(jobs[i], threads) + 1;
     }
-    if (codes[i] != 1)
-      ctx.log.warn("run " + jobs[i].name + " failed with exit code " +
-                   std::to_string(codes[i] - 1) + "; see " + (jobs[i].dir / "log.txt").string());
+    if (codes[i] != 1) {
+      nlohmann::json s;
+      read_summary(jobs[i].dir, s);
+      if (classify_run(static_cast<int>(codes[i] - 1), s) == "incomplete")
+        ctx.log.warn("run " + jobs[i].name + " is incomplete (" + s.value("error", "") +
+                     "); reported with its status");
+      else
+        ctx.log.warn("run " + jobs[i].name + " failed with exit code " +
+                     std::to_string(codes[i] - 1) + "; see " + (jobs[i].dir / "log.txt").string());
+    }
     prog.update(++done, 0.0);
   }
   prog.finish(mine, 0.0);
   codes = par::allreduce_sum(codes);  // also the barrier: every rank has finished its share
   BatchCounts c;
   for (std::size_t i = 0; i < jobs.size(); ++i) {
-    if (res[i].status == "reused") {
+    if (res[i].reused) {
       ++c.reused;
+      if (res[i].status == "incomplete") ++c.incomplete;
       continue;
     }
     ++c.ran;
-    const int code = static_cast<int>(codes[i] - 1);
-    if (code == 0 && finished_ok(jobs[i].dir, res[i].summary)) {
-      res[i].status = "ok";
-    } else {
-      ++c.failed;
-      res[i].status = "failed (exit " + std::to_string(code) + ")";
-    }
+    // the summary this run wrote (one left by another case's run is not its result)
+    if (read_summary(jobs[i].dir, res[i].summary) &&
+        res[i].summary.value("case_hash", std::string()) != job_case_hash(jobs[i], *ctx.cfg.schema))
+      res[i].summary = nlohmann::json();
+    res[i].status = classify_run(static_cast<int>(codes[i] - 1), res[i].summary);
+    if (res[i].status == "incomplete") ++c.incomplete;
+    if (!res[i].finished()) ++c.failed;
   }
   if (counts) *counts = c;
   return res;

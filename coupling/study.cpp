@@ -572,6 +572,7 @@ std::vector<BatchResult> run_study(const std::vector<StudyJob>& jobs,
     n.reused += pn.reused;
     n.ran += pn.ran;
     n.failed += pn.failed;
+    n.incomplete += pn.incomplete;
   }
   return res;
 }

@@ -97,6 +97,7 @@ void run_comparison(RunContext& ctx, const Registry& reg) {
   ctx.summary.set("comparison_runs_reused", n.reused);
   ctx.summary.set("comparison_runs_run", n.ran);
   ctx.summary.set("comparison_runs_failed", n.failed);
+  ctx.summary.set("comparison_runs_incomplete", n.incomplete);  // results, reported as such
   ctx.log.info("comparison: " + std::to_string(jobs.size()) + " runs (" + std::to_string(n.reused) +
                " reused, " + std::to_string(n.ran) + " run, " + std::to_string(n.failed) +
                " failed) -> " + ctx.path("comparison.csv").string());

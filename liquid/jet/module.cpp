@@ -326,7 +326,6 @@ void run(RunContext& ctx) {
          << h.u_tip_m_per_s / p.U0_m_per_s << "," << h.t_s * p.U0_m_per_s / p.R_m << "\n";
   });
   const double U0 = p.U0_m_per_s;
-  const double tt = r.t_end_s > 0 ? r.t_end_s : p.t_end_s;
   const double vjet = r.t_end_s > 0 ? r.L_jet_m / r.t_end_s : 0.0;
   ctx.summary.set("U0_m_per_s", U0);
   ctx.summary.set("vjet_over_U0", vjet / U0);
@@ -341,7 +340,7 @@ void run(RunContext& ctx) {
                   r.history.empty() ? 0.0 : r.history.back().u_tip_m_per_s / U0);
   ctx.summary.set("jet_length_m", r.L_jet_m);
   ctx.summary.set("meniscus_depth_m", r.z_cl_m - r.z_apex0_m);
-  ctx.summary.set("t_end_s", tt);
+  ctx.summary.set("t_end_s", r.t_end_s);  // the window reached
   ctx.summary.set("measurement_time_s", p.t_end_s);
   ctx.summary.set("reached_measurement_time", r.reached);
   ctx.summary.set("stop_reason", r.stop_reason);
@@ -358,13 +357,17 @@ void run(RunContext& ctx) {
                std::to_string(r.steps) + " steps");
   ctx.log.info("apex jump f = " + fmt(r.apex_jump_over_U0) + ", V_jet/U0 = " + fmt(vjet / U0) +
                " (tube frame), tip max " + fmt(r.tip_velocity_max_m_per_s / U0));
-  if (!r.reached) {
-    const std::string why = "jet stopped before the measurement time: " + r.stop_reason;
-    if (r.stop_reason.rfind("time_step_collapse", 0) == 0 ||
-        r.stop_reason.rfind("step_limit", 0) == 0)
-      throw RunIncomplete(why);  // a numerical stop: V_jet is not measured
-    ctx.log.warn(why);
-  }
+  // V_jet is asked for over jet.measurement_time_s: a run that stopped before it (a drop pinching
+  // off at the tip, a surface or time step that could not be followed) has it only over the
+  // window reached; its summary says so (t_end_s, stop_reason), the status is incomplete
+  if (!r.reached)
+    throw RunIncomplete(
+        "the jet stopped at t = " + fmt(r.t_end_s) +
+        " s, before jet.measurement_time_s = " + fmt(p.t_end_s) + " s: " + r.stop_reason +
+        (r.stop_reason.rfind("pinch_off", 0) == 0
+             ? " (a drop pinches off at the tip; the single surface cannot follow it)"
+             : "") +
+        "; V_jet/U0 = " + fmt(vjet / U0) + " is over the window reached, t_end_s");
 }
 
 /// `focusjet converge` on a liquid.jet case (issue 4, item 5): the impulsive-stop jet at the
@@ -571,7 +574,12 @@ void register_module(Registry& r) {
     return v;
   };
   run_kind.run = [](RunContext& ctx) {
-    run(ctx);
+    try {
+      run(ctx);
+    } catch (const RunIncomplete&) {
+      cav::write_check(ctx);  // an early stop keeps the whole summary
+      throw;
+    }
     cav::write_check(ctx);
   };
   run_kind.converge = converge_jet;

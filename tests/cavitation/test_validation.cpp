@@ -60,7 +60,10 @@ Coupled run_coupled(double H, double L, double rho) {
                     std::to_string(static_cast<int>(L * 1e3)));
   std::filesystem::create_directories(dir);
   fj::RunContext ctx(c, dir, 1, true);
-  r->run(ctx);
+  try {
+    r->run(ctx);
+  } catch (const fj::RunIncomplete&) {  // an early stop: its summary has the window reached
+  }
   const auto& j = ctx.summary.json();
   Coupled o;
   const fj::cav::CavitationCheck k = fj::cav::cavitation_check(c);

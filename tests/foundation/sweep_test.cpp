@@ -9,6 +9,9 @@
 #include <random>
 #include <thread>
 
+#include <nlohmann/json.hpp>
+
+#include "common/batch.hpp"
 #include "tests/support/run_binary.hpp"
 
 namespace {
@@ -114,3 +117,74 @@ TEST(Sweep, AChangedCaseIsRunAgainNotReused) {
 }
 
 }  // namespace
+
+namespace {
+
+/// A liquid jet of the smoke size over 1 ms (cases/liquid/jet.toml shrunk), written to `file`.
+void write_small_liquid_jet(const fs::path& file) {
+  std::ofstream out(file);
+  out << "[run]\nkind = \"liquid.jet\"\n"
+         "[scene]\ntube_inner_diameter_m = 14.2e-3\nfill_height_m = 40e-3\ndrop_height_m = 30e-3\n"
+         "[liquid]\ncontact_angle_deg = 0.0\ndensity_kg_per_m3 = 820.0\n"
+         "surface_tension_N_per_m = 20.1e-3\n"
+         "[jet]\nmeasurement_time_s = 1e-3\nsurface_elements = 24\nwall_spacing_over_R = 0.2\n"
+         "output_interval_s = 0\nvelocity_grid_r_cells = 0\n";
+}
+
+}  // namespace
+
+TEST(BatchResult, AnIncompleteRunWithItsSummaryIsAResultNotAFailure) {
+  const nlohmann::json ok = {{"status", "ok"}}, inc = {{"status", "incomplete"}},
+                       disk = {{"status", "incomplete"}, {"output_failed", true}},
+                       refused = {{"status", "refused"}}, intr = {{"status", "interrupted"}};
+  EXPECT_EQ(fj::classify_run(0, ok), "ok");
+  EXPECT_EQ(fj::classify_run(3, inc), "incomplete");
+  EXPECT_EQ(fj::classify_run(3, disk), "failed (exit 3)");  // a failed write runs again
+  EXPECT_EQ(fj::classify_run(3, refused), "failed (exit 3)");
+  EXPECT_EQ(fj::classify_run(3, nlohmann::json()), "failed (exit 3)");
+  EXPECT_EQ(fj::classify_run(1, inc), "failed (exit 1)");
+  EXPECT_EQ(fj::classify_run(2, ok), "failed (exit 2)");
+  EXPECT_TRUE(fj::summary_finished(ok));
+  EXPECT_TRUE(fj::summary_finished(inc));
+  for (const auto& s : {disk, refused, intr, nlohmann::json()})
+    EXPECT_FALSE(fj::summary_finished(s)) << s.dump();
+  fj::BatchResult r;
+  r.status = "incomplete";
+  EXPECT_TRUE(r.finished());
+  EXPECT_FALSE(r.ok());
+}
+
+TEST(Sweep, ALiquidJetThatStopsEarlyIsReportedIncompleteAndReused) {
+  const auto dir = fj::test::scratch_dir("sweep_incomplete");
+  write_small_liquid_jet(dir / "jet.toml");
+  {
+    // jet.max_markers = 10: the 25 markers of the initial surface stop the jet at once
+    // (lost_mesh_quality); 1500 (the default) reaches the measurement time
+    std::ofstream out(dir / "sweep.toml");
+    out << "[run]\nkind = \"sweep\"\n[sweep]\ncase = \"jet.toml\"\n"
+           "repeat_key = \"jet.surface_elements\"\nseed0 = 24\n"
+           "[[sweep.axis]]\nkey = \"jet.max_markers\"\nvalues = [10, 1500]\n";
+  }
+  const std::string cmd =
+      "-q --threads 1 sweep " + (dir / "sweep.toml").string() + " -o " + (dir / "out").string();
+  const auto r = run_focusjet(cmd);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string table = read_file(dir / "out" / "sweep.csv");
+  EXPECT_NE(table.find(",incomplete,"), std::string::npos) << table;
+  EXPECT_NE(table.find(",ok,"), std::string::npos) << table;
+  std::string early;
+  for (const auto& e : fs::directory_iterator(dir / "out" / "points")) {
+    const std::string s = read_file(e.path() / "summary.json");
+    if (s.find("\"status\": \"incomplete\"") != std::string::npos) early = s;
+  }
+  EXPECT_NE(early.find("lost_mesh_quality"), std::string::npos) << early;
+  ASSERT_FALSE(early.empty());
+  EXPECT_LT(nlohmann::json::parse(early).at("t_end_s").get<double>(), 1e-3) << early;  // reached
+  // run again into the same directory: both runs are reused, the table is the same
+  const auto again = run_focusjet(cmd);
+  ASSERT_EQ(again.code, 0) << again.err;
+  EXPECT_EQ(read_file(dir / "out" / "sweep.csv"), table);
+  EXPECT_NE(read_file(dir / "out" / "summary.json").find("\"sweep_runs_reused\": 2"),
+            std::string::npos)
+      << read_file(dir / "out" / "summary.json");
+}
