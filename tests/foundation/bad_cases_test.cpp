@@ -189,8 +189,10 @@ TEST(CommandLine, KeysIsOneMarkdownTableWithTableArrayEntries) {
 TEST(PhysicalChecks, CheckRefusesWhatRunRefuses) {
   // A grain count inside the schema's range whose run cannot fit in memory: both refuse (exit 3)
   // at once, naming the memory, instead of dying of std::bad_alloc.
+  // (a tube tall enough for them: the rim check of a shorter one refuses them first, exit 2)
   const std::string big =
-      source_path("cases/granular/jet_ci.toml") + " --set granular.n_particles=100000000";
+      source_path("cases/granular/jet_ci.toml") +
+      " --set granular.n_particles=100000000 --set granular_jet.tube_length_m=100";
   const auto dir = fj::test::scratch_dir("too_big");
   for (const std::string& cmd : {"check " + big, "run -q -o " + dir.string() + " " + big}) {
     const auto r = run_focusjet(cmd);
