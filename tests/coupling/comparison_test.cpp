@@ -1,12 +1,15 @@
 // The comparison study (run.kind = "comparison", apps/comparison.hpp): killed at random points and
 // started again it finishes with exactly the tables of an uninterrupted study; 2 MPI ranks give
-// the tables of 1; bad input is refused before any run; `focusjet figures` draws from it.
+// the tables of 1; bad input is refused before any run; liquid runs that stop early are reported incomplete and the
+// study finishes; `focusjet figures` draws from it.
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <fstream>
 #include <random>
+#include <sstream>
 #include <thread>
 
 #include "tests/support/run_binary.hpp"
@@ -199,3 +202,44 @@ TEST(Figures, TinyStudyGivesTheFiguresAndTheReport) {
 }
 
 }  // namespace
+
+TEST(Comparison, LiquidRunsThatStopEarlyAreReportedIncompleteAndTheStudyFinishes) {
+  // comparison_tiny's liquid runs alone (one fill height), with jet.max_markers = 10: every jet
+  // stops at once (lost_mesh_quality), status incomplete with its window; the study reports them
+  // and finishes, and a second run into its directory reuses them
+  const auto dir = fj::test::scratch_dir("comparison_incomplete");
+  {
+    std::istringstream in(read_file(kCase));
+    std::ofstream out(dir / "study.toml");
+    for (std::string line; std::getline(in, line);) {
+      if (line.rfind("field_case", 0) == 0 || line.rfind("granular_case", 0) == 0) continue;
+      if (line.rfind("fill_heights_m", 0) == 0) line = "fill_heights_m = [0.025]";
+      if (line.rfind("liquid_case", 0) == 0)
+        line = "liquid_case = \"" + source_path("cases/liquid/jet.toml") + "\"";
+      out << line << "\n";
+    }
+    out << "\n[[comparison.set]]\nmedium = \"liquid\"\nkey = \"jet.max_markers\"\n"
+           "value = \"10\"\n";
+  }
+  const std::string cmd =
+      "-q --threads 1 run " + (dir / "study.toml").string() + " -o " + (dir / "out").string();
+  const auto r = run_focusjet(cmd);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string table = read_file(dir / "out" / "comparison.csv");
+  for (const char* run : {"liquid_LG25_H30", "liquid_LG25_H70"}) {
+    const auto at = table.find(std::string("\n") + run + ",");
+    ASSERT_NE(at, std::string::npos) << run << "\n" << table;
+    const std::string row = table.substr(at + 1, table.find('\n', at + 1) - at - 1);
+    EXPECT_NE(row.find(",incomplete,"), std::string::npos) << row;
+  }
+  EXPECT_EQ(table.find("failed"), std::string::npos) << table;
+  const std::string s = read_file(dir / "out" / "summary.json");
+  EXPECT_NE(s.find("\"comparison_runs_failed\": 0"), std::string::npos) << s;
+  EXPECT_NE(s.find("\"comparison_runs_incomplete\": 2"), std::string::npos) << s;
+  const auto again = run_focusjet(cmd);
+  ASSERT_EQ(again.code, 0) << again.err;
+  EXPECT_EQ(read_file(dir / "out" / "comparison.csv"), table);
+  EXPECT_NE(read_file(dir / "out" / "summary.json").find("\"comparison_runs_reused\": 2"),
+            std::string::npos)
+      << read_file(dir / "out" / "summary.json");
+}
