@@ -1,7 +1,7 @@
 // The comparison study (run.kind = "comparison", apps/comparison.hpp): killed at random points and
 // started again it finishes with exactly the tables of an uninterrupted study; 2 MPI ranks give
-// the tables of 1; bad input is refused before any run; liquid runs that stop early are reported incomplete and the
-// study finishes; `focusjet figures` draws from it.
+// the tables of 1; bad input is refused before any run; liquid runs that stop early are reported
+// incomplete and the study finishes; `focusjet figures` draws from it.
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
