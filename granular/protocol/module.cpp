@@ -83,11 +83,17 @@ void validate(const Case& c) {
     const double h = densest_bed_height_m(static_cast<int>(c.integer("granular.n_particles")),
                                           c.real("granular.particle_diameter_m"),
                                           c.real("granular_jet.tube_diameter_m"));
+    // named at the key the case gives (the other one may be a default)
+    const std::string key = c.where("granular_jet.tube_length_m").file.empty()
+                                ? "granular.n_particles"
+                                : "granular_jet.tube_length_m";
     if (h > c.real("granular_jet.tube_length_m"))
-      throw c.error("granular_jet.tube_length_m",
-                    "granular.n_particles grains fill the tube to at least " + fmt(h) +
-                        " m even at random close packing (0.64), above this rim: raise it to > " +
-                        fmt(h) + " m");
+      throw c.error(key, std::to_string(c.integer("granular.n_particles")) +
+                             " grains (granular.n_particles) fill the tube to at least " + fmt(h) +
+                             " m even at random close packing (0.64), above its rim at " +
+                             fmt(c.real("granular_jet.tube_length_m")) +
+                             " m (granular_jet.tube_length_m): raise it to > " + fmt(h) +
+                             " m or use fewer grains");
   }
 }
 
