@@ -125,7 +125,8 @@ void summarize_run(Summary& S, const System& s, const StepReport& sr, const Ener
   const Energies e = s.energies();
   S.set("n_particles", s.p.size());
   S.set("model", s.prm.model);
-  S.set("steps", s.steps);
+  S.set("steps", s.steps);                    // the clock (a restart counts on)
+  S.set("time_steps", s.steps - start_step);  // the steps this run took
   S.set("time_s", s.t_s);
   S.set("dt_s", sr.dt_s);
   S.set("rayleigh_time_s", sr.rayleigh_time_s);
