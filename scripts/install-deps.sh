@@ -10,7 +10,7 @@ pkgs=(build-essential cmake pkg-config git clang libclang-rt-14-dev clang-format
       libcli11-dev libtomlplusplus-dev nlohmann-json3-dev
       libgtest-dev libgmock-dev libbenchmark-dev
       libopenmpi-dev openmpi-bin
-      python3 python3-numpy python3-matplotlib python3-h5py)
+      python3 python3-numpy python3-matplotlib python3-h5py python3-h5py-serial)
 # The Python packages are the ones analysis/ imports; every script runs Debian's /usr/bin/python3.
 # tests/foundation/python_imports_test.py checks that every module a tracked *.py imports is the
 # standard library's, the repository's or a package listed here.
