@@ -13,8 +13,6 @@
 
 namespace fj::dem {
 
-namespace {
-
 std::string fmt(double x) {
   std::ostringstream o;
   o.precision(4);
@@ -24,6 +22,8 @@ std::string fmt(double x) {
 Vec3 v3(const std::vector<double>& v) {
   return {v.at(0), v.at(1), v.at(2)};
 }
+
+namespace {
 
 int material_index(const Record& cfg, const System& s, const std::string& name,
                    const std::string& key) {

@@ -19,6 +19,11 @@ struct StepReport {
 };
 
 /// Builds the system of a granular.particles case (not yet initialised: call init()).
+/// x with 4 significant digits, for messages.
+std::string fmt(double x);
+/// The 3-vector of a case's 3-element array (an out-of-range index throws).
+Vec3 v3(const std::vector<double>& v);
+
 std::unique_ptr<System> build_system(const Record& cfg);
 /// The impact probe reads each contact's stored normal force and overlap, bookkeeping kept only
 /// with granular.energy_tracking: throws a CaseError naming that key when it is false (what: the

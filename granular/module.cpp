@@ -27,16 +27,6 @@ namespace fj::dem {
 
 namespace {
 
-std::string fmt(double x) {
-  std::ostringstream o;
-  o.precision(4);
-  o << x;
-  return o.str();
-}
-Vec3 v3(const std::vector<double>& v) {
-  return {v.at(0), v.at(1), v.at(2)};
-}
-
 void material_keys(Schema& s, const std::string& pre) {
   s.real(pre + "density_kg_per_m3", 2500.0, Range::positive(), "grain density [kg/m^3]");
   s.real(pre + "youngs_modulus_Pa", 630e6, Range::positive(), "Young's modulus E [Pa]");

@@ -63,6 +63,22 @@ std::string fmt(double x) {
   return b;
 }
 
+/// An XDMF grid of n_triangles triangles over n_points points stored in interface.h5 under
+/// `group` (its /triangles and /points), at time t.
+XdmfIndex::Grid triangle_grid(const std::string& name, double t, const std::string& group,
+                              std::size_t n_triangles, std::size_t n_points) {
+  XdmfIndex::Grid g;
+  g.name = name;
+  g.time = t;
+  g.topology = "Triangle";
+  g.topology_h5 = "interface.h5:" + group + "/triangles";
+  g.n_cells = n_triangles;
+  g.nodes_per_cell = 3;
+  g.geometry_h5 = "interface.h5:" + group + "/points";
+  g.n_points = n_points;
+  return g;
+}
+
 /// The tip displacement relative to the initial apex at time t_s [m], linearly interpolated in
 /// the tip history; NaN when the history does not reach t_s.
 double tip_displacement_at(const std::vector<JetSample>& history, double t_s) {
@@ -198,15 +214,8 @@ void write_interface_frame(H5Writer& h5, XdmfIndex& xdmf, int frame, double t, c
   h5.write(g + "/phi_m2_per_s", ph);
   h5.write(g + "/curvature_per_m", ka);
   h5.write(g + "/profile_r_z_ur_uz", prof, 4);
-  XdmfIndex::Grid gr;
-  gr.name = "interface_" + std::to_string(frame);
-  gr.time = t;
-  gr.topology = "Triangle";
-  gr.topology_h5 = "interface.h5:" + g + "/triangles";
-  gr.n_cells = tri.size() / 3;
-  gr.nodes_per_cell = 3;
-  gr.geometry_h5 = "interface.h5:" + g + "/points";
-  gr.n_points = pts.size() / 3;
+  XdmfIndex::Grid gr =
+      triangle_grid("interface_" + std::to_string(frame), t, g, tri.size() / 3, pts.size() / 3);
   gr.attributes.push_back(
       {"velocity_m_per_s", "interface.h5:" + g + "/velocity_m_per_s", pts.size() / 3, 3, false});
   gr.attributes.push_back(
@@ -252,15 +261,8 @@ void write_velocity_grid_frame(H5Writer& h5, XdmfIndex& grid_xdmf, int frame, co
   h5.write(q + "/time_s", std::vector<double>{t});
   if (!gt.empty()) {
     h5.write(q + "/triangles", gt, 3);
-    XdmfIndex::Grid vgx;
-    vgx.name = "velocity_grid_" + std::to_string(frame);
-    vgx.time = t;
-    vgx.topology = "Triangle";
-    vgx.topology_h5 = "interface.h5:" + q + "/triangles";
-    vgx.n_cells = gt.size() / 3;
-    vgx.nodes_per_cell = 3;
-    vgx.geometry_h5 = "interface.h5:" + q + "/points";
-    vgx.n_points = gp.size() / 3;
+    XdmfIndex::Grid vgx =
+        triangle_grid("velocity_grid_" + std::to_string(frame), t, q, gt.size() / 3, gp.size() / 3);
     for (const char* a : {"velocity_m_per_s", "velocity_jump_m_per_s"})
       vgx.attributes.push_back({a, "interface.h5:" + q + "/" + a, gp.size() / 3, 3, false});
     for (const char* a : {"phi_m2_per_s", "inside"})
