@@ -44,14 +44,14 @@ Registry& registry() {
     coupling::register_study(r);
     liquid::register_module(r);
 #ifdef FJ_HAVE_CAVITATION
-    cav::register_module(r);
+    liquid::cavitation::register_module(r);
 #endif
 #ifdef FJ_HAVE_JET
-    jet::register_module(r);
+    liquid::jet::register_module(r);
 #endif
-    dem::register_module(r);
+    granular::register_module(r);
 #ifdef FJ_HAVE_GRANULAR_JET
-    dem::protocol::register_module(r);
+    granular::protocol::register_module(r);
 #endif
     add_memory_estimates(r);
     return r;

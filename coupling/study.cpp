@@ -120,13 +120,13 @@ void append(Overrides& to, const Overrides& from) {
 
 /// The checkpoint of `stage` in a granular jet run directory.
 fs::path stage_checkpoint(const fs::path& run_dir, const std::string& stage) {
-  return dem::protocol::stage_checkpoint(run_dir, stage);
+  return granular::protocol::stage_checkpoint(run_dir, stage);
 }
 
 /// The stage whose checkpoint holds the prepared bed at rest before the stop (the last stage
 /// before the impact).
 std::string prepared_stage() {
-  const auto& names = dem::protocol::JetProtocol::stage_names();
+  const auto& names = granular::protocol::JetProtocol::stage_names();
   return names[names.size() - 2];
 }
 
@@ -307,7 +307,7 @@ class StudyPlanner {
       std::erase_if(j.overrides,
                     [](const Override& o) { return o.key == "granular_jet.snapshot_interval_s"; });
       put(j.overrides, {"granular.meniscus", "flat"});
-      start_from(j, static_cast<long>(k), dem::protocol::JetProtocol::stage_names().front());
+      start_from(j, static_cast<long>(k), granular::protocol::JetProtocol::stage_names().front());
       jobs_.push_back(j);
     }
   }

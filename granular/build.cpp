@@ -11,7 +11,7 @@
 #include "granular/module.hpp"
 #include "granular/walls.hpp"
 
-namespace fj::dem {
+namespace fj::granular {
 
 std::string fmt(double x) {
   std::ostringstream o;
@@ -206,4 +206,4 @@ StepReport choose_dt(const Record& cfg, System& s) {
   return r;
 }
 
-}  // namespace fj::dem
+}  // namespace fj::granular

@@ -8,7 +8,7 @@
 #include "common/schema.hpp"
 #include "granular/system.hpp"
 
-namespace fj::dem {
+namespace fj::granular {
 
 /// Time-step report of a case: Rayleigh time, Hertz time at the highest expected speed, dt.
 struct StepReport {
@@ -37,4 +37,4 @@ StepReport choose_dt(const Record& cfg, System& s);
 /// Refuses initial overlaps beyond granular.max_initial_overlap_fraction of R*.
 void check_initial_overlaps(const Record& cfg, const System& s);
 
-}  // namespace fj::dem
+}  // namespace fj::granular

@@ -33,7 +33,7 @@
 #include "granular/material.hpp"
 #include "granular/vec3.hpp"
 
-namespace fj::dem {
+namespace fj::granular {
 
 /// The per-contact kernels are forced inline into the force loops (g++ otherwise keeps the
 /// tangential and rolling parts as calls with ten arguments each).
@@ -496,4 +496,4 @@ struct ContactModel {
   }
 };
 
-}  // namespace fj::dem
+}  // namespace fj::granular

@@ -31,7 +31,7 @@
 #include "granular/pair_batch.hpp"
 #include "granular/system.hpp"
 
-namespace fj::dem {
+namespace fj::granular {
 
 namespace {
 
@@ -866,4 +866,4 @@ ForceFn find_model(const std::string& name) {
   return it == table().end() ? nullptr : it->second;
 }
 
-}  // namespace fj::dem
+}  // namespace fj::granular

@@ -1,7 +1,7 @@
 // focusjet granular: the velocity-Verlet grain loops as vector loops (see integrate_simd.hpp).
 #include "granular/integrate_simd.hpp"
 
-namespace fj::dem {
+namespace fj::granular {
 
 #define FJ_DEM_CLONES __attribute__((target_clones("avx512f", "avx2", "default")))
 
@@ -85,4 +85,4 @@ FJ_DEM_CLONES double max_displacement2(const Vec3* x_m, const Vec3* x_ref_m,
 
 #undef FJ_DEM_CLONES
 
-}  // namespace fj::dem
+}  // namespace fj::granular

@@ -14,7 +14,7 @@
 
 #include "granular/vec3.hpp"
 
-namespace fj::dem {
+namespace fj::granular {
 
 /// Grains [i0, i1): v += (h / m) f, w += (h / I) t, then x += dt v (the first half kick and the
 /// drift), where not lost. h_s: half the time step, dt_s: the time step [s].
@@ -33,4 +33,4 @@ double max_displacement2(const Vec3* x_m, const Vec3* x_ref_m, const std::uint8_
                          std::size_t i0, std::size_t i1, const std::uint32_t* skip,
                          std::size_t n_skip);
 
-}  // namespace fj::dem
+}  // namespace fj::granular

@@ -23,7 +23,7 @@
 #include <limits>
 #include <string>
 
-namespace fj::dem {
+namespace fj::granular {
 
 inline constexpr double kPi = 3.14159265358979323846;
 
@@ -137,4 +137,4 @@ inline double hertz_max_force_N(const ContactProps& p, double v_m_per_s) {
   return 4.0 / 3.0 * p.Y_Pa * std::sqrt(p.R_m) * std::pow(hertz_max_overlap_m(p, v_m_per_s), 1.5);
 }
 
-}  // namespace fj::dem
+}  // namespace fj::granular

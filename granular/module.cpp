@@ -23,7 +23,7 @@
 #include "granular/probe.hpp"
 #include "granular/walls.hpp"
 
-namespace fj::dem {
+namespace fj::granular {
 
 namespace {
 
@@ -588,4 +588,4 @@ void register_module(Registry& r) {
   });
 }
 
-}  // namespace fj::dem
+}  // namespace fj::granular

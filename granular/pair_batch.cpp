@@ -8,7 +8,7 @@
 // tested (tests/granular/engine_test.cpp, GranularBatched).
 #include "granular/pair_batch.hpp"
 
-namespace fj::dem {
+namespace fj::granular {
 
 #define FJ_DEM_BATCH_CLONE(NAME, R, C, E)                                                         \
   __attribute__((target_clones("avx512f", "avx2", "default"))) void NAME(Batch& b, double dt_s) { \
@@ -24,4 +24,4 @@ FJ_DEM_BATCH_CLONE(batch_lanes_rn_untracked, true, false, false)
 FJ_DEM_BATCH_CLONE(batch_lanes_rs_untracked, true, true, false)
 #undef FJ_DEM_BATCH_CLONE
 
-}  // namespace fj::dem
+}  // namespace fj::granular

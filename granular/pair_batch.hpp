@@ -25,7 +25,7 @@
 
 #include "granular/contact.hpp"
 
-namespace fj::dem {
+namespace fj::granular {
 
 /// The stored vector (x0, y0, z0) (shear displacement or rolling torque) rotated into the
 /// tangent plane of the unit normal n keeping its length, as MindlinTangential::apply and
@@ -277,4 +277,4 @@ void batch_lanes_ns_untracked(Batch& b, double dt_s);
 void batch_lanes_rn_untracked(Batch& b, double dt_s);
 void batch_lanes_rs_untracked(Batch& b, double dt_s);
 
-}  // namespace fj::dem
+}  // namespace fj::granular

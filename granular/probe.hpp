@@ -11,7 +11,7 @@
 
 #include "granular/system.hpp"
 
-namespace fj::dem {
+namespace fj::granular {
 
 struct ImpactResult {
   double max_normal_force_N = 0, max_overlap_m = 0, contact_duration_s = 0;
@@ -155,4 +155,4 @@ class ImpactProbe {
   ImpactResult r_;
 };
 
-}  // namespace fj::dem
+}  // namespace fj::granular

@@ -10,7 +10,7 @@
 #include "common/error.hpp"
 #include "granular/system.hpp"
 
-namespace fj::dem {
+namespace fj::granular {
 
 namespace {
 // The formats, by their magic "FJDEM00<n>": format 1 has no stiffness-change work in ContactState
@@ -251,4 +251,4 @@ void System::load(const std::filesystem::path& file) try {
   throw CaseError(m.rfind(file.string(), 0) == 0 ? m : file.string() + ": " + m);
 }
 
-}  // namespace fj::dem
+}  // namespace fj::granular

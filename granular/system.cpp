@@ -13,7 +13,7 @@
 #include "common/error.hpp"
 #include "granular/integrate_simd.hpp"
 
-namespace fj::dem {
+namespace fj::granular {
 
 namespace {
 template <class T>
@@ -661,4 +661,4 @@ const ContactState* System::wall_state(std::uint64_t id) const {
   return &wall_hist[i].c[0].s;
 }
 
-}  // namespace fj::dem
+}  // namespace fj::granular

@@ -45,7 +45,7 @@
 #include "granular/material.hpp"
 #include "granular/wall.hpp"
 
-namespace fj::dem {
+namespace fj::granular {
 
 /// Particle storage: one array per field, index = current slot (re-sorted in cell order).
 struct Particles {
@@ -358,4 +358,4 @@ class System {
   int nmat_ = 0;
 };
 
-}  // namespace fj::dem
+}  // namespace fj::granular

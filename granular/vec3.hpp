@@ -3,7 +3,7 @@
 
 #include <cmath>
 
-namespace fj::dem {
+namespace fj::granular {
 
 struct Vec3 {
   double x = 0, y = 0, z = 0;
@@ -60,4 +60,4 @@ inline double norm(const Vec3& a) {
   return std::sqrt(dot(a, a));
 }
 
-}  // namespace fj::dem
+}  // namespace fj::granular

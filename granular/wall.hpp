@@ -25,7 +25,7 @@
 
 #include "granular/vec3.hpp"
 
-namespace fj::dem {
+namespace fj::granular {
 
 /// One contact (or contact candidate) of a sphere with a wall [SI units].
 struct WallHit {
@@ -96,4 +96,4 @@ class Wall {
   }
 };
 
-}  // namespace fj::dem
+}  // namespace fj::granular

@@ -9,7 +9,7 @@
 
 #include "granular/wall.hpp"
 
-namespace fj::dem {
+namespace fj::granular {
 
 /// An infinite plane through point_m with unit normal n pointing into the granular side. One-sided:
 /// a sphere whose centre is behind the plane does not touch it (it has leaked; the leak detector
@@ -81,4 +81,4 @@ class CylinderWall : public Wall {
   std::uint64_t feature_;
 };
 
-}  // namespace fj::dem
+}  // namespace fj::granular

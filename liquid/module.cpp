@@ -193,12 +193,12 @@ void register_module(Registry& r) {
         {"meniscus: " + c.str("liquid.meniscus"), true, "shape at impact"},
         {"viscosity", false, "impulse limit: no time for a boundary layer"},
         {"jet evolution after the impulse", false, "see the liquid jet run kinds"}};
-    cav::append_incompressible_check(c, v);
+    liquid::cavitation::append_incompressible_check(c, v);
     return v;
   };
   ri.run = [](RunContext& ctx) {
     run_impulse(ctx);
-    cav::write_check(ctx);
+    liquid::cavitation::write_check(ctx);
   };
   ri.converge = [](RunContext& ctx) {
     converge(ctx.cfg, ctx.outdir, ctx.log);

@@ -26,7 +26,8 @@ int main(int argc, char** argv) {
     s.push_back("scene.drop_height_m=" + std::to_string(H));
     s.push_back("liquid.density_kg_per_m3=" + std::to_string(rho));
     s.push_back("scene.fill_height_m=" + std::to_string(L));
-    return fj::cav::cavitation_check(fj::load_case(file, s, fj::registry().schema()));
+    return fj::liquid::cavitation::cavitation_check(
+        fj::load_case(file, s, fj::registry().schema()));
   };
   std::printf("| H [mm] | rho [kg/m^3] | L_G [mm] | tau [us] | a = U0/tau [m/s^2] | Ca | St |\n");
   std::printf("|---|---|---|---|---|---|---|\n");

@@ -15,7 +15,7 @@
 
 #include "liquid/cavitation/bubble.hpp"
 
-using namespace fj::cav;
+using namespace fj::liquid::cavitation;
 
 namespace {
 

@@ -6,7 +6,7 @@
 
 #include "granular/material.hpp"
 
-namespace fj::dem {
+namespace fj::granular {
 
 /// Anchor glass with the packing's density [kg/m^3].
 inline Material anchor_glass(double density_kg_per_m3) {
@@ -22,4 +22,4 @@ inline Material anchor_glass(double density_kg_per_m3) {
   return glass;
 }
 
-}  // namespace fj::dem
+}  // namespace fj::granular

@@ -78,7 +78,7 @@ double median_of(std::vector<double> v) {
 /// --interleave: see the top. The 1-thread chunks pin the calling (master) thread to their CPU;
 /// the 2-thread chunks pin OpenMP thread t to CPU t (left floating, both threads were at times
 /// put on one CPU for a whole chunk after a 1-thread chunk: half the rate).
-int run_interleaved(fj::dem::System& sys, long rounds, long steps) {
+int run_interleaved(fj::granular::System& sys, long rounds, long steps) {
   cpu_set_t all;
   CPU_ZERO(&all);
   if (sched_getaffinity(0, sizeof all, &all) != 0 || !CPU_ISSET(0, &all) || !CPU_ISSET(1, &all)) {
@@ -146,7 +146,7 @@ int run_interleaved(fj::dem::System& sys, long rounds, long steps) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  using namespace fj::dem;
+  using namespace fj::granular;
   std::string data, meshes, model = "hertz/mindlin/epsd2/sjkr";
   long steps = 1000, warmup = 100;
   int threads = 1;

@@ -20,7 +20,7 @@
 
 namespace {
 
-using namespace fj::dem;
+using namespace fj::granular;
 
 struct PairData {
   std::vector<Vec3> xi, xj, vi, vj, wi, wj;

@@ -17,8 +17,8 @@
 #include "granular/mesh/triangle_mesh_wall.hpp"
 
 namespace {
-using namespace fj::dem;
-using namespace fj::dem::mesh;
+using namespace fj::granular;
+using namespace fj::granular::mesh;
 
 /// The LIGGGHTS baseline folder (meshes/tube.stl, data/settled_N20000.data.gz), given by
 /// FOCUSJET_DEM_BASELINE (not part of the repository); exit 2 saying what to set without it.

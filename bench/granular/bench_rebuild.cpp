@@ -11,7 +11,7 @@
 #include "granular/mesh/stl.hpp"
 #include "granular/mesh/triangle_mesh_wall.hpp"
 #include "granular/system.hpp"
-using namespace fj::dem;
+using namespace fj::granular;
 double cpu() {
   timespec ts;
   clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);

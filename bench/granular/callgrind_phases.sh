@@ -23,7 +23,7 @@ cmake -S "$SRC" -B "$PROF" -DCMAKE_BUILD_TYPE=Release \
 cmake --build "$PROF" -j2 --target bench_dem_scene > /dev/null
 OUT=$PROF/cg_phases_N$N
 OMP_NUM_THREADS=1 valgrind --tool=callgrind --callgrind-out-file="$OUT" \
-  --toggle-collect='fj::dem::System::step()' "$PROF/bench/granular/bench_dem_scene" \
+  --toggle-collect='fj::granular::System::step()' "$PROF/bench/granular/bench_dem_scene" \
   --data "$S/data/settled_N$N.data" --meshes "$S/meshes" --steps "$STEPS" --warmup 1 --threads 1 \
   > /dev/null 2>&1
 # exclusive (self) counts per function, summed into the phases

@@ -11,7 +11,7 @@ S=${SCRATCH:-$(cd "$(dirname "$0")/../.." && pwd)/build-dem/bench-granular}
 args=(--data "$S/data/settled_N$N.data" --meshes "$S/meshes" --steps "$STEPS" --warmup 1 --threads "$T")
 if [ "$T" = 1 ]; then
   OMP_NUM_THREADS=1 valgrind --tool=callgrind --callgrind-out-file="$OUT" \
-    --toggle-collect='fj::dem::System::step()' "$BIN" "${args[@]}" 2>&1 | grep -E "Collected"
+    --toggle-collect='fj::granular::System::step()' "$BIN" "${args[@]}" 2>&1 | grep -E "Collected"
   callgrind_annotate "$OUT" 2>/dev/null | grep -E "^ *[0-9,]+ " | head -12 | cut -c1-160
 else
   rm -f "$OUT"-*

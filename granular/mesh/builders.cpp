@@ -6,7 +6,7 @@
 #include <stdexcept>
 #include <string>
 
-namespace fj::dem::mesh {
+namespace fj::granular::mesh {
 
 namespace {
 void require(bool ok, const std::string& what) {
@@ -181,4 +181,4 @@ TriangleList translated(const TriangleList& t, const Vec3& by_m) {
   return out;
 }
 
-}  // namespace fj::dem::mesh
+}  // namespace fj::granular::mesh

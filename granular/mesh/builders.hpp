@@ -11,7 +11,7 @@
 
 #include "granular/mesh/triangle_mesh_wall.hpp"
 
-namespace fj::dem::mesh {
+namespace fj::granular::mesh {
 
 /// Open cylindrical tube about the z axis: faces tangent to inner_radius_m, z in [z_lo_m, z_hi_m],
 /// n_segments around, n_z rows of two triangles each (tube.stl: 64 segments, 72 rows).
@@ -50,4 +50,4 @@ TriangleList join(const TriangleList& a, const TriangleList& b);
 /// Translation helper.
 TriangleList translated(const TriangleList& t, const Vec3& by_m);
 
-}  // namespace fj::dem::mesh
+}  // namespace fj::granular::mesh

@@ -13,7 +13,7 @@
 #include <unordered_map>
 #include <vector>
 
-namespace fj::dem::mesh {
+namespace fj::granular::mesh {
 
 namespace {
 
@@ -265,4 +265,4 @@ Packing read_lammps_data(const std::string& path) {
   return pk;
 }
 
-}  // namespace fj::dem::mesh
+}  // namespace fj::granular::mesh

@@ -20,7 +20,7 @@
 #include "common/error.hpp"
 #include "granular/vec3.hpp"
 
-namespace fj::dem::mesh {
+namespace fj::granular::mesh {
 
 /// A data file that cannot be read (missing, corrupt gzip, bad header): bad input (exit 2).
 class DataFileError : public CaseError {
@@ -50,4 +50,4 @@ struct Packing {
 /// Velocities, a non-finite or non-positive diameter/density, or an unsupported section.
 Packing read_lammps_data(const std::string& path);
 
-}  // namespace fj::dem::mesh
+}  // namespace fj::granular::mesh

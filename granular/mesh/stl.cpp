@@ -15,7 +15,7 @@
 
 #include "common/output.hpp"
 
-namespace fj::dem::mesh {
+namespace fj::granular::mesh {
 
 namespace {
 
@@ -220,4 +220,4 @@ void write_stl_binary(const std::string& path, const TriangleList& tris) {
   }
 }
 
-}  // namespace fj::dem::mesh
+}  // namespace fj::granular::mesh

@@ -13,7 +13,7 @@
 
 #include "granular/mesh/triangle_mesh_wall.hpp"
 
-namespace fj::dem::mesh {
+namespace fj::granular::mesh {
 
 /// Thrown for unreadable or malformed STL files; the message names the file (and line).
 class StlError : public std::runtime_error {
@@ -32,4 +32,4 @@ void write_stl_ascii(const std::string& path, const TriangleList& tris,
                      const std::string& solid_name = "focusjet");
 void write_stl_binary(const std::string& path, const TriangleList& tris);
 
-}  // namespace fj::dem::mesh
+}  // namespace fj::granular::mesh

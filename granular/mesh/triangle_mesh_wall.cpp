@@ -10,7 +10,7 @@
 #include <unordered_map>
 #include <vector>
 
-namespace fj::dem::mesh {
+namespace fj::granular::mesh {
 
 namespace {
 
@@ -694,4 +694,4 @@ TriangleList TriangleMeshWall::triangles() const {
   return out;
 }
 
-}  // namespace fj::dem::mesh
+}  // namespace fj::granular::mesh

@@ -39,7 +39,7 @@
 #include "granular/vec3.hpp"
 #include "granular/wall.hpp"
 
-namespace fj::dem::mesh {
+namespace fj::granular::mesh {
 
 /// A triangle soup: three corners per triangle [m].
 using Triangle = std::array<Vec3, 3>;
@@ -199,4 +199,4 @@ class TriangleMeshWall final : public Wall {
   double time_s_ = 0.0, t0_s_ = 0.0;
 };
 
-}  // namespace fj::dem::mesh
+}  // namespace fj::granular::mesh

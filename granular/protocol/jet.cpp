@@ -15,7 +15,7 @@
 #include "granular/module.hpp"
 #include "granular/protocol/util.hpp"
 
-namespace fj::dem::protocol {
+namespace fj::granular::protocol {
 
 namespace {
 
@@ -285,4 +285,4 @@ JetResults JetProtocol::run() {
   return M.results();
 }
 
-}  // namespace fj::dem::protocol
+}  // namespace fj::granular::protocol

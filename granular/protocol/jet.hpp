@@ -37,7 +37,7 @@
 #include "granular/protocol/schedule_wall.hpp"
 #include "granular/system.hpp"
 
-namespace fj::dem::protocol {
+namespace fj::granular::protocol {
 
 struct JetConfig {
   // grains and material
@@ -260,4 +260,4 @@ class JetProtocol {
 /// Registers granular.meniscus, the granular_jet.* keys and the `granular.jet` run kind.
 void register_jet(Registry& r);
 
-}  // namespace fj::dem::protocol
+}  // namespace fj::granular::protocol

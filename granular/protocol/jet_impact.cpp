@@ -11,7 +11,7 @@
 #include "granular/protocol/jet_impl.hpp"
 #include "granular/protocol/util.hpp"
 
-namespace fj::dem::protocol {
+namespace fj::granular::protocol {
 
 namespace {
 
@@ -323,4 +323,4 @@ JetResults JetProtocol::Impl::results() {
   return res;
 }
 
-}  // namespace fj::dem::protocol
+}  // namespace fj::granular::protocol

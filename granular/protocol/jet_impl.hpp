@@ -21,7 +21,7 @@
 #include "granular/protocol/jet.hpp"
 #include "granular/protocol/schedule_wall.hpp"
 
-namespace fj::dem::protocol {
+namespace fj::granular::protocol {
 
 inline constexpr int kWallCap = 2;  // (the walls: 0 tube, 1 bottom plane, 2 cap)
 
@@ -111,4 +111,4 @@ struct JetProtocol::Impl {
   double cap_overlap(const System& s) const;
 };
 
-}  // namespace fj::dem::protocol
+}  // namespace fj::granular::protocol

@@ -13,7 +13,7 @@
 #include "granular/protocol/util.hpp"
 #include "granular/walls.hpp"
 
-namespace fj::dem::protocol {
+namespace fj::granular::protocol {
 
 namespace {
 
@@ -487,4 +487,4 @@ double JetProtocol::Impl::cap_overlap(const System& s) const {
   return mx;
 }
 
-}  // namespace fj::dem::protocol
+}  // namespace fj::granular::protocol

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <random>
 
-namespace fj::dem::protocol {
+namespace fj::granular::protocol {
 
 std::vector<std::pair<double, double>> lattice_layer(double r_max_m, double a) {
   std::vector<std::pair<double, double>> layer;
@@ -35,4 +35,4 @@ LatticeFill lattice_fill(int n, double r_max_m, double a, double jit, double z_f
   return f;
 }
 
-}  // namespace fj::dem::protocol
+}  // namespace fj::granular::protocol

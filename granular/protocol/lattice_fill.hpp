@@ -12,7 +12,7 @@
 
 #include "granular/vec3.hpp"
 
-namespace fj::dem::protocol {
+namespace fj::granular::protocol {
 
 struct LatticeFill {
   std::vector<Vec3> x_m;      ///< grain centres, grain k gets id k + 1 by convention [m]
@@ -27,4 +27,4 @@ std::vector<std::pair<double, double>> lattice_layer(double r_max_m, double spac
 LatticeFill lattice_fill(int n, double r_max_m, double spacing_m, double jitter_m, double z_first_m,
                          std::uint64_t seed);
 
-}  // namespace fj::dem::protocol
+}  // namespace fj::granular::protocol

@@ -18,7 +18,7 @@
 #include "granular/protocol/repose.hpp"
 #include "granular/protocol/util.hpp"
 
-namespace fj::dem::protocol {
+namespace fj::granular::protocol {
 
 namespace {
 
@@ -593,4 +593,4 @@ void register_module(Registry& r) {
   register_repose(r);
 }
 
-}  // namespace fj::dem::protocol
+}  // namespace fj::granular::protocol

@@ -2,6 +2,6 @@
 #pragma once
 #include "common/registry.hpp"
 
-namespace fj::dem::protocol {
+namespace fj::granular::protocol {
 void register_module(Registry& r);
 }

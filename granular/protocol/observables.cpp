@@ -6,7 +6,7 @@
 #include <limits>
 #include <stdexcept>
 
-namespace fj::dem::protocol {
+namespace fj::granular::protocol {
 
 namespace {
 bool is_lost(const std::vector<std::uint8_t>& lost, std::size_t i) {
@@ -318,4 +318,4 @@ std::vector<SliceRow> velocity_slice(const std::vector<std::uint64_t>& id,
   return out;
 }
 
-}  // namespace fj::dem::protocol
+}  // namespace fj::granular::protocol

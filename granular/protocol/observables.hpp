@@ -43,7 +43,7 @@
 
 #include "granular/vec3.hpp"
 
-namespace fj::dem::protocol {
+namespace fj::granular::protocol {
 
 struct TipParams {
   double axis_radius_m = 3 * 45e-6;  ///< column radius about the axis [m]
@@ -158,4 +158,4 @@ std::vector<SliceRow> velocity_slice(const std::vector<std::uint64_t>& id,
                                      const std::vector<std::uint8_t>& lost,
                                      double half_thickness_m);
 
-}  // namespace fj::dem::protocol
+}  // namespace fj::granular::protocol

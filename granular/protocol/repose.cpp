@@ -16,7 +16,7 @@
 #include "granular/protocol/util.hpp"
 #include "granular/system.hpp"
 
-namespace fj::dem::protocol {
+namespace fj::granular::protocol {
 
 namespace {
 
@@ -318,4 +318,4 @@ void register_repose(Registry& r) {
                {}});
 }
 
-}  // namespace fj::dem::protocol
+}  // namespace fj::granular::protocol

@@ -28,7 +28,7 @@
 #include "granular/material.hpp"
 #include "granular/wall.hpp"
 
-namespace fj::dem::protocol {
+namespace fj::granular::protocol {
 
 /// Fixed spheres of radius r_b on a square lattice of spacing a in the plane z = z0 (all of it),
 /// touched from above.
@@ -110,4 +110,4 @@ ReposeResult run_repose(const ReposeConfig& cfg, std::uint64_t seed, Log* log, T
 /// Registers the granular_repose.* keys and the `granular.angle_of_repose` run kind.
 void register_repose(Registry& r);
 
-}  // namespace fj::dem::protocol
+}  // namespace fj::granular::protocol

@@ -3,7 +3,7 @@
 
 #include <cmath>
 
-namespace fj::dem::protocol {
+namespace fj::granular::protocol {
 
 const MotionSegment* MotionSchedule::at(double t_s) const {
   const MotionSegment* s = nullptr;
@@ -81,4 +81,4 @@ void OpenTubeWall::contacts(const Vec3& c, double r, double skin, std::vector<Wa
   out.push_back({kRimFeature, e / dist, r - dist, q, {}});
 }
 
-}  // namespace fj::dem::protocol
+}  // namespace fj::granular::protocol

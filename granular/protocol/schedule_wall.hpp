@@ -25,7 +25,7 @@
 #include "granular/wall.hpp"
 #include "granular/walls.hpp"
 
-namespace fj::dem::protocol {
+namespace fj::granular::protocol {
 
 /// One segment of a schedule: from t_start_s on, offset(t) = offset_m + velocity (t - t_start_s).
 struct MotionSegment {
@@ -130,4 +130,4 @@ class OpenTubeWall final : public Wall {
   int mat_;
 };
 
-}  // namespace fj::dem::protocol
+}  // namespace fj::granular::protocol

@@ -8,7 +8,7 @@
 
 #include "granular/system.hpp"
 
-namespace fj::dem::protocol {
+namespace fj::granular::protocol {
 
 /// A number for log lines, `prec` significant digits.
 inline std::string fmt(double x, int prec = 4) {
@@ -28,4 +28,4 @@ inline double rms_speed(const System& s) {
   return m > 0 ? std::sqrt(e / m) : 0.0;
 }
 
-}  // namespace fj::dem::protocol
+}  // namespace fj::granular::protocol

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <stdexcept>
 
-namespace fj::cav {
+namespace fj::liquid::cavitation {
 
 double korteweg_speed(double c, double rho, double D, double e, double E) {
   const double K = rho * c * c;
@@ -125,4 +125,4 @@ ColumnResult simulate_column(const ColumnParams& P, const std::function<double(d
   return R;
 }
 
-}  // namespace fj::cav
+}  // namespace fj::liquid::cavitation

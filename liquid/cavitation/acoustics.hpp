@@ -25,7 +25,7 @@
 #include <limits>
 #include <vector>
 
-namespace fj::cav {
+namespace fj::liquid::cavitation {
 
 /// Korteweg sound speed of a liquid (bulk speed c, density rho) in an elastic tube of inner
 /// diameter D, wall thickness e, Young's modulus E [m/s].
@@ -73,4 +73,4 @@ struct ColumnResult {
 /// (0 at t = 0, U0 after the impact).
 ColumnResult simulate_column(const ColumnParams& p, const std::function<double(double)>& dv);
 
-}  // namespace fj::cav
+}  // namespace fj::liquid::cavitation

@@ -12,7 +12,7 @@
 #include <memory>
 #include <stdexcept>
 
-namespace fj::cav {
+namespace fj::liquid::cavitation {
 
 BubbleModel bubble_model_from(const std::string& name) {
   if (name == "rayleigh_plesset") return BubbleModel::RayleighPlesset;
@@ -408,4 +408,4 @@ BubbleResult integrate_bubble(const BubbleParams& b, const Drive& p_inf, double 
   return res;
 }
 
-}  // namespace fj::cav
+}  // namespace fj::liquid::cavitation

@@ -41,7 +41,7 @@
 #include <string>
 #include <vector>
 
-namespace fj::cav {
+namespace fj::liquid::cavitation {
 
 enum class BubbleModel { RayleighPlesset, KellerMiksis, Gilmore };
 enum class Stepper { msbdf, rk4imp, bsimp, rkf45, rkck, rk8pd };
@@ -145,4 +145,4 @@ BubbleResult integrate_bubble(const BubbleParams& b, const Drive& p_inf, double 
 /// Right-hand side R'' of the chosen model at radius R, wall speed V and liquid pressure p_inf.
 double bubble_acceleration(BubbleModel m, const BubbleParams& b, double R, double V, double p_inf);
 
-}  // namespace fj::cav
+}  // namespace fj::liquid::cavitation

@@ -9,7 +9,7 @@
 #include "liquid/cavitation/acoustics.hpp"
 #include "liquid/cavitation/tube_impact.hpp"
 
-namespace fj::cav {
+namespace fj::liquid::cavitation {
 
 double cavitation_number(double p_r, double p_v, double rho, double a, double L) {
   return (p_r - p_v) / (rho * a * L);
@@ -309,4 +309,4 @@ void write_check(RunContext& ctx) {
   write_summary(cavitation_check(ctx.cfg), ctx.summary);
 }
 
-}  // namespace fj::cav
+}  // namespace fj::liquid::cavitation

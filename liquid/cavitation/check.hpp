@@ -15,7 +15,7 @@
 #include "common/registry.hpp"
 #include "liquid/cavitation/impact.hpp"
 
-namespace fj::cav {
+namespace fj::liquid::cavitation {
 
 /// Ca = (p_r - p_v) / (rho a L).
 double cavitation_number(double p_r_Pa, double p_v_Pa, double rho, double a_m_per_s2, double L_m);
@@ -59,4 +59,4 @@ void append_incompressible_check(const Case& c, std::vector<PhysicsItem>& items)
 /// Writes the cavitation check of ctx.cfg into the run's summary.json.
 void write_check(RunContext& ctx);
 
-}  // namespace fj::cav
+}  // namespace fj::liquid::cavitation

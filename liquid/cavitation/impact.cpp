@@ -10,7 +10,7 @@
 #include <sstream>
 #include <stdexcept>
 
-namespace fj::cav {
+namespace fj::liquid::cavitation {
 
 PulseShape pulse_shape_from(const std::string& name) {
   if (name == "half_sine") return PulseShape::HalfSine;
@@ -181,4 +181,4 @@ ImpactLoading hertz_loading(const HertzParams& p) {
   return L;
 }
 
-}  // namespace fj::cav
+}  // namespace fj::liquid::cavitation

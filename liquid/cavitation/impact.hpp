@@ -19,7 +19,7 @@
 #include <string>
 #include <vector>
 
-namespace fj::cav {
+namespace fj::liquid::cavitation {
 
 enum class PulseShape { HalfSine, Triangle, Rectangle };
 PulseShape pulse_shape_from(const std::string& name);  ///< "half_sine" | "triangle" | "rectangle"
@@ -70,4 +70,4 @@ double hertz_duration(const HertzParams& p);
 /// The force history integrated numerically (RK4, 20000 steps), scaled by (1 + e)/2.
 ImpactLoading hertz_loading(const HertzParams& p);
 
-}  // namespace fj::cav
+}  // namespace fj::liquid::cavitation

@@ -13,7 +13,7 @@
 #include "liquid/cavitation/check.hpp"
 #include "liquid/cavitation/simulate.hpp"
 
-namespace fj::cav {
+namespace fj::liquid::cavitation {
 
 namespace {
 
@@ -172,4 +172,4 @@ void register_module(Registry& r) {
   r.add(std::move(x));
 }
 
-}  // namespace fj::cav
+}  // namespace fj::liquid::cavitation

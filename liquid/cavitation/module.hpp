@@ -4,6 +4,6 @@
 #pragma once
 #include "common/registry.hpp"
 
-namespace fj::cav {
+namespace fj::liquid::cavitation {
 void register_module(Registry& r);
 }

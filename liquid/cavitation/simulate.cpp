@@ -14,7 +14,7 @@
 #include "common/scene.hpp"
 #include "liquid/cavitation/acoustics.hpp"
 
-namespace fj::cav {
+namespace fj::liquid::cavitation {
 
 double BottomHistory::p_bottom_at(double t) const {
   return interp_linear(t_s, p_bottom_Pa, t);
@@ -147,4 +147,4 @@ BottomHistory bottom_history(const Case& c) {
   return simulate_cavitation(c).bottom;
 }
 
-}  // namespace fj::cav
+}  // namespace fj::liquid::cavitation

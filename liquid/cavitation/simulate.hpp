@@ -16,7 +16,7 @@
 #include "liquid/cavitation/bubble.hpp"
 #include "liquid/cavitation/check.hpp"
 
-namespace fj::cav {
+namespace fj::liquid::cavitation {
 
 struct BottomHistory {
   std::vector<double> t_s;
@@ -64,4 +64,4 @@ CavitationRun simulate_cavitation(const Case& c, Log* log = nullptr);
 /// The coupling interface: simulate_cavitation(c).bottom.
 BottomHistory bottom_history(const Case& c);
 
-}  // namespace fj::cav
+}  // namespace fj::liquid::cavitation

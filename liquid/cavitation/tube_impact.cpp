@@ -8,7 +8,7 @@
 #include <stdexcept>
 #include <vector>
 
-namespace fj::cav {
+namespace fj::liquid::cavitation {
 
 double reissner_point_stiffness(double E_Pa, double nu, double h, double R_m) {
   return 4.0 * E_Pa * h * h / (R_m * std::sqrt(3.0 * (1.0 - nu * nu)));
@@ -122,4 +122,4 @@ TubeImpactResult tube_impact(const TubeImpactParams& p) {
   throw std::runtime_error("tube_impact: the contact did not end within 100 contact durations");
 }
 
-}  // namespace fj::cav
+}  // namespace fj::liquid::cavitation

@@ -20,7 +20,7 @@
 
 #include "liquid/cavitation/impact.hpp"
 
-namespace fj::cav {
+namespace fj::liquid::cavitation {
 
 /// Reissner's point-load stiffness of a spherical shell, 4 E h^2 / (R_m sqrt(3 (1 - nu^2))) [N/m].
 double reissner_point_stiffness(double E_Pa, double nu, double thickness_m, double mid_radius_m);
@@ -59,4 +59,4 @@ struct TubeImpactResult {
 /// that bound.
 TubeImpactResult tube_impact(const TubeImpactParams& p);
 
-}  // namespace fj::cav
+}  // namespace fj::liquid::cavitation

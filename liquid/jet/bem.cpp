@@ -8,7 +8,7 @@
 
 #include <Eigen/Dense>
 
-namespace fj::jet {
+namespace fj::liquid::jet {
 
 double ellip_K(double m) {
   return ellip_K1(1.0 - m);
@@ -318,4 +318,4 @@ std::vector<double> interior_phi(const BemProblem& p, const BemSolution& s,
   return v;
 }
 
-}  // namespace fj::jet
+}  // namespace fj::liquid::jet

@@ -18,7 +18,7 @@
 #include <functional>
 #include <vector>
 
-namespace fj::jet {
+namespace fj::liquid::jet {
 
 /// Complete elliptic integrals of the first and second kind, parameter m = k^2 in [0, 1).
 double ellip_K(double m);
@@ -81,4 +81,4 @@ std::vector<double> interior_phi(const BemProblem& p, const BemSolution& s,
 std::vector<double> wall_nodes_z(double z_cl, double h_cl, double h_max, double h_far = 0,
                                  double depth_far = 0);
 
-}  // namespace fj::jet
+}  // namespace fj::liquid::jet

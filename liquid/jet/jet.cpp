@@ -11,7 +11,7 @@
 
 #include "liquid/jet/bem.hpp"
 
-namespace fj::jet {
+namespace fj::liquid::jet {
 
 namespace {
 
@@ -569,4 +569,4 @@ JetResult run_jet(const JetParams& p, double snapshot_dt_s, const Snapshot& snap
   return res;
 }
 
-}  // namespace fj::jet
+}  // namespace fj::liquid::jet

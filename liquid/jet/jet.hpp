@@ -18,7 +18,7 @@
 
 #include "liquid/jet/surface.hpp"
 
-namespace fj::jet {
+namespace fj::liquid::jet {
 
 struct JetParams {
   double R_m = 7.1e-3;             ///< tube radius
@@ -139,4 +139,4 @@ VelocityGrid velocity_grid(const JetParams& p, const Curve& c, const std::vector
 JetResult run_jet(const JetParams& p, double snapshot_dt_s = 0, const Snapshot& snap = {},
                   const std::function<void(long, double)>& progress = {});
 
-}  // namespace fj::jet
+}  // namespace fj::liquid::jet

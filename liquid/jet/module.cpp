@@ -19,7 +19,7 @@
 #include "liquid/cavitation/simulate.hpp"
 #include "liquid/jet/jet.hpp"
 
-namespace fj::jet {
+namespace fj::liquid::jet {
 
 namespace {
 
@@ -118,16 +118,17 @@ void report_matched_window(RunContext& ctx, const JetParams& p, const JetResult&
 std::string apply_forcing(RunContext& ctx, JetParams& p) {
   const std::string f = ctx.cfg.str("jet.bottom_forcing");
   if (f == "impulse") return "impulsive stop (phi = -U0 z at t = 0+)";
-  auto loading = std::make_shared<cav::ImpactLoading>();
+  auto loading = std::make_shared<liquid::cavitation::ImpactLoading>();
   std::shared_ptr<std::vector<double>> tw, ww;
   double t_cav = 0;
   if (f == "impact") {
-    *loading = cav::impact_from(ctx.cfg);
+    *loading = liquid::cavitation::impact_from(ctx.cfg);
   } else {
     ScopedTimer tm(ctx.timers, "cavitation (1-D column, nuclei)");
-    const cav::CavitationRun run = cav::simulate_cavitation(ctx.cfg, &ctx.log);
+    const liquid::cavitation::CavitationRun run =
+        liquid::cavitation::simulate_cavitation(ctx.cfg, &ctx.log);
     *loading = run.impact;
-    const cav::BottomHistory& b = run.bottom;
+    const liquid::cavitation::BottomHistory& b = run.bottom;
     tw = std::make_shared<std::vector<double>>();
     ww = std::make_shared<std::vector<double>>();
     for (std::size_t i = 0; i + 1 < b.t_s.size(); ++i) {
@@ -569,7 +570,7 @@ void register_module(Registry& r) {
       "focused jet after the stop: free-surface potential flow (axisymmetric BEM), V_jet (Eq. 2)";
   run_kind.validate = [](const Case& c) {
     const Scene sc = scene_from(c);
-    cav::validate_bubble_keys(c);
+    liquid::cavitation::validate_bubble_keys(c);
     if (c.str("jet.meniscus") == "young_laplace" && !(c.real("liquid.surface_tension_N_per_m") > 0))
       throw c.error("jet.meniscus", "young_laplace needs liquid.surface_tension_N_per_m > 0");
     const double theta = c.real("liquid.contact_angle_deg") * std::numbers::pi / 180;
@@ -593,17 +594,17 @@ void register_module(Registry& r) {
                  c.boolean("jet.viscous_normal_stress"),
                  "no vorticity: wall boundary layer and viscous jet deceleration left out"});
     v.push_back({"contact-line " + c.str("jet.contact_line"), true, ""});
-    cav::append_incompressible_check(c, v);
+    liquid::cavitation::append_incompressible_check(c, v);
     return v;
   };
   run_kind.run = [](RunContext& ctx) {
     try {
       run(ctx);
     } catch (const RunIncomplete&) {
-      cav::write_check(ctx);  // an early stop keeps the whole summary
+      liquid::cavitation::write_check(ctx);  // an early stop keeps the whole summary
       throw;
     }
-    cav::write_check(ctx);
+    liquid::cavitation::write_check(ctx);
   };
   run_kind.converge = converge_jet;
   run_kind.cost = [](const Case& c) {
@@ -616,4 +617,4 @@ void register_module(Registry& r) {
   r.add(std::move(run_kind));
 }
 
-}  // namespace fj::jet
+}  // namespace fj::liquid::jet

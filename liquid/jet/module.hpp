@@ -2,6 +2,6 @@
 #pragma once
 #include "common/registry.hpp"
 
-namespace fj::jet {
+namespace fj::liquid::jet {
 void register_module(Registry& r);
 }

@@ -6,7 +6,7 @@
 #include <numbers>
 #include <stdexcept>
 
-namespace fj::jet {
+namespace fj::liquid::jet {
 
 namespace {
 
@@ -254,4 +254,4 @@ Curve young_laplace(double R, double z_cl, double theta, double g, double sigma,
   return c;
 }
 
-}  // namespace fj::jet
+}  // namespace fj::liquid::jet

@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-namespace fj::jet {
+namespace fj::liquid::jet {
 
 struct Curve {
   std::vector<double> r, z;  ///< markers [m], r[0] = 0 on the axis, r.back() = R at the wall
@@ -51,4 +51,4 @@ Curve spherical_cap(double R, double z_cl, double theta_rad, int n);
 Curve young_laplace(double R, double z_cl, double theta_rad, double g_m_per_s2,
                     double sigma_N_per_m, double rho_kg_per_m3, int n);
 
-}  // namespace fj::jet
+}  // namespace fj::liquid::jet

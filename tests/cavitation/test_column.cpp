@@ -18,7 +18,7 @@
 #include "liquid/cavitation/impact.hpp"
 #include "liquid/cavitation/simulate.hpp"
 
-using namespace fj::cav;
+using namespace fj::liquid::cavitation;
 
 namespace {
 const auto step = [](double t) { return t > 0 ? 1.0 : 0.0; };  // U0 = 1 m/s at contact

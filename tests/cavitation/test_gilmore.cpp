@@ -22,7 +22,7 @@
 #include "liquid/cavitation/check.hpp"
 #include "liquid/cavitation/simulate.hpp"
 
-using namespace fj::cav;
+using namespace fj::liquid::cavitation;
 
 namespace {
 

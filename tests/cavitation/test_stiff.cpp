@@ -8,7 +8,7 @@
 
 #include "liquid/cavitation/bubble.hpp"
 
-using namespace fj::cav;
+using namespace fj::liquid::cavitation;
 
 namespace {
 void report(const char* what, const BubbleResult& r, Stepper s) {

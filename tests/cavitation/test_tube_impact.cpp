@@ -11,7 +11,7 @@
 
 #include "liquid/cavitation/tube_impact.hpp"
 
-using namespace fj::cav;
+using namespace fj::liquid::cavitation;
 
 namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();

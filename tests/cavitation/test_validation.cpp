@@ -66,7 +66,7 @@ Coupled run_coupled(double H, double L, double rho) {
   }
   const auto& j = ctx.summary.json();
   Coupled o;
-  const fj::cav::CavitationCheck k = fj::cav::cavitation_check(c);
+  const fj::liquid::cavitation::CavitationCheck k = fj::liquid::cavitation::cavitation_check(c);
   o.ca = k.cavitation_number;
   o.tau = k.impact_duration_s;
   o.v_cav = j.at("vjet_over_U0").get<double>();

@@ -37,7 +37,8 @@ TEST(CavitationValidation, HertzDurationGivesCaBelowOneAtEveryFill) {
   for (double H : {0.11, 0.15})
     for (double rho : {820.0, 935.0})
       for (double L : {0.02, 0.025, 0.04, 0.05, 0.06, 0.08, 0.1}) {
-        const fj::cav::CavitationCheck k = fj::cav::cavitation_check(jet_case(H, L, rho));
+        const fj::liquid::cavitation::CavitationCheck k =
+            fj::liquid::cavitation::cavitation_check(jet_case(H, L, rho));
         const double a = k.U0_m_per_s / k.impact_duration_s;
         EXPECT_NEAR(k.cavitation_number, (101325.0 - 100.0) / (rho * a * L),
                     1e-9 * k.cavitation_number);

@@ -13,7 +13,7 @@
 #include "tests/granular/reference.hpp"
 #include "tests/support/run_binary.hpp"
 
-using namespace fj::dem;
+using namespace fj::granular;
 using fj::test::run_focusjet;
 using fj::test::scratch_dir;
 using fj::test::source_path;

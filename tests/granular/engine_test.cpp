@@ -19,7 +19,7 @@
 #include "tests/granular/reference.hpp"
 #include "tests/support/run_binary.hpp"
 
-using namespace fj::dem;
+using namespace fj::granular;
 
 namespace {
 

@@ -24,7 +24,7 @@
 #include "granular/mesh/triangle_mesh_wall.hpp"
 #include "granular/system.hpp"
 
-using namespace fj::dem;
+using namespace fj::granular;
 
 namespace {
 

@@ -6,7 +6,7 @@
 #include "granular/contact.hpp"
 #include "granular/material.hpp"
 
-using namespace fj::dem;
+using namespace fj::granular;
 
 namespace {
 Material glass() {

@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-namespace fj::dem::test {
+namespace fj::granular::test {
 
 struct ImpactRef {
   double restitution, max_force_N, max_overlap_m, duration_s;
@@ -37,4 +37,4 @@ inline ImpactRef damped_hertz_impact(double Y, double R, double m, double e, dou
   return {-dv / v, fmax, dmax, t};
 }
 
-}  // namespace fj::dem::test
+}  // namespace fj::granular::test

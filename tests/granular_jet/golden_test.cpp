@@ -17,8 +17,8 @@
 
 #include "granular/protocol/jet.hpp"
 
-using namespace fj::dem;
-using namespace fj::dem::protocol;
+using namespace fj::granular;
+using namespace fj::granular::protocol;
 namespace fs = std::filesystem;
 
 namespace {

@@ -10,8 +10,8 @@
 
 #include "granular/protocol/schedule_wall.hpp"
 
-using namespace fj::dem;
-using namespace fj::dem::protocol;
+using namespace fj::granular;
+using namespace fj::granular::protocol;
 
 namespace {
 constexpr double kD = 45e-6;

@@ -42,8 +42,8 @@
 #include "granular/protocol/observables.hpp"
 #include "tests/support/dem_baseline.hpp"
 
-using namespace fj::dem;
-using namespace fj::dem::protocol;
+using namespace fj::granular;
+using namespace fj::granular::protocol;
 namespace fs = std::filesystem;
 
 namespace {

@@ -14,8 +14,8 @@
 #include "granular/protocol/jet.hpp"
 #include "granular/protocol/lattice_fill.hpp"
 
-using namespace fj::dem;
-using namespace fj::dem::protocol;
+using namespace fj::granular;
+using namespace fj::granular::protocol;
 namespace fs = std::filesystem;
 
 namespace {

@@ -21,8 +21,8 @@
 #include "common/schema.hpp"
 #include "granular/protocol/jet.hpp"
 
-using namespace fj::dem;
-using namespace fj::dem::protocol;
+using namespace fj::granular;
+using namespace fj::granular::protocol;
 namespace fs = std::filesystem;
 
 namespace {

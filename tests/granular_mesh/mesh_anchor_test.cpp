@@ -16,7 +16,7 @@
 #include "granular/mesh/triangle_mesh_wall.hpp"
 #include "tests/support/dem_baseline.hpp"
 
-namespace fj::dem::mesh {
+namespace fj::granular::mesh {
 namespace {
 
 constexpr double kPi = std::numbers::pi;
@@ -83,4 +83,4 @@ TEST(MeshAnchor, BaselineSettledPacking) {
 }
 
 }  // namespace
-}  // namespace fj::dem::mesh
+}  // namespace fj::granular::mesh

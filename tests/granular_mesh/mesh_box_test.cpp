@@ -13,7 +13,7 @@
 #include "granular/mesh/triangle_mesh_wall.hpp"
 #include "granular/walls.hpp"
 
-namespace fj::dem::mesh {
+namespace fj::granular::mesh {
 namespace {
 
 constexpr double kR = 22.5e-6, kSkin = 4.5e-6;
@@ -111,4 +111,4 @@ TEST(MeshBox, OutsideGivesOneContactAtTheDistanceToTheSolidBox) {
 }
 
 }  // namespace
-}  // namespace fj::dem::mesh
+}  // namespace fj::granular::mesh

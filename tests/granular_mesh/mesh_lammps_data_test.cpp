@@ -11,7 +11,7 @@
 
 #include "granular/mesh/lammps_data.hpp"
 
-namespace fj::dem::mesh {
+namespace fj::granular::mesh {
 namespace {
 
 std::filesystem::path scratch() {
@@ -92,4 +92,4 @@ TEST(MeshLammpsData, BadFilesAreRefused) {
 }
 
 }  // namespace
-}  // namespace fj::dem::mesh
+}  // namespace fj::granular::mesh

@@ -7,7 +7,7 @@
 #include "granular/mesh/builders.hpp"
 #include "granular/mesh/triangle_mesh_wall.hpp"
 
-namespace fj::dem::mesh {
+namespace fj::granular::mesh {
 namespace {
 
 TEST(MeshMotion, TranslatingMeshEqualsShiftedSphere) {
@@ -47,4 +47,4 @@ TEST(MeshMotion, TranslatingMeshEqualsShiftedSphere) {
 }
 
 }  // namespace
-}  // namespace fj::dem::mesh
+}  // namespace fj::granular::mesh

@@ -19,7 +19,7 @@
 #include "granular/system.hpp"
 #include "granular/walls.hpp"
 
-namespace fj::dem::mesh {
+namespace fj::granular::mesh {
 namespace {
 
 constexpr double kR = 22.5e-6;
@@ -204,4 +204,4 @@ TEST(WallGapSkip, MeshBoundLowerBoundsEveryHitAndIsTightInsideATube) {
 }
 
 }  // namespace
-}  // namespace fj::dem::mesh
+}  // namespace fj::granular::mesh

@@ -1,6 +1,6 @@
 // Mesh plane == analytic plane: a flat surface split into triangles gives exactly the contact of
-// fj::dem::PlaneWall (same overlap, same normal, one contact, one feature id) wherever the sphere
-// sits: triangle interiors, shared edges, shared vertices, random points.
+// fj::granular::PlaneWall (same overlap, same normal, one contact, one feature id) wherever the
+// sphere sits: triangle interiors, shared edges, shared vertices, random points.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -11,7 +11,7 @@
 #include "granular/mesh/triangle_mesh_wall.hpp"
 #include "granular/walls.hpp"
 
-namespace fj::dem::mesh {
+namespace fj::granular::mesh {
 namespace {
 
 constexpr double kR = 22.5e-6;  // grain radius [m]
@@ -148,4 +148,4 @@ TEST(MeshPlane, BeyondTheRimEdgeAndCornerContactsAreTheDistanceToTheFiniteRectan
 }
 
 }  // namespace
-}  // namespace fj::dem::mesh
+}  // namespace fj::granular::mesh

@@ -12,7 +12,7 @@
 #include "granular/mesh/builders.hpp"
 #include "granular/mesh/stl.hpp"
 
-namespace fj::dem::mesh {
+namespace fj::granular::mesh {
 namespace {
 
 std::filesystem::path scratch() {
@@ -118,4 +118,4 @@ TEST(MeshStl, MeshOfOnlyDegenerateTrianglesIsRefused) {
 }
 
 }  // namespace
-}  // namespace fj::dem::mesh
+}  // namespace fj::granular::mesh

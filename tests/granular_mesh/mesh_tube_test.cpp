@@ -1,13 +1,13 @@
 // The 64-gon tube mesh against (a) the exact polygon and (b) the analytic cylinder
-// fj::dem::CylinderWall. The polygon is circumscribed about the circle of radius R (faces tangent),
-// so for a sphere of radius a whose centre is at distance r from the axis and angle dphi from the
-// nearest face centre, the face overlap is a - (R - r cos dphi) and the cylinder's is a - (R - r):
-// the cylinder overlap exceeds the deepest mesh overlap by r (1 - cos dphi), between 0 (face
-// centre) and the sagitta r (1 - cos(pi/n)) (vertical edge). Near a vertical edge (concave seen
-// from inside) the sphere touches both neighbouring facets: both face contacts are real and kept;
-// the edge itself never adds a contact. Also: the builders' tube, bottom and cap survive an STL
-// round trip with their patch and edge structure (the comparison with the LIGGGHTS baseline's own
-// STL files is the optional `anchor` test, mesh_anchor_test.cpp).
+// fj::granular::CylinderWall. The polygon is circumscribed about the circle of radius R (faces
+// tangent), so for a sphere of radius a whose centre is at distance r from the axis and angle dphi
+// from the nearest face centre, the face overlap is a - (R - r cos dphi) and the cylinder's is a -
+// (R - r): the cylinder overlap exceeds the deepest mesh overlap by r (1 - cos dphi), between 0
+// (face centre) and the sagitta r (1 - cos(pi/n)) (vertical edge). Near a vertical edge (concave
+// seen from inside) the sphere touches both neighbouring facets: both face contacts are real and
+// kept; the edge itself never adds a contact. Also: the builders' tube, bottom and cap survive an
+// STL round trip with their patch and edge structure (the comparison with the LIGGGHTS baseline's
+// own STL files is the optional `anchor` test, mesh_anchor_test.cpp).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -21,7 +21,7 @@
 #include "granular/mesh/triangle_mesh_wall.hpp"
 #include "granular/walls.hpp"
 
-namespace fj::dem::mesh {
+namespace fj::granular::mesh {
 namespace {
 
 constexpr double kPi = std::numbers::pi;
@@ -174,4 +174,4 @@ TEST(MeshTube, RoundBottomIsWithinItsFacetSagittaOfTheSphere) {
 }
 
 }  // namespace
-}  // namespace fj::dem::mesh
+}  // namespace fj::granular::mesh

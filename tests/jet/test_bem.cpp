@@ -16,7 +16,7 @@
 #include "liquid/jet/jet.hpp"
 #include "liquid/jet/surface.hpp"
 
-using namespace fj::jet;
+using namespace fj::liquid::jet;
 
 namespace {
 

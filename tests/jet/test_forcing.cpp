@@ -14,7 +14,7 @@
 
 #include "liquid/jet/jet.hpp"
 
-using namespace fj::jet;
+using namespace fj::liquid::jet;
 
 namespace {
 

@@ -11,7 +11,7 @@
 
 #include "liquid/jet/jet.hpp"
 
-using namespace fj::jet;
+using namespace fj::liquid::jet;
 
 TEST(JetScaling, WeberFroudeSimilarityIsExact) {
   JetParams a;

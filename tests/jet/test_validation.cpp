@@ -23,7 +23,7 @@
 
 #include "liquid/jet/jet.hpp"
 
-using namespace fj::jet;
+using namespace fj::liquid::jet;
 
 namespace {
 

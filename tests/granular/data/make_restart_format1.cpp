@@ -11,7 +11,7 @@
 #include <random>
 #include "granular/system.hpp"
 #include "granular/walls.hpp"
-using namespace fj::dem;
+using namespace fj::granular;
 Material glass(double E, double e, double mu, double mur) {
   Material m;
   m.youngs_modulus_Pa = E;
