@@ -20,3 +20,13 @@ add_test(NAME foundation_no_outside_paths
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/no_outside_paths_test.py
                  ${PROJECT_SOURCE_DIR})
 set_tests_properties(foundation_no_outside_paths PROPERTIES LABELS unit TIMEOUT 60)
+# The generator of docs/results/*.md and of the key tables, and docs/ itself: every key table of
+# docs/*.md and docs/keys.md are what `focusjet keys` prints.
+add_test(NAME foundation_docs_results
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/docs_results_test.py
+                 ${PROJECT_SOURCE_DIR})
+set_tests_properties(foundation_docs_results PROPERTIES LABELS unit TIMEOUT 60)
+add_test(NAME foundation_docs_keys_current
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/analysis/docs_results.py keys
+                 ${CMAKE_BINARY_DIR} --check)
+set_tests_properties(foundation_docs_keys_current PROPERTIES LABELS unit TIMEOUT 60)
