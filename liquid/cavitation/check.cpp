@@ -5,7 +5,6 @@
 #include <numbers>
 #include <sstream>
 
-#include "common/scene.hpp"
 #include "liquid/cavitation/acoustics.hpp"
 #include "liquid/cavitation/tube_impact.hpp"
 
@@ -123,39 +122,40 @@ void validate_bubble_keys(const Case& c) {
   }
 }
 
-double effective_sound_speed(const Case& c) {
-  const double c0 = c.real("cavitation.sound_speed_m_per_s");
-  if (!c.boolean("cavitation.wall_compliance")) return c0;
-  return korteweg_speed(
-      c0, c.real("liquid.density_kg_per_m3"), c.real("scene.tube_inner_diameter_m"),
-      c.real("cavitation.tube_wall_thickness_m"), c.real("cavitation.tube_youngs_modulus_Pa"));
+double effective_sound_speed(const CavitationParams& p) {
+  const ColumnKeys& k = p.column;
+  if (!k.wall_compliance) return k.sound_speed_m_per_s;
+  return korteweg_speed(k.sound_speed_m_per_s, p.liquid.density_kg_per_m3,
+                        p.scene.tube_inner_diameter_m, k.tube_wall_thickness_m,
+                        k.tube_youngs_modulus_Pa);
 }
+
+namespace {
 
 /// impact.model = tube (tube_impact.hpp): the contact and column parameters of the case; the
 /// acceleration history is scaled so that its integral is U0 = sqrt(2 g H) + V' of the scene (the
 /// model's own elastic rebound is not used), its shape and duration are the model's.
-ImpactLoading tube_impact_from(const Case& c) {
-  const Scene sc = scene_from(c);
-  if (c.user_set("impact.restitution_coefficient"))
-    throw c.error("impact.restitution_coefficient", "only used with impact.model = hertz");
-  const double R = sc.tube_radius_m(), h = c.real("cavitation.tube_wall_thickness_m");
-  const double E = c.real("cavitation.tube_youngs_modulus_Pa");
-  const double nu = c.real("cavitation.tube_poisson_ratio");
+ImpactLoading tube_impact_from(const CavitationParams& p) {
+  const Scene& sc = p.scene;
+  const ColumnKeys& col = p.column;
+  const double R = sc.tube_radius_m(), h = col.tube_wall_thickness_m;
+  const double E = col.tube_youngs_modulus_Pa;
+  const double nu = col.tube_poisson_ratio;
   TubeImpactParams q;
-  q.tube_mass_kg = c.real("impact.tube_mass_kg");
+  q.tube_mass_kg = p.impact.tube_mass_kg;
   q.impact_speed_m_per_s = sc.impact_speed_m_per_s();
-  const double Es = hertz_effective_modulus(E, nu, c.real("impact.floor_youngs_modulus_Pa"),
-                                            c.real("impact.floor_poisson_ratio"));
+  const double Es = hertz_effective_modulus(E, nu, p.impact.floor_youngs_modulus_Pa,
+                                            p.impact.floor_poisson_ratio);
   q.hertz_K = 4.0 / 3.0 * Es * std::sqrt(R + h);
-  const double ks = c.real("impact.shell_stiffness_N_per_m");
+  const double ks = p.impact.shell_stiffness_N_per_m;
   q.shell_stiffness_N_per_m = ks > 0 ? ks : reissner_point_stiffness(E, nu, h, R + 0.5 * h);
   q.fill_height_m = sc.fill_height_m;
-  q.rho_kg_per_m3 = c.real("liquid.density_kg_per_m3");
-  q.c_m_per_s = effective_sound_speed(c);
+  q.rho_kg_per_m3 = p.liquid.density_kg_per_m3;
+  q.c_m_per_s = effective_sound_speed(p);
   q.area_m2 = std::numbers::pi * R * R;
-  q.p_ref_Pa = c.real("cavitation.reference_pressure_Pa");
-  q.p_cav_Pa = c.real("cavitation.vapour_pressure_Pa");
-  q.cells = static_cast<int>(c.integer("cavitation.grid_cells"));
+  q.p_ref_Pa = col.reference_pressure_Pa;
+  q.p_cav_Pa = col.vapour_pressure_Pa;
+  q.cells = col.grid_cells;
   TubeImpactResult r;
   try {
     r = tube_impact(q);
@@ -175,76 +175,58 @@ ImpactLoading tube_impact_from(const Case& c) {
   return L;
 }
 
-ImpactLoading impact_from(const Case& c) {
-  const Scene sc = scene_from(c);
-  const double v = sc.impact_speed_m_per_s();
-  const std::string model = c.str("impact.model");
-  if (!(v > 0)) throw c.error("scene.drop_height_m", "the impact speed sqrt(2 g H) must be > 0");
-  if (model != "hertz" && c.user_set("impact.restitution_coefficient"))
-    throw c.error("impact.restitution_coefficient", "only used with impact.model = hertz");
-  if (model == "pulse")
-    return pulse_loading(pulse_shape_from(c.str("impact.pulse_shape")), c.real("impact.duration_s"),
-                         v, sc.rebound_velocity_m_per_s);
-  if (model == "table") {
-    const std::string f = c.str("impact.table_file");
-    if (f.empty()) throw c.error("impact.table_file", "required with impact.model = table");
-    fs::path p(f);
-    if (p.is_relative()) p = c.file.parent_path() / p;
-    ImpactLoading L;
-    try {
-      L = table_loading(p);
-    } catch (const std::runtime_error& e) {
-      throw c.error("impact.table_file", e.what());
-    }
-    const double U0 = sc.U0_m_per_s();
-    if (std::abs(L.U0_m_per_s() - U0) > 0.02 * U0) {
-      std::ostringstream os;
-      os << "the integral of a(t) is " << L.U0_m_per_s()
-         << " m/s but U0 = sqrt(2 g H) + V' = " << U0
-         << " m/s (more than 2% apart); fix the table or scene.rebound_velocity_m_per_s";
-      throw c.error("impact.table_file", os.str());
-    }
-    L.impact_speed_m_per_s = v;
-    L.rebound_m_per_s = sc.rebound_velocity_m_per_s;
-    return L;
-  }
-  if (model == "tube") return tube_impact_from(c);
-  // Hertz.
-  const double e = c.real("impact.restitution_coefficient");
-  if (e > 0 && sc.rebound_velocity_m_per_s > 0)
-    throw c.error("impact.restitution_coefficient",
-                  "give the rebound either as scene.rebound_velocity_m_per_s or as the Hertz "
-                  "restitution coefficient, not both");
+/// impact.model = hertz: the rounded bottom on the floor, the tube and its contents one mass.
+ImpactLoading hertz_impact_from(const CavitationParams& p) {
+  const Scene& sc = p.scene;
+  const double v = sc.impact_speed_m_per_s(), e = p.impact.restitution_coefficient;
   HertzParams h;
   const double R = sc.tube_radius_m();
-  h.mass_kg = c.real("impact.tube_mass_kg") +
-              c.real("liquid.density_kg_per_m3") * std::numbers::pi * R * R * sc.fill_height_m;
-  h.radius_m = R + c.real("cavitation.tube_wall_thickness_m");
-  h.E1_Pa = c.real("cavitation.tube_youngs_modulus_Pa");
-  h.nu1 = c.real("cavitation.tube_poisson_ratio");
-  h.E2_Pa = c.real("impact.floor_youngs_modulus_Pa");
-  h.nu2 = c.real("impact.floor_poisson_ratio");
+  h.mass_kg = p.impact.tube_mass_kg +
+              p.liquid.density_kg_per_m3 * std::numbers::pi * R * R * sc.fill_height_m;
+  h.radius_m = R + p.column.tube_wall_thickness_m;
+  h.E1_Pa = p.column.tube_youngs_modulus_Pa;
+  h.nu1 = p.column.tube_poisson_ratio;
+  h.E2_Pa = p.impact.floor_youngs_modulus_Pa;
+  h.nu2 = p.impact.floor_poisson_ratio;
   h.impact_speed_m_per_s = v;
   h.restitution = e > 0 ? e : sc.rebound_velocity_m_per_s / v;
-  if (h.restitution > 1.0)
-    throw c.error("scene.rebound_velocity_m_per_s",
-                  "with impact.model = hertz V' must not exceed sqrt(2 g H) (restitution <= 1)");
   return hertz_loading(h);
 }
 
-CavitationCheck cavitation_check(const Case& c) {
+}  // namespace
+
+ImpactLoading impact_from(const CavitationParams& p) {
+  const Scene& sc = p.scene;
+  const std::string& model = p.impact.model;
+  if (model == "pulse")
+    return pulse_loading(p.impact.pulse_shape, p.impact.duration_s, sc.impact_speed_m_per_s(),
+                         sc.rebound_velocity_m_per_s);
+  if (model == "table") {
+    ImpactLoading L = p.impact.table;
+    L.impact_speed_m_per_s = sc.impact_speed_m_per_s();
+    L.rebound_m_per_s = sc.rebound_velocity_m_per_s;
+    return L;
+  }
+  if (model == "tube") return tube_impact_from(p);
+  return hertz_impact_from(p);
+}
+
+ImpactLoading impact_from(const Case& c) {
+  return impact_from(cavitation_params_from(c));
+}
+
+CavitationCheck cavitation_check(const CavitationParams& p, const ImpactLoading& L) {
   CavitationCheck k;
-  const ImpactLoading L = impact_from(c);
   k.U0_m_per_s = L.U0_m_per_s();
   k.impact_duration_s = L.duration_s;
   k.impact_acceleration_m_per_s2 = L.mean_acceleration_m_per_s2();
   k.peak_acceleration_m_per_s2 = L.peak_acceleration_m_per_s2();
-  k.sound_speed_liquid_m_per_s = c.real("cavitation.sound_speed_m_per_s");
-  k.sound_speed_effective_m_per_s = effective_sound_speed(c);
-  k.fill_height_m = c.real("scene.fill_height_m");
-  k.density_kg_per_m3 = c.real("liquid.density_kg_per_m3");
-  k.reference_pressure_Pa = c.real("cavitation.reference_pressure_Pa");
-  k.vapour_pressure_Pa = c.real("cavitation.vapour_pressure_Pa");
+  k.sound_speed_liquid_m_per_s = p.column.sound_speed_m_per_s;
+  k.sound_speed_effective_m_per_s = effective_sound_speed(p);
+  k.fill_height_m = p.scene.fill_height_m;
+  k.density_kg_per_m3 = p.liquid.density_kg_per_m3;
+  k.reference_pressure_Pa = p.column.reference_pressure_Pa;
+  k.vapour_pressure_Pa = p.column.vapour_pressure_Pa;
   k.cavitation_number =
       cavitation_number(k.reference_pressure_Pa, k.vapour_pressure_Pa, k.density_kg_per_m3,
                         k.impact_acceleration_m_per_s2, k.fill_height_m);
@@ -254,6 +236,14 @@ CavitationCheck cavitation_check(const Case& c) {
   k.cavitation_expected = k.cavitation_number < 1.0;
   k.impact_source = L.source;
   return k;
+}
+
+CavitationCheck cavitation_check(const CavitationParams& p) {
+  return cavitation_check(p, impact_from(p));
+}
+
+CavitationCheck cavitation_check(const Case& c) {
+  return cavitation_check(cavitation_params_from(c));
 }
 
 void write_summary(const CavitationCheck& k, Summary& s) {
@@ -268,38 +258,48 @@ void write_summary(const CavitationCheck& k, Summary& s) {
   s.set("water_hammer_pressure_Pa", k.water_hammer_pressure_Pa);
 }
 
-std::vector<PhysicsItem> cavitation_physics(const Case& c) {
-  const CavitationCheck k = cavitation_check(c);
+bool bubbles_included(const BubbleKeys& b, const CavitationCheck& k) {
+  return b.include == "on" || (b.include == "auto" && k.cavitation_expected);
+}
+
+double tait_B_Pa(const CavitationParams& p) {
+  const BubbleKeys& b = p.bubble;
+  return b.tait_B_Pa > 0 ? b.tait_B_Pa
+                         : p.liquid.density_kg_per_m3 * std::pow(p.column.sound_speed_m_per_s, 2) /
+                                   b.tait_exponent -
+                               p.column.reference_pressure_Pa;
+}
+
+std::vector<PhysicsItem> cavitation_physics(const CavitationParams& p) {
+  const CavitationCheck k = cavitation_check(p);
   std::ostringstream a, b;
   a.precision(4);
   b.precision(4);
   a << "Ca = " << k.cavitation_number << " with a = U0/tau = " << k.impact_acceleration_m_per_s2
     << " m/s^2 (tau = " << k.impact_duration_s << " s, " << k.impact_source
     << "), St = " << k.strouhal_number;
-  const std::string inc = c.str("bubble.include");
-  const bool on = inc == "on" || (inc == "auto" && k.cavitation_expected);
+  const std::string& inc = p.bubble.include;
+  const bool on = bubbles_included(p.bubble, k);
   b << (k.cavitation_expected ? "Ca < 1: cavitation expected" : "Ca >= 1: no cavitation expected")
     << "; bubble.include = " << inc << (on ? "" : ", left out");
   if (on) {
-    b << "; " << c.str("bubble.model");
-    if (c.str("bubble.model") == "gilmore")
-      b << " (Tait n = " << c.real("bubble.tait_exponent") << ", B = "
-        << (c.real("bubble.tait_B_Pa") > 0
-                ? c.real("bubble.tait_B_Pa")
-                : c.real("liquid.density_kg_per_m3") *
-                          std::pow(c.real("cavitation.sound_speed_m_per_s"), 2) /
-                          c.real("bubble.tait_exponent") -
-                      c.real("cavitation.reference_pressure_Pa"))
-        << " Pa)";
+    b << "; " << p.bubble.model_name;
+    if (p.bubble.model == BubbleModel::Gilmore)
+      b << " (Tait n = " << p.bubble.tait_exponent << ", B = " << tait_B_Pa(p) << " Pa)";
   }
   return {{"cavitation check (Pan et al. 2017; Kurihara et al. 2024)", true, a.str()},
           {"bubble dynamics of the nuclei at the bottom", on, b.str()}};
 }
 
+std::vector<PhysicsItem> cavitation_physics(const Case& c) {
+  return cavitation_physics(cavitation_params_from(c));
+}
+
 void append_incompressible_check(const Case& c, std::vector<PhysicsItem>& items) {
-  items.push_back(cavitation_physics(c).front());
+  const CavitationParams p = cavitation_params_from(c);
+  items.push_back(cavitation_physics(p).front());
   items.push_back({"compressibility / cavitation", false,
-                   cavitation_check(c).cavitation_expected
+                   cavitation_check(p).cavitation_expected
                        ? "Ca < 1: cavitation expected, which this incompressible run kind leaves "
                          "out (see run kind liquid.cavitation)"
                        : "Ca >= 1: not needed"});

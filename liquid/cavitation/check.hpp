@@ -14,6 +14,7 @@
 
 #include "common/registry.hpp"
 #include "liquid/cavitation/impact.hpp"
+#include "liquid/cavitation/params.hpp"
 
 namespace fj::liquid::cavitation {
 
@@ -40,18 +41,30 @@ struct CavitationCheck {
 /// Declares the cavitation.*, impact.* and bubble.* keys.
 void register_keys(Schema& s);
 
-/// The impact loading a case asks for (impact.model); throws CaseError / RunRefused on bad input.
-ImpactLoading impact_from(const Case& c);
-/// Case errors of the bubble.* keys (Tait keys only with bubble.model = gilmore, B > 0).
-void validate_bubble_keys(const Case& c);
-/// Korteweg-corrected sound speed of the case [m/s].
-double effective_sound_speed(const Case& c);
-/// Ca, St and the flag for any case (needs the keys of register_keys and liquid.*).
-CavitationCheck cavitation_check(const Case& c);
+/// The impact loading of the parameters (impact.model); throws RunRefused when the tube model
+/// cannot be integrated.
+ImpactLoading impact_from(const CavitationParams& p);
+/// Korteweg-corrected sound speed [m/s] (the bulk speed if cavitation.wall_compliance is off).
+double effective_sound_speed(const CavitationParams& p);
+/// Ca, St and the flag for the impact loading L of the parameters p.
+CavitationCheck cavitation_check(const CavitationParams& p, const ImpactLoading& L);
+/// Ca, St and the flag (the impact loading of p).
+CavitationCheck cavitation_check(const CavitationParams& p);
+/// Whether the nuclei are integrated: bubble.include = on, or auto and Ca < 1.
+bool bubbles_included(const BubbleKeys& b, const CavitationCheck& k);
+/// Tait B [Pa]: bubble.tait_B_Pa, or rho c^2 / n - p_r from the bulk sound speed when it is 0.
+double tait_B_Pa(const CavitationParams& p);
 /// Writes cavitation_number, strouhal_number, cavitation_expected, impact_acceleration_m_per_s2,
 /// impact_duration_s (and U0, c_eff, rho c U0) into a run's summary.json.
 void write_summary(const CavitationCheck& k, Summary& s);
 /// The `focusjet check` lines: cavitation check, whether the bubble model is needed.
+std::vector<PhysicsItem> cavitation_physics(const CavitationParams& p);
+
+// --- from a case (cavitation_params_from, then the above): the entry points of the run kinds
+/// Case errors of the bubble.* keys (Tait keys only with bubble.model = gilmore, B > 0).
+void validate_bubble_keys(const Case& c);
+ImpactLoading impact_from(const Case& c);
+CavitationCheck cavitation_check(const Case& c);
 std::vector<PhysicsItem> cavitation_physics(const Case& c);
 /// For the incompressible liquid run kinds (pressure impulse, jet): appends the cavitation check
 /// and whether the compressible physics they leave out would matter (Ca < 1).

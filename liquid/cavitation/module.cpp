@@ -38,15 +38,16 @@ void validate(const Case& c) {
 }
 
 std::vector<PhysicsItem> physics(const Case& c) {
-  std::vector<PhysicsItem> v = cavitation_physics(c);
+  const CavitationParams p = cavitation_params_from(c);
+  std::vector<PhysicsItem> v = cavitation_physics(p);
   std::ostringstream k;
   k.precision(4);
-  k << "c_eff = " << effective_sound_speed(c) << " m/s"
-    << (c.boolean("cavitation.wall_compliance") ? " (Korteweg, glass wall)" : " (rigid wall)")
-    << ", bottom " << c.str("cavitation.bottom_impedance");
+  k << "c_eff = " << effective_sound_speed(p) << " m/s"
+    << (p.column.wall_compliance ? " (Korteweg, glass wall)" : " (rigid wall)") << ", bottom "
+    << p.column.bottom_impedance;
   v.push_back(
       {"1-D column acoustics (method of characteristics, Kiyama et al. 2016)", true, k.str()});
-  const std::string thr = c.str("cavitation.separation_threshold");
+  const std::string& thr = p.column.separation_threshold;
   v.push_back({"column separation and rejoining at the bottom", thr != "none",
                thr == "none" ? "cavitation.separation_threshold = none" : "threshold: " + thr});
   v.push_back({"coupling of the cavity to the jet (V_jet/U0 with cavitation)", false,
@@ -61,11 +62,11 @@ std::string fmt(double x) {
 }
 
 void run(RunContext& ctx) {
-  const Case& c = ctx.cfg;
+  const CavitationParams p = cavitation_params_from(ctx.cfg);
   CavitationRun r;
   {
     ScopedTimer t(ctx.timers, "cavitation");
-    r = simulate_cavitation(c, &ctx.log);
+    r = simulate_cavitation(p, &ctx.log);
   }
   const CavitationCheck& k = r.check;
   ctx.log.info("impact: " + k.impact_source + ", tau = " + fmt(k.impact_duration_s) +
@@ -77,7 +78,7 @@ void run(RunContext& ctx) {
   ScopedTimer t(ctx.timers, "output");
   auto& s = ctx.summary;
   write_summary(k, s);
-  s.set("impact_model", c.str("impact.model"));
+  s.set("impact_model", p.impact.model);
   s.set("rebound_velocity_m_per_s", r.impact.rebound_m_per_s);
   s.set("peak_pressure_Pa", r.column.peak_pressure_Pa);
   s.set("min_pressure_Pa", r.column.min_pressure_Pa);
@@ -113,7 +114,7 @@ void run(RunContext& ctx) {
     // degrades beyond |R'| ~ c (bubble.hpp): reported, not hidden.
     const double c_l = r.check.sound_speed_liquid_m_per_s;
     s.set("bubble_max_wall_mach", vmax / c_l);
-    const bool gilmore = c.str("bubble.model") == "gilmore";
+    const bool gilmore = p.bubble.model == BubbleModel::Gilmore;
     if (vmax > (gilmore ? 1.0 : 0.3) * c_l)
       ctx.log.warn("bubble wall speed reached " + std::to_string(vmax) +
                    " m/s = " + std::to_string(vmax / c_l) + " x the sound speed: " +

@@ -11,7 +11,6 @@
 #include <sstream>
 
 #include "common/error.hpp"
-#include "common/scene.hpp"
 #include "liquid/cavitation/acoustics.hpp"
 
 namespace fj::liquid::cavitation {
@@ -41,88 +40,88 @@ std::vector<double> nucleus_radii(int n, double median, double s) {
   return r;
 }
 
-CavitationRun simulate_cavitation(const Case& c, Log* log) {
-  CavitationRun run;
-  run.check = cavitation_check(c);
-  run.impact = impact_from(c);
-  const Scene sc = scene_from(c);
-  const double rho = c.real("liquid.density_kg_per_m3");
-  const double sigma = c.real("liquid.surface_tension_N_per_m");
-  const double mu = rho * c.real("liquid.kinematic_viscosity_m2_per_s");
-  const double p_ref = c.real("cavitation.reference_pressure_Pa");
-  const double p_v = c.real("cavitation.vapour_pressure_Pa");
-  const double R_med = c.real("bubble.nucleus_median_radius_m");
-  if (sigma > 0 && p_ref > p_v)
-    run.blake_pressure_Pa = blake_threshold(R_med, p_ref, p_v, sigma).critical_pressure_Pa;
+namespace {
 
-  ColumnParams& P = run.column_params;
-  P.length_m = sc.fill_height_m;
-  P.rho_kg_per_m3 = rho;
+/// The 1-D column of the parameters: the liquid at rest at p_r, the effective sound speed of
+/// the check, the separation threshold (p_v, the Blake threshold of the median nucleus, or none)
+/// and the bottom impedance.
+ColumnParams column_params_of(const CavitationParams& p, const CavitationRun& run) {
+  const ColumnKeys& k = p.column;
+  ColumnParams P;
+  P.length_m = p.scene.fill_height_m;
+  P.rho_kg_per_m3 = p.liquid.density_kg_per_m3;
   P.c_m_per_s = run.check.sound_speed_effective_m_per_s;
-  P.p_ref_Pa = p_ref;
-  const std::string thr = c.str("cavitation.separation_threshold");
-  if (thr == "vapour") P.p_cav_Pa = p_v;
-  if (thr == "blake") {
-    if (!(sigma > 0))
-      throw c.error("cavitation.separation_threshold",
-                    "blake needs a surface tension > 0 (liquid.surface_tension_N_per_m)");
+  P.p_ref_Pa = k.reference_pressure_Pa;
+  if (k.separation_threshold == "vapour") P.p_cav_Pa = k.vapour_pressure_Pa;
+  if (k.separation_threshold == "blake") {
+    if (p.blake_refusal) throw *p.blake_refusal;
     P.p_cav_Pa = run.blake_pressure_Pa;
   }
-  const std::string zb = c.str("cavitation.bottom_impedance");
-  if (zb == "glass")
-    P.bottom_impedance = std::sqrt(c.real("cavitation.tube_youngs_modulus_Pa") *
-                                   c.real("cavitation.tube_density_kg_per_m3"));
-  if (zb == "value") P.bottom_impedance = c.real("cavitation.bottom_impedance_Pa_s_per_m");
-  P.cells = static_cast<int>(c.integer("cavitation.grid_cells"));
-  P.t_end_s = c.real("cavitation.end_time_s");
-  const ImpactLoading& L = run.impact;
-  run.column = simulate_column(P, [&L](double t) { return L.velocity_change(t); });
+  if (k.bottom_impedance == "glass")
+    P.bottom_impedance = std::sqrt(k.tube_youngs_modulus_Pa * k.tube_density_kg_per_m3);
+  if (k.bottom_impedance == "value") P.bottom_impedance = k.bottom_impedance_Pa_s_per_m;
+  P.cells = k.grid_cells;
+  P.t_end_s = k.end_time_s;
+  return P;
+}
 
-  BottomHistory& B = run.bottom;
-  B.p_ref_Pa = p_ref;
-  B.rho_kg_per_m3 = rho;
+/// The coupling interface from the column's history (the cloud volume still 0).
+BottomHistory bottom_of(const CavitationParams& p, const CavitationRun& run) {
+  const Scene& sc = p.scene;
+  BottomHistory B;
+  B.p_ref_Pa = p.column.reference_pressure_Pa;
+  B.rho_kg_per_m3 = p.liquid.density_kg_per_m3;
   B.fill_height_m = sc.fill_height_m;
   B.area_m2 = std::numbers::pi * sc.tube_radius_m() * sc.tube_radius_m();
   B.t_s = run.column.t_s;
   B.p_bottom_Pa = run.column.p_bottom_Pa;
   B.u_surface_m_per_s = run.column.u_surface_m_per_s;
   for (std::size_t i = 0; i < B.t_s.size(); ++i) {
-    B.dv_m_per_s.push_back(L.velocity_change(B.t_s[i]));
+    B.dv_m_per_s.push_back(run.impact.velocity_change(B.t_s[i]));
     B.gap_volume_m3.push_back(run.column.cavity_thickness_m[i] * B.area_m2);
   }
   B.cloud_volume_m3.assign(B.t_s.size(), 0.0);
+  return B;
+}
 
-  const std::string inc = c.str("bubble.include");
-  run.bubbles_included = inc == "on" || (inc == "auto" && run.check.cavitation_expected);
-  if (!run.bubbles_included) return run;
+/// The nucleus of equilibrium radius R0 in the liquid of the parameters.
+BubbleParams nucleus_of(const CavitationParams& p, const CavitationRun& run, double R0_m) {
+  const LiquidProps& l = p.liquid;
+  const double p_ref = p.column.reference_pressure_Pa, p_v = p.column.vapour_pressure_Pa;
+  BubbleParams b;
+  b.R0_m = R0_m;
+  b.rho_kg_per_m3 = l.density_kg_per_m3;
+  b.mu_Pa_s = l.density_kg_per_m3 * l.kinematic_viscosity_m2_per_s;
+  b.sigma_N_per_m = l.surface_tension_N_per_m;
+  b.p_v_Pa = p_v;
+  b.c_m_per_s = run.check.sound_speed_liquid_m_per_s;
+  b.p_ref_Pa = p_ref;
+  b.tait_n = p.bubble.tait_exponent;
+  b.tait_B_Pa = p.bubble.tait_B_Pa;
+  b.kappa = p.bubble.polytropic_exponent;
+  b.p_g0_Pa = BubbleParams::equilibrium_gas_pressure(p_ref, p_v, l.surface_tension_N_per_m, R0_m);
+  return b;
+}
 
+/// The nuclei driven by the bottom pressure of the column, their volumes added to the cloud.
+void integrate_nuclei(const CavitationParams& p, CavitationRun& run, Log* log) {
+  const BubbleKeys& bk = p.bubble;
   IntegrateOptions opt;
-  opt.model = bubble_model_from(c.str("bubble.model"));
-  opt.stepper = stepper_from(c.str("bubble.stepper"));
-  opt.rtol = c.real("bubble.rtol");
-  opt.atol = c.real("bubble.atol");
-  opt.max_steps = c.integer("bubble.max_steps");
-  opt.t_end_s = P.t_end_s;
+  opt.model = bk.model;
+  opt.stepper = bk.stepper;
+  opt.rtol = bk.rtol;
+  opt.atol = bk.atol;
+  opt.max_steps = bk.max_steps;
+  opt.t_end_s = run.column_params.t_end_s;
   opt.record = true;
   const ColumnResult& col = run.column;
   const Drive drive = [&col](double t) { return col.p_bottom_at(t); };
-  const auto radii = nucleus_radii(static_cast<int>(c.integer("bubble.nuclei_count")), R_med,
-                                   c.real("bubble.nucleus_log_std"));
+  const auto radii = nucleus_radii(bk.nuclei_count, bk.nucleus_median_radius_m, bk.nucleus_log_std);
   std::unique_ptr<Progress> prog;
-  if (log) prog = std::make_unique<Progress>(*log, "nuclei", P.t_end_s, radii.size());
+  if (log) prog = std::make_unique<Progress>(*log, "nuclei", opt.t_end_s, radii.size());
+  BottomHistory& B = run.bottom;
   for (std::size_t i = 0; i < radii.size(); ++i) {
-    BubbleParams b;
-    b.R0_m = radii[i];
-    b.rho_kg_per_m3 = rho;
-    b.mu_Pa_s = mu;
-    b.sigma_N_per_m = sigma;
-    b.p_v_Pa = p_v;
-    b.c_m_per_s = run.check.sound_speed_liquid_m_per_s;
-    b.p_ref_Pa = p_ref;
-    b.tait_n = c.real("bubble.tait_exponent");
-    b.tait_B_Pa = c.real("bubble.tait_B_Pa");
-    b.kappa = c.real("bubble.polytropic_exponent");
-    b.p_g0_Pa = BubbleParams::equilibrium_gas_pressure(p_ref, p_v, sigma, b.R0_m);
+    const BubbleParams b = nucleus_of(p, run, radii[i]);
     if (!(b.p_g0_Pa > 0))
       throw RunRefused("nucleus " + std::to_string(i) + ": no gas pressure for equilibrium at p_r");
     NucleusResult n{b.R0_m, integrate_bubble(b, drive, b.R0_m, 0.0, opt)};
@@ -137,10 +136,33 @@ CavitationRun simulate_cavitation(const Case& c, Log* log) {
       B.cloud_volume_m3[k] += 4.0 / 3.0 * std::numbers::pi * R * R * R;
     }
     run.nuclei.push_back(std::move(n));
-    if (prog) prog->update(static_cast<std::int64_t>(i + 1), P.t_end_s * (i + 1) / radii.size());
+    if (prog) prog->update(static_cast<std::int64_t>(i + 1), opt.t_end_s * (i + 1) / radii.size());
   }
-  if (prog) prog->finish(static_cast<std::int64_t>(radii.size()), P.t_end_s);
+  if (prog) prog->finish(static_cast<std::int64_t>(radii.size()), opt.t_end_s);
+}
+
+}  // namespace
+
+CavitationRun simulate_cavitation(const CavitationParams& p, Log* log) {
+  CavitationRun run;
+  run.impact = impact_from(p);
+  run.check = cavitation_check(p, run.impact);
+  const double sigma = p.liquid.surface_tension_N_per_m;
+  const double p_ref = p.column.reference_pressure_Pa, p_v = p.column.vapour_pressure_Pa;
+  if (sigma > 0 && p_ref > p_v)
+    run.blake_pressure_Pa =
+        blake_threshold(p.bubble.nucleus_median_radius_m, p_ref, p_v, sigma).critical_pressure_Pa;
+  run.column_params = column_params_of(p, run);
+  const ImpactLoading& L = run.impact;
+  run.column = simulate_column(run.column_params, [&L](double t) { return L.velocity_change(t); });
+  run.bottom = bottom_of(p, run);
+  run.bubbles_included = bubbles_included(p.bubble, run.check);
+  if (run.bubbles_included) integrate_nuclei(p, run, log);
   return run;
+}
+
+CavitationRun simulate_cavitation(const Case& c, Log* log) {
+  return simulate_cavitation(cavitation_params_from(c), log);
 }
 
 BottomHistory bottom_history(const Case& c) {

@@ -2,7 +2,7 @@
 // acoustics with column separation -> nuclei cloud at the bottom), and the interface the liquid
 // jet solver can use to couple to it (BottomHistory).
 //
-// Coupling contract (issue 5, part 5): the jet solver gets, as functions of time after contact,
+// Coupling contract: the jet solver gets, as functions of time after contact,
 // the bottom pressure p(0, t), the pressure impulse at the bottom, its excess over the
 // incompressible rigid-column impulse rho L_G dv(t), and the cavity volume (column-separation gap
 // times the tube cross-section, plus the nuclei cloud volume). The cavity acts as a moving bottom
@@ -57,8 +57,11 @@ struct CavitationRun {
 /// Log-normal size classes: R_i = median exp(s Phi^-1((i + 1/2)/N)), i = 0..N-1.
 std::vector<double> nucleus_radii(int n, double median_m, double log_std);
 
-/// Runs everything for a case; `log` (optional) gets progress lines. Throws RunRefused when a
-/// nucleus cannot be integrated within bubble.max_steps (the message names it).
+/// Runs everything for the parameters; `log` (optional) gets progress lines. Throws RunRefused
+/// when a nucleus cannot be integrated within bubble.max_steps (the message names it), and the
+/// blake refusal of the parameters (CavitationParams::blake_refusal).
+CavitationRun simulate_cavitation(const CavitationParams& p, Log* log = nullptr);
+/// The same from a case (cavitation_params_from).
 CavitationRun simulate_cavitation(const Case& c, Log* log = nullptr);
 
 /// The coupling interface: simulate_cavitation(c).bottom.

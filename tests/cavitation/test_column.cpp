@@ -177,6 +177,34 @@ TEST(CavitationCheck, ConflictingReboundIsACaseError) {
       fj::CaseError);
 }
 
+// The parameters carry every key the physics uses: a change of a key reaches the physics through
+// them (the column's threshold and cells, the nuclei), and the Blake threshold without a surface
+// tension is refused by the run of the column (naming the key), not by the check the
+// incompressible run kinds write.
+TEST(CavitationParams, KeysReachThePhysicsAndTheBlakeRefusalWaitsForTheColumn) {
+  const CavitationParams p = cavitation_params_from(
+      paper_case({"cavitation.grid_cells=50", "cavitation.end_time_s=2e-4", "bubble.include=on",
+                  "bubble.nuclei_count=2", "scene.fill_height_m=0.05"}));
+  EXPECT_EQ(p.column.grid_cells, 50);
+  EXPECT_DOUBLE_EQ(p.scene.fill_height_m, 0.05);
+  const CavitationRun run = simulate_cavitation(p);
+  EXPECT_EQ(run.column_params.cells, 50);
+  EXPECT_DOUBLE_EQ(run.column_params.length_m, 0.05);
+  EXPECT_DOUBLE_EQ(run.column_params.p_cav_Pa, p.column.vapour_pressure_Pa);
+  EXPECT_EQ(run.nuclei.size(), 2u);
+
+  const CavitationParams q = cavitation_params_from(
+      paper_case({"cavitation.separation_threshold=blake", "liquid.surface_tension_N_per_m=0"}));
+  EXPECT_NO_THROW((void)cavitation_check(q));
+  try {
+    (void)simulate_cavitation(q);
+    ADD_FAILURE() << "the Blake threshold without surface tension ran";
+  } catch (const fj::CaseError& e) {
+    EXPECT_NE(std::string(e.what()).find("cavitation.separation_threshold"), std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(CavitationRun, SummaryHasTheKeysAndNoJetPlaceholders) {
   const fj::Runner* r = fj::registry().find("liquid.cavitation");
   ASSERT_NE(r, nullptr);
