@@ -2,7 +2,7 @@ set(FOCUSJET_HAVE_PETSC ${FOCUSJET_WITH_PETSC})
 set(FOCUSJET_HAVE_MPI ${FOCUSJET_WITH_MPI})
 configure_file(build_info.hpp.in ${CMAKE_BINARY_DIR}/generated/common/build_info.hpp)
 
-add_library(focusjet_common STATIC schema.cpp output.cpp registry.cpp scene.cpp
+add_library(focusjet_common STATIC schema.cpp output.cpp registry.cpp scene.cpp format.cpp
             parallel.cpp batch.cpp)
 target_include_directories(focusjet_common PUBLIC ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated)
 target_include_directories(focusjet_common SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})

@@ -1,5 +1,6 @@
 // focusjet: typed case-file schema (see schema.hpp).
 #include "common/schema.hpp"
+#include "common/format.hpp"
 
 #include <algorithm>
 #include <charconv>
@@ -17,13 +18,6 @@
 namespace fj {
 
 namespace {
-
-std::string fmt_num(double x) {
-  if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
-  std::ostringstream os;
-  os << std::setprecision(12) << x;
-  return os.str();
-}
 
 std::size_t edit_distance(const std::string& a, const std::string& b) {
   std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
@@ -125,9 +119,9 @@ bool Range::contains(double x) const {
 std::string Range::describe() const {
   const bool lo_inf = std::isinf(lo), hi_inf = std::isinf(hi);
   if (lo_inf && hi_inf) return "any finite number";
-  if (hi_inf) return std::string(lo_open ? "> " : ">= ") + fmt_num(lo);
-  if (lo_inf) return std::string(hi_open ? "< " : "<= ") + fmt_num(hi);
-  return std::string(lo_open ? "(" : "[") + fmt_num(lo) + ", " + fmt_num(hi) +
+  if (hi_inf) return std::string(lo_open ? "> " : ">= ") + format_number(lo, 12);
+  if (lo_inf) return std::string(hi_open ? "< " : "<= ") + format_number(hi, 12);
+  return std::string(lo_open ? "(" : "[") + format_number(lo, 12) + ", " + format_number(hi, 12) +
          (hi_open ? ")" : "]");
 }
 
@@ -377,11 +371,11 @@ class CaseLoader {
         fail(line_of(n),
              what + ": expected a number, got " + type_name(n) + "; allowed: " + spec.allowed());
       if (!std::isfinite(x))
-        fail(line_of(n),
-             what + ": value " + fmt_num(x) + " is not finite; allowed: " + spec.allowed());
+        fail(line_of(n), what + ": value " + format_number(x, 12) +
+                             " is not finite; allowed: " + spec.allowed());
       if (!spec.range.contains(x))
-        fail(line_of(n),
-             what + ": value " + fmt_num(x) + " is out of range; allowed: " + spec.allowed());
+        fail(line_of(n), what + ": value " + format_number(x, 12) +
+                             " is out of range; allowed: " + spec.allowed());
       return x;
     };
     switch (spec.type) {

@@ -1,5 +1,6 @@
 // focusjet coupling: scene mapping (see mapping.hpp).
 #include "coupling/mapping.hpp"
+#include "common/format.hpp"
 
 #include <cmath>
 #include <iomanip>
@@ -10,9 +11,7 @@
 namespace fj::coupling {
 
 Override set_real(const std::string& key, double v) {
-  std::ostringstream os;
-  os << std::setprecision(15) << v;
-  return {key, os.str()};
+  return {key, format_number(v, 15)};
 }
 
 Override set_integer(const std::string& key, std::int64_t v) {

@@ -1,5 +1,6 @@
 // focusjet coupling: the comparison study's pipeline (see study.hpp).
 #include "coupling/study.hpp"
+#include "common/format.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -76,9 +77,7 @@ fs::path case_path(const Case& c, const std::string& key) {
 
 /// A length in the unit `scale` (1e3: mm, 1e6: um) for a run name: "25", "0p5".
 std::string name_number(double v, double scale) {
-  std::ostringstream os;
-  os << std::setprecision(6) << v * scale;
-  std::string s = os.str();
+  std::string s = format_number(v * scale, 6);
   std::replace(s.begin(), s.end(), '.', 'p');
   return s;
 }
@@ -87,12 +86,6 @@ std::string mm(double v_m) {
 }
 std::string um(double v_m) {
   return name_number(v_m, 1e6);
-}
-
-std::string number_text(double v) {
-  std::ostringstream os;
-  os << std::setprecision(12) << v;
-  return os.str();
 }
 
 /// The [[comparison.set]] overrides of one medium.
@@ -282,8 +275,8 @@ class StudyPlanner {
     else
       start_from(j, first_of_.at(key), prepared_stage());
     if (r == 0 && H == drops_.front() && has(Medium::field))
-      put(j.overrides,
-          {"granular_jet.snapshot_interval_s", number_text(c_.real("comparison.field_time_s"))});
+      put(j.overrides, {"granular_jet.snapshot_interval_s",
+                        format_number(c_.real("comparison.field_time_s"), 12)});
     append(j.overrides, extra_overrides(c_, Medium::granular));
     jobs_.push_back(j);
   }
@@ -324,9 +317,9 @@ class StudyPlanner {
       StudyJob j = liquid_job(Medium::liquid_sequence, point(L, H, d),
                               "liquid_sequence_LG" + mm(L) + "_H" + mm(H));
       append(j.overrides, extra_overrides(c_, Medium::liquid));
-      put(j.overrides, {"jet.measurement_time_s", number_text(liq_end)});
+      put(j.overrides, {"jet.measurement_time_s", format_number(liq_end, 12)});
       put(j.overrides,
-          {"jet.output_interval_s", number_text(sequence_interval_s(c_, liq_end, 1e-3))});
+          {"jet.output_interval_s", format_number(sequence_interval_s(c_, liq_end, 1e-3), 12)});
       jobs_.push_back(j);
     }
     if (has(Medium::granular) && gra_end > 0) {
@@ -334,11 +327,11 @@ class StudyPlanner {
       j.name = "granular_sequence_LG" + mm(L) + "_H" + mm(H) + "_d" + um(d);
       append(j.overrides, extra_overrides(c_, Medium::granular));
       for (const std::string k : {"measurement_time_s", "vjet_window_s"})
-        put(j.overrides, {"granular_jet." + k, number_text(gra_end)});
+        put(j.overrides, {"granular_jet." + k, format_number(gra_end, 12)});
       put(j.overrides, {"granular_jet.vjet_window_start_s", "0"});
       put(j.overrides, {"granular_jet.slice_times_s", "[]"});
       put(j.overrides, {"granular_jet.snapshot_interval_s",
-                        number_text(sequence_interval_s(c_, gra_end, gra_end))});
+                        format_number(sequence_interval_s(c_, gra_end, gra_end), 12)});
       const auto it = first_of_.find(std::make_tuple(L, d, 0));
       if (reuse_ && it != first_of_.end()) start_from(j, it->second, prepared_stage());
       jobs_.push_back(j);
@@ -620,11 +613,11 @@ void compare_fields(const Case& c, const std::vector<StudyJob>& jobs,
     const auto fc = analysis::compare_impulse_with_dem(liq, grains, p);
     const std::string name = "field_comparison_LG" + mm(jobs[i].pt.fill_height_m) + ".csv";
     write_field_csv(ctx.path(name), jobs[i].name, snap, snap_t, p.kernel_width_m, fc);
-    ctx.log.info("field comparison L_G = " + number_text(jobs[i].pt.fill_height_m) +
-                 " m: correlation of v_r " + number_text(fc.cmp.correlation_r) + ", of v_z " +
-                 number_text(fc.cmp.correlation_z) + ", relative L2 " +
-                 number_text(fc.cmp.relative_l2) + " over " + std::to_string(fc.cmp.n_points) +
-                 " points -> " + name);
+    ctx.log.info("field comparison L_G = " + format_number(jobs[i].pt.fill_height_m, 12) +
+                 " m: correlation of v_r " + format_number(fc.cmp.correlation_r, 12) + ", of v_z " +
+                 format_number(fc.cmp.correlation_z, 12) + ", relative L2 " +
+                 format_number(fc.cmp.relative_l2, 12) + " over " +
+                 std::to_string(fc.cmp.n_points) + " points -> " + name);
     if (!first) continue;
     // field_correlation: the mean of the per-component correlations (see
     // analysis::FieldComparison: the stacked one is dominated by the mean upward flow).

@@ -1,5 +1,6 @@
 // focusjet: parameter sweeps (see sweep.hpp).
 #include "coupling/sweep.hpp"
+#include "common/format.hpp"
 
 #include <cmath>
 #include <iomanip>
@@ -41,12 +42,7 @@ fs::path base_case_path(const Case& c) {
 }
 
 std::string fmt_value(double v, bool integer) {
-  std::ostringstream os;
-  if (integer)
-    os << static_cast<long long>(std::llround(v));
-  else
-    os << std::setprecision(12) << v;
-  return os.str();
+  return integer ? std::to_string(std::llround(v)) : format_number(v, 12);
 }
 
 std::vector<Axis> axes_of(const Case& c, const Schema& schema) {

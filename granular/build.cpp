@@ -13,12 +13,6 @@
 
 namespace fj::granular {
 
-std::string fmt(double x) {
-  std::ostringstream o;
-  o.precision(4);
-  o << x;
-  return o.str();
-}
 Vec3 v3(const std::vector<double>& v) {
   return {v.at(0), v.at(1), v.at(2)};
 }
@@ -120,21 +114,21 @@ void check_initial_overlaps(const Record& cfg, const System& s) {
     const double R = s.p.r_m[i] * s.p.r_m[j] / (s.p.r_m[i] + s.p.r_m[j]);
     if (d > lim * R)
       throw RunRefused("grains " + std::to_string(s.p.id[i]) + " and " + std::to_string(s.p.id[j]) +
-                       " overlap by " + fmt(d) + " m = " + fmt(d / R) +
+                       " overlap by " + format_number(d) + " m = " + format_number(d / R) +
                        " R* at the start, above the limit "
                        "granular.max_initial_overlap_fraction = " +
-                       fmt(lim));
+                       format_number(lim));
     return false;
   });
   s.find_wall_contact([&](std::size_t i, const WallContact& c) {
     const double d = c.s.delta_m;
     if (d > lim * s.p.r_m[i])
       throw RunRefused("grain " + std::to_string(s.p.id[i]) + " overlaps wall " +
-                       std::to_string(c.wall) + " (" + s.walls[c.wall]->name() + ") by " + fmt(d) +
-                       " m = " + fmt(d / s.p.r_m[i]) +
+                       std::to_string(c.wall) + " (" + s.walls[c.wall]->name() + ") by " +
+                       format_number(d) + " m = " + format_number(d / s.p.r_m[i]) +
                        " R at the start, above the limit "
                        "granular.max_initial_overlap_fraction = " +
-                       fmt(lim));
+                       format_number(lim));
     return false;
   });
 }
@@ -190,18 +184,19 @@ StepReport choose_dt(const Record& cfg, System& s) {
   const double fmax = cfg.real("granular.dt_max_rayleigh_fraction");
   r.dt_s = cfg.real("granular.dt_s") > 0 ? cfg.real("granular.dt_s") : frac * r.rayleigh_time_s;
   if (r.dt_s > fmax * r.rayleigh_time_s * (1 + 1e-12) && !force)
-    throw RunRefused("dt = " + fmt(r.dt_s) + " s = " + fmt(r.dt_s / r.rayleigh_time_s) +
-                     " T_R exceeds the stable limit granular.dt_max_rayleigh_fraction = " +
-                     fmt(fmax) + " of the Rayleigh time T_R = " + fmt(r.rayleigh_time_s) +
-                     " s (smallest, softest grain); lower it or set granular.force_dt = true");
+    throw RunRefused(
+        "dt = " + format_number(r.dt_s) + " s = " + format_number(r.dt_s / r.rayleigh_time_s) +
+        " T_R exceeds the stable limit granular.dt_max_rayleigh_fraction = " + format_number(fmax) +
+        " of the Rayleigh time T_R = " + format_number(r.rayleigh_time_s) +
+        " s (smallest, softest grain); lower it or set granular.force_dt = true");
   const double nmin = static_cast<double>(cfg.integer("granular.min_steps_per_contact"));
   if (std::isfinite(r.hertz_time_s) && r.dt_s > r.hertz_time_s / nmin * (1 + 1e-12) && !force)
-    throw RunRefused("dt = " + fmt(r.dt_s) + " s resolves the Hertz contact time " +
-                     fmt(r.hertz_time_s) + " s at the highest expected impact speed " +
-                     fmt(r.max_impact_speed_m_per_s) +
+    throw RunRefused("dt = " + format_number(r.dt_s) + " s resolves the Hertz contact time " +
+                     format_number(r.hertz_time_s) + " s at the highest expected impact speed " +
+                     format_number(r.max_impact_speed_m_per_s) +
                      " m/s in fewer than "
                      "granular.min_steps_per_contact = " +
-                     fmt(nmin) + " steps; lower dt or set granular.force_dt = true");
+                     format_number(nmin) + " steps; lower dt or set granular.force_dt = true");
   s.set_dt(r.dt_s);
   return r;
 }

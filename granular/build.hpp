@@ -4,6 +4,7 @@
 #include <memory>
 #include <string>
 
+#include "common/format.hpp"
 #include "common/output.hpp"
 #include "common/schema.hpp"
 #include "granular/system.hpp"
@@ -19,8 +20,6 @@ struct StepReport {
 };
 
 /// Builds the system of a granular.particles case (not yet initialised: call init()).
-/// x with 4 significant digits, for messages.
-std::string fmt(double x);
 /// The 3-vector of a case's 3-element array (an out-of-range index throws).
 Vec3 v3(const std::vector<double>& v);
 

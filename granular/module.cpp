@@ -78,8 +78,8 @@ void validate_particles(const Case& c) {
 std::int64_t steps_to_end(const Record& cfg, double dt_s) {
   const double n = std::ceil(cfg.real("granular.end_time_s") / dt_s - 1e-9);
   if (!(n < 1e15))
-    throw RunRefused("granular.end_time_s = " + fmt(cfg.real("granular.end_time_s")) + " s needs " +
-                     fmt(n) + " steps of dt = " + fmt(dt_s) +
+    throw RunRefused("granular.end_time_s = " + format_number(cfg.real("granular.end_time_s")) +
+                     " s needs " + format_number(n) + " steps of dt = " + format_number(dt_s) +
                      " s, more than 1e15; lower granular.end_time_s");
   return static_cast<std::int64_t>(n);
 }
@@ -99,8 +99,9 @@ void step_to_end(RunContext& ctx, System& s, const StepReport& sr, std::int64_t 
     if (s.steps % 1000 == 0 || s.steps == n_total) {
       const Energies e = s.energies();
       if (!std::isfinite(e.mechanical()) || !std::isfinite(e.dissipated.total()))
-        throw RunRefused("non-finite state at t = " + fmt(s.t_s) + " s (step " +
-                         std::to_string(s.steps) + "): dt = " + fmt(sr.dt_s / sr.rayleigh_time_s) +
+        throw RunRefused("non-finite state at t = " + format_number(s.t_s) + " s (step " +
+                         std::to_string(s.steps) +
+                         "): dt = " + format_number(sr.dt_s / sr.rayleigh_time_s) +
                          " T_R is above the stability limit of this contact; lower "
                          "granular.dt_rayleigh_fraction");
       prog.update(s.steps, s.t_s);
@@ -196,10 +197,12 @@ void run_particles(RunContext& ctx) {
   check_initial_overlaps(cfg, s);
   const StepReport sr = choose_dt(cfg, s);
   ctx.log.info("model " + s.prm.model + ", " + std::to_string(s.p.size()) + " grains, " +
-               std::to_string(s.walls.size()) + " walls, dt = " + fmt(sr.dt_s) + " s = " +
-               fmt(sr.dt_s / sr.rayleigh_time_s) + " T_R (T_R = " + fmt(sr.rayleigh_time_s) +
-               " s), Hertz time " + fmt(sr.hertz_time_s) + " s at " +
-               fmt(sr.max_impact_speed_m_per_s) + " m/s, threads " + std::to_string(s.threads));
+               std::to_string(s.walls.size()) + " walls, dt = " + format_number(sr.dt_s) +
+               " s = " + format_number(sr.dt_s / sr.rayleigh_time_s) +
+               " T_R (T_R = " + format_number(sr.rayleigh_time_s) + " s), Hertz time " +
+               format_number(sr.hertz_time_s) + " s at " +
+               format_number(sr.max_impact_speed_m_per_s) + " m/s, threads " +
+               std::to_string(s.threads));
   const double t_end = cfg.real("granular.end_time_s");
   const std::int64_t n_total = steps_to_end(cfg, sr.dt_s);
   const std::int64_t ckpt = cfg.integer("granular.checkpoint_every_steps");
@@ -295,9 +298,9 @@ ConvergeRow converge_level(const Case& cfg, double frac) {
     t_r = std::min(t_r, rayleigh_time_s(s.materials[s.p.mat[i]], s.p.r_m[i]));
   const double fmax = cfg.real("granular.dt_max_rayleigh_fraction");
   if (frac > fmax * (1 + 1e-12) && !cfg.boolean("granular.force_dt"))
-    throw RunRefused("granular.converge_dt_fractions: " + fmt(frac) +
+    throw RunRefused("granular.converge_dt_fractions: " + format_number(frac) +
                      " T_R exceeds the stable limit granular.dt_max_rayleigh_fraction = " +
-                     fmt(fmax) + "; lower it or set granular.force_dt = true");
+                     format_number(fmax) + "; lower it or set granular.force_dt = true");
   ConvergeRow row;
   row.frac = frac;
   row.dt_s = frac * t_r;
@@ -334,7 +337,8 @@ ConvergeRow converge_level(const Case& cfg, double frac) {
   const ImpactResult& r = probe.result();
   if (!r.complete || std::isnan(t_off))
     throw RunRefused("focusjet converge: the first contact did not end by granular.end_time_s = " +
-                     fmt(t_end) + " s at dt = " + fmt(frac) + " T_R; raise end_time_s");
+                     format_number(t_end) + " s at dt = " + format_number(frac) +
+                     " T_R; raise end_time_s");
   row.f_N = r.max_normal_force_N;
   row.t_s = t_off - t_on;
   row.e = r.restitution_normal;
@@ -422,7 +426,7 @@ void converge_particles(RunContext& ctx) {
     what = "elastic Hertz solution";
   } else {
     ref = {rows.back().f_N, rows.back().t_s, rows.back().e};
-    what = "the finest dt (" + fmt(rows.back().frac) + " T_R; e < 1, no closed form)";
+    what = "the finest dt (" + format_number(rows.back().frac) + " T_R; e < 1, no closed form)";
     n_err = rows.size() - 1;
   }
   for (std::size_t k = 0; k < rows.size(); ++k) {

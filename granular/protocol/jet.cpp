@@ -39,7 +39,7 @@ void derive_vjet(JetResults& res, const JetConfig& C) {
           std::max(res.matched_window_s, C.vjet_window_start_s + C.vjet_window_s) * (1 - 1e-9)) {
     res.missing["vjet_over_U0"] = tt.size() < 2
                                       ? "the jet tip was not found (no grain near the axis)"
-                                      : "the jet tip was found only until " + fmt(t_end) +
+                                      : "the jet tip was found only until " + format_number(t_end) +
                                             " s after the stop (every axial grain lost)";
     return;
   }
@@ -67,7 +67,7 @@ void derive_front(JetResults& res, const JetConfig& C, double t_meas) {
     res.missing["stress_wave_arrival_s"] = "the stress front was followed up to slab " +
                                            std::to_string(reached) + " of " + std::to_string(um) +
                                            " (the meniscus slab) within the measurement time " +
-                                           fmt(t_meas) + " s: run longer";
+                                           format_number(t_meas) + " s: run longer";
   }
   // wave speed: arrival time of every slab from the bottom to the meniscus slab
   std::vector<double> ta, za;
@@ -120,9 +120,10 @@ void derive_impulses(JetResults& res, const JetConfig& C, Log* log) {
   }
   if (log && res.t_arrival_s + C.impulse_window_s > C.early_sampling_time_s)
     log->info("warning: the meniscus slab's impulse window ends at " +
-              fmt(res.t_arrival_s + C.impulse_window_s) +
+              format_number(res.t_arrival_s + C.impulse_window_s) +
               " s, after the early fine sampling (granular_jet.early_sampling_time_s = " +
-              fmt(C.early_sampling_time_s) + " s): I_m is integrated on the coarse samples");
+              format_number(C.early_sampling_time_s) +
+              " s): I_m is integrated on the coarse samples");
   const double Ib0 = res.impulse_to_arrival_N_s[0], Im0 = res.impulse_to_arrival_N_s[um];
   if (Ib0 > 0)
     res.impulse_ratio_to_arrival = Im0 / Ib0;

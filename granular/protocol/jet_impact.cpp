@@ -271,9 +271,10 @@ StageRecord JetProtocol::Impl::impact() {
   // the measurement runs at least to the matched window (the paper's t U0 / R_T)
   const double t_meas = C.impact_time_s();
   if (t_meas > C.measurement_time_s)
-    info("impact: measuring to the matched window " + fmt(t_meas) + " s (the paper's " +
-         fmt(C.paper_window_s) + " s in its " + fmt(C.paper_tube_diameter_m) +
-         " m tube), past granular_jet.measurement_time_s = " + fmt(C.measurement_time_s) + " s");
+    info("impact: measuring to the matched window " + format_number(t_meas) + " s (the paper's " +
+         format_number(C.paper_window_s) + " s in its " + format_number(C.paper_tube_diameter_m) +
+         " m tube), past granular_jet.measurement_time_s = " + format_number(C.measurement_time_s) +
+         " s");
   const auto n_imp = static_cast<std::int64_t>(std::ceil(t_meas / S.prm.dt_s - 1e-9));
   StageRecord rec;
   rec.name = "impact";
@@ -293,8 +294,8 @@ StageRecord JetProtocol::Impl::impact() {
   rec.time_s = static_cast<double>(n_imp) * S.prm.dt_s;
   rec.rms_speed_m_per_s = rms_speed(S);
   rec.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
-  info("stage impact: " + std::to_string(n_imp) + " steps, " + fmt(rec.time_s * 1e3) +
-       " ms after the stop, " + fmt(rec.wall_s, 3) + " s wall");
+  info("stage impact: " + std::to_string(n_imp) + " steps, " + format_number(rec.time_s * 1e3) +
+       " ms after the stop, " + format_number(rec.wall_s, 3) + " s wall");
   res.impact_steps = n_imp;
   return rec;
 }

@@ -39,10 +39,10 @@ void from_json_sched(const json& a, MotionSchedule& s) {
 void check_fits_below_rim(const JetConfig& C) {
   const double h = densest_bed_height_m(C.n_particles, C.diameter_m, C.tube_diameter_m);
   if (h > C.tube_length_m)
-    throw RunRefused(std::to_string(C.n_particles) + " grains of " + fmt(C.diameter_m) +
-                     " m fill the tube to at least " + fmt(h) +
+    throw RunRefused(std::to_string(C.n_particles) + " grains of " + format_number(C.diameter_m) +
+                     " m fill the tube to at least " + format_number(h) +
                      " m even at random close packing (0.64), above its rim at " +
-                     fmt(C.tube_length_m) + " m (granular_jet.tube_length_m): raise it");
+                     format_number(C.tube_length_m) + " m (granular_jet.tube_length_m): raise it");
 }
 
 }  // namespace
@@ -120,8 +120,8 @@ void JetProtocol::Impl::restore(const std::string& restart) {
   sync_wall_time(*sys);
   sys->init();
   info("restarted from " + restart + " after stage " +
-       stage_names()[static_cast<std::size_t>(stages_done - 1)] + " (t = " + fmt(sys->t_s) +
-       " s, " + std::to_string(sys->p.size()) + " grains)");
+       stage_names()[static_cast<std::size_t>(stages_done - 1)] +
+       " (t = " + format_number(sys->t_s) + " s, " + std::to_string(sys->p.size()) + " grains)");
 }
 
 // ------------------------------------------------------------------ settle
@@ -141,14 +141,15 @@ StageRecord JetProtocol::Impl::load_packing() {
   for (std::size_t i = 0; i < pk.size(); ++i) {
     if (std::abs(sc * pk.diameter_m[i] - C.diameter_m) > 1e-9 * C.diameter_m)
       throw RunRefused("packing " + C.packing_file + " has grains of diameter " +
-                       fmt(sc * pk.diameter_m[i]) + " m (scale " + fmt(sc) + "), the case says " +
-                       fmt(C.diameter_m) + " m (granular.particle_diameter_m)");
+                       format_number(sc * pk.diameter_m[i]) + " m (scale " + format_number(sc) +
+                       "), the case says " + format_number(C.diameter_m) +
+                       " m (granular.particle_diameter_m)");
     const Vec3 x = sc * pk.position_m[i];
     if (C.packing_max_height_m > 0 && x.z >= C.packing_max_height_m) continue;
     if (std::hypot(x.x, x.y) > R_T - 0.9 * r)  // an overlap with the wall above 0.1 r
       throw RunRefused("packing " + C.packing_file + ": grain " + std::to_string(pk.id[i]) +
-                       " (scaled by " + fmt(sc) + ") lies outside the tube of diameter " +
-                       fmt(C.tube_diameter_m) + " m (granular_jet.tube_diameter_m)");
+                       " (scaled by " + format_number(sc) + ") lies outside the tube of diameter " +
+                       format_number(C.tube_diameter_m) + " m (granular_jet.tube_diameter_m)");
     // velocities scale with sqrt(scale) under gravity (Froude); they are ~1e-3 U0 anyway
     sys->add_particle(static_cast<std::uint64_t>(pk.id[i]), x,
                       std::sqrt(sc) * pk.velocity_m_per_s[i], pk.omega_rad_per_s[i] / std::sqrt(sc),
@@ -156,8 +157,8 @@ StageRecord JetProtocol::Impl::load_packing() {
     ++kept;
   }
   if (kept == 0)
-    throw RunRefused("no grain of " + C.packing_file +
-                     " lies below packing_max_height_m = " + fmt(C.packing_max_height_m) + " m");
+    throw RunRefused("no grain of " + C.packing_file + " lies below packing_max_height_m = " +
+                     format_number(C.packing_max_height_m) + " m");
   check_below_rim(*sys, "packing " + C.packing_file);
   sys->init();
   StageRecord rec;
@@ -165,8 +166,8 @@ StageRecord JetProtocol::Impl::load_packing() {
   rec.ended_by = "loaded";
   rec.rms_speed_m_per_s = rms_speed(*sys);
   info("settle: read " + std::to_string(pk.size()) + " grains from " + C.packing_file + ", kept " +
-       std::to_string(kept) + " (cut at " + fmt(C.packing_max_height_m) + " m, scale " + fmt(sc) +
-       ")" + " (rms speed " + fmt(rec.rms_speed_m_per_s) + " m/s)");
+       std::to_string(kept) + " (cut at " + format_number(C.packing_max_height_m) + " m, scale " +
+       format_number(sc) + ")" + " (rms speed " + format_number(rec.rms_speed_m_per_s) + " m/s)");
   return rec;
 }
 
@@ -179,8 +180,8 @@ StageRecord JetProtocol::Impl::fill_and_settle() {
   const LatticeFill fill =
       lattice_fill(C.n_particles, R_T - r - jit - 1e-3 * r, a, jit, r + jit + 1e-3 * r, C.seed);
   if (fill.per_layer == 0)
-    throw RunRefused("tube of diameter " + fmt(C.tube_diameter_m) +
-                     " m is too narrow for grains of " + fmt(C.diameter_m) + " m");
+    throw RunRefused("tube of diameter " + format_number(C.tube_diameter_m) +
+                     " m is too narrow for grains of " + format_number(C.diameter_m) + " m");
   check_fits_below_rim(C);
   fill_top_m = fill.top_centre_m;
   sleeve = true;  // the lattice may stand above the rim until it has settled
@@ -189,10 +190,11 @@ StageRecord JetProtocol::Impl::fill_and_settle() {
     sys->add_particle(static_cast<std::uint64_t>(n + 1), fill.x_m[n], {}, {}, r, 0);
   sys->init();
   info("settle: " + std::to_string(C.n_particles) + " grains on a lattice of " +
-       std::to_string(fill.per_layer) + " per layer (" + fmt(fill.top_centre_m) +
-       " m tall), dt = " + fmt(sys->prm.dt_s) + " s" +
-       (C.settle_youngs_modulus_Pa > 0 ? " (soft E = " + fmt(C.settle_youngs_modulus_Pa) + " Pa)"
-                                       : std::string()));
+       std::to_string(fill.per_layer) + " per layer (" + format_number(fill.top_centre_m) +
+       " m tall), dt = " + format_number(sys->prm.dt_s) + " s" +
+       (C.settle_youngs_modulus_Pa > 0
+            ? " (soft E = " + format_number(C.settle_youngs_modulus_Pa) + " Pa)"
+            : std::string()));
   StageRecord rec = run_steps(*sys, "settle", C.settle_min_time_s, C.settle_max_time_s,
                               C.settle_rms_speed_m_per_s);
   sleeve = false;  // the tube ends at its rim from now on
@@ -248,10 +250,11 @@ bool JetProtocol::Impl::press_cap(double zc, StageRecord& rec) {
     press_jammed = true;
     const double pole = cap_sched->offset(sys->t_s).z - Rc;
     const double depth = (z_top_m + r) - pole;
-    info("meniscus: the pressed cap JAMMED at a depth of " + fmt(depth / C.diameter_m, 3) +
-         " d below the bed top (a grain overlap of " + fmt(worst / r, 3) + " r > the limit " +
-         fmt(C.jam_overlap_fraction) + " r; the cap-wall gap is " +
-         fmt((R_T - Rc) / C.diameter_m, 3) + " d): carving the crater instead");
+    info("meniscus: the pressed cap JAMMED at a depth of " +
+         format_number(depth / C.diameter_m, 3) + " d below the bed top (a grain overlap of " +
+         format_number(worst / r, 3) + " r > the limit " + format_number(C.jam_overlap_fraction) +
+         " r; the cap-wall gap is " + format_number((R_T - Rc) / C.diameter_m, 3) +
+         " d): carving the crater instead");
     return false;
   }
   cap_sched->change(sys->t_s, {}, true);
@@ -273,8 +276,8 @@ void JetProtocol::Impl::carve_crater(double zc, StageRecord& rec) {
   cap_centre_z = zc;
   sys = transfer(*sys, 0, &keep);
   info("meniscus: carved " + std::to_string(n_cut) + " grains within " +
-       fmt(rad / cfg.diameter_m, 3) + " d of z = " + fmt(zc) + " m; the cap (radius " +
-       fmt(Rc / R_T, 3) + " R_T) holds the crater");
+       format_number(rad / cfg.diameter_m, 3) + " d of z = " + format_number(zc) +
+       " m; the cap (radius " + format_number(Rc / R_T, 3) + " R_T) holds the crater");
   if (rec.ended_by.empty())
     rec.ended_by = "carved";
   else
@@ -291,9 +294,9 @@ StageRecord JetProtocol::Impl::relax() {
   StageRecord rec = run_steps(*sys, "relax", C.relax_min_time_s, C.relax_max_time_s, thr);
   if (thr > 0 && rec.ended_by != "criterion")
     info("warning: the relax stage reached its time limit granular_jet.relax_max_time_s = " +
-         fmt(C.relax_max_time_s) + " s at an rms grain speed of " +
-         fmt(rec.rms_speed_m_per_s / C.U0_m_per_s) + " U0, above its criterion " +
-         fmt(C.relax_rms_speed_over_U0) + " U0 (granular_jet.relax_rms_speed_over_U0)");
+         format_number(C.relax_max_time_s) + " s at an rms grain speed of " +
+         format_number(rec.rms_speed_m_per_s / C.U0_m_per_s) + " U0, above its criterion " +
+         format_number(C.relax_rms_speed_over_U0) + " U0 (granular_jet.relax_rms_speed_over_U0)");
   return rec;
 }
 
@@ -454,9 +457,9 @@ StageRecord JetProtocol::Impl::run_steps(System& s, const std::string& name, dou
   rec.time_s = static_cast<double>(k) * s.prm.dt_s;
   rec.rms_speed_m_per_s = rms_speed(s);
   rec.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
-  info("stage " + name + ": " + std::to_string(k) + " steps, " + fmt(rec.time_s * 1e3) +
-       " ms, ended by " + rec.ended_by + ", rms speed " + fmt(rec.rms_speed_m_per_s) + " m/s, " +
-       fmt(rec.wall_s, 3) + " s wall");
+  info("stage " + name + ": " + std::to_string(k) + " steps, " + format_number(rec.time_s * 1e3) +
+       " ms, ended by " + rec.ended_by + ", rms speed " + format_number(rec.rms_speed_m_per_s) +
+       " m/s, " + format_number(rec.wall_s, 3) + " s wall");
   return rec;
 }
 
@@ -469,8 +472,9 @@ void JetProtocol::Impl::check_below_rim(const System& s, const std::string& what
   for (std::size_t i = 0; i < s.p.size(); ++i)
     if (!s.p.lost[i]) zmax = std::max(zmax, s.p.x_m[i].z);
   if (zmax > cfg.tube_length_m)
-    throw RunRefused(what + " reaches z = " + fmt(zmax) +
-                     " m (a grain centre), above the tube's open rim at " + fmt(cfg.tube_length_m) +
+    throw RunRefused(what + " reaches z = " + format_number(zmax) +
+                     " m (a grain centre), above the tube's open rim at " +
+                     format_number(cfg.tube_length_m) +
                      " m (granular_jet.tube_length_m): raise it");
 }
 

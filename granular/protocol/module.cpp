@@ -69,8 +69,9 @@ void validate(const Case& c) {
   const double fmax = c.real("granular.dt_max_rayleigh_fraction");
   if (frac > fmax * (1 + 1e-12) && !c.boolean("granular.force_dt"))
     throw c.error("granular_jet.dt_rayleigh_fraction",
-                  fmt(frac) + " T_R exceeds the stable limit granular.dt_max_rayleigh_fraction = " +
-                      fmt(fmax) + ": allowed (0, " + fmt(fmax) +
+                  format_number(frac) +
+                      " T_R exceeds the stable limit granular.dt_max_rayleigh_fraction = " +
+                      format_number(fmax) + ": allowed (0, " + format_number(fmax) +
                       "] (or set granular.force_dt = true)");
   if (c.real("granular_jet.sample_interval_s") > c.real("granular_jet.measurement_time_s"))
     throw c.error("granular_jet.sample_interval_s", "longer than the measurement time");
@@ -89,10 +90,11 @@ void validate(const Case& c) {
                                 : "granular_jet.tube_length_m";
     if (h > c.real("granular_jet.tube_length_m"))
       throw c.error(key, std::to_string(c.integer("granular.n_particles")) +
-                             " grains (granular.n_particles) fill the tube to at least " + fmt(h) +
+                             " grains (granular.n_particles) fill the tube to at least " +
+                             format_number(h) +
                              " m even at random close packing (0.64), above its rim at " +
-                             fmt(c.real("granular_jet.tube_length_m")) +
-                             " m (granular_jet.tube_length_m): raise it to > " + fmt(h) +
+                             format_number(c.real("granular_jet.tube_length_m")) +
+                             " m (granular_jet.tube_length_m): raise it to > " + format_number(h) +
                              " m or use fewer grains");
   }
 }
@@ -274,10 +276,11 @@ void run(RunContext& ctx) {
   put_summary(ctx, cfg, r);
   write_curves(ctx, cfg, r);
   const double U0 = cfg.U0_m_per_s;
-  ctx.log.info("V_jet/U0 = " + fmt(r.vjet_matched_m_per_s / U0) +
-               " relative to the tube over the matched window " + fmt(r.matched_window_s) +
-               " s (t U0 / R_T = " + fmt(r.matched_window_s * U0 / (0.5 * cfg.tube_diameter_m)) +
-               ", the paper's " + fmt(cfg.paper_window_s) + " s in its tube)");
+  ctx.log.info(
+      "V_jet/U0 = " + format_number(r.vjet_matched_m_per_s / U0) +
+      " relative to the tube over the matched window " + format_number(r.matched_window_s) +
+      " s (t U0 / R_T = " + format_number(r.matched_window_s * U0 / (0.5 * cfg.tube_diameter_m)) +
+      ", the paper's " + format_number(cfg.paper_window_s) + " s in its tube)");
   ctx.log.info("V_jet/U0 = " + std::to_string(r.vjet_m_per_s / U0) + " relative to the tube, " +
                std::to_string((r.vjet_m_per_s + U0) / U0) + " in the pre-impact frame (window " +
                std::to_string(cfg.vjet_window_s) + " s); I_m/I_b = " +
@@ -312,10 +315,10 @@ void converge(RunContext& ctx) {
   const double fmax = c.real("granular.dt_max_rayleigh_fraction");
   if (fr.front() > fmax * (1 + 1e-12) && !c.boolean("granular.force_dt"))
     throw c.error("granular_jet.converge_dt_fractions",
-                  fmt(fr.front()) +
+                  format_number(fr.front()) +
                       " T_R exceeds the stable limit granular.dt_max_rayleigh_"
                       "fraction = " +
-                      fmt(fmax) + "; lower it or set granular.force_dt = true");
+                      format_number(fmax) + "; lower it or set granular.force_dt = true");
   std::string start = base.from_checkpoint;
   if (start.empty()) {
     ScopedTimer t(ctx.timers, "preparation");
@@ -332,7 +335,7 @@ void converge(RunContext& ctx) {
     } catch (const PreparationDone&) {
     }
     start = prepared_checkpoint(dir).string();
-    ctx.log.info("preparation done at dt = " + fmt(base.dt_rayleigh_fraction) +
+    ctx.log.info("preparation done at dt = " + format_number(base.dt_rayleigh_fraction) +
                  " T_R; the impact levels start from " + start);
   }
   std::vector<JetConvergeRow> rows;
@@ -346,7 +349,7 @@ void converge(RunContext& ctx) {
     lc.packing_file.clear();
     lc.write_checkpoints = false;
     lc.snapshot_interval_s = 0;
-    JetProtocol proto(lc, ctx.path("dt_" + fmt(fr[k])), &ctx.log, &ctx.timers);
+    JetProtocol proto(lc, ctx.path("dt_" + format_number(fr[k])), &ctx.log, &ctx.timers);
     const auto t0 = std::chrono::steady_clock::now();
     const JetResults r = proto.run();
     JetConvergeRow row;
@@ -382,13 +385,15 @@ void converge(RunContext& ctx) {
                   r.dt_s, r.vjet, r.imb, r.err_vjet, r.err_imb, r.residual, r.dissipated, r.run_s);
     tab << buf;
   }
-  ctx.log.info("dt sweep of the impact against the finest dt (" + fmt(ref.frac) +
-               " T_R): V_jet/U0 = " + fmt(ref.vjet, 8) + ", I_m/I_b = " + fmt(ref.imb, 8));
+  ctx.log.info("dt sweep of the impact against the finest dt (" + format_number(ref.frac) +
+               " T_R): V_jet/U0 = " + format_number(ref.vjet, 8) +
+               ", I_m/I_b = " + format_number(ref.imb, 8));
   ctx.log.info(tab.str());
   atomic_write(ctx.path("converge.csv"), csv.str());
   auto& S = ctx.summary;
   S.set("converge_table", "converge.csv");
-  S.set("converge_reference", "the finest dt (" + fmt(ref.frac) + " T_R; no closed form)");
+  S.set("converge_reference",
+        "the finest dt (" + format_number(ref.frac) + " T_R; no closed form)");
   S.set("reference_vjet_over_U0", ref.vjet);
   S.set("reference_impulse_ratio_meniscus_over_bottom", ref.imb);
   S.set("converge_start", start);

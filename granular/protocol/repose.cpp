@@ -123,8 +123,8 @@ ReposeResult run_repose(const ReposeConfig& C, std::uint64_t seed, Log* log, Tim
   const LatticeFill fill =
       lattice_fill(C.n_particles, Rc - r - jit - 1e-3 * r, a, jit, z_first, seed);
   if (fill.per_layer == 0)
-    throw RunRefused("cylinder of diameter " + fmt(C.cylinder_diameter_m) +
-                     " m is too narrow for grains of " + fmt(C.diameter_m) + " m");
+    throw RunRefused("cylinder of diameter " + format_number(C.cylinder_diameter_m) +
+                     " m is too narrow for grains of " + format_number(C.diameter_m) + " m");
   const double column =
       z_first + static_cast<double>(C.n_particles / static_cast<int>(fill.per_layer) + 1) * a;
   // the heap spreads to a radius ~ (3 V / (pi tan(theta)))^(1/3); a generous leak box
@@ -150,8 +150,8 @@ ReposeResult run_repose(const ReposeConfig& C, std::uint64_t seed, Log* log, Tim
   for (std::size_t i = 0; i < s.p.size(); ++i) ztop = std::max(ztop, s.p.x_m[i].z + r);
   info("repose seed " + std::to_string(seed) + ": " + std::to_string(C.n_particles) +
        " grains settled in the cylinder (" + std::to_string(k_fill) +
-       " steps, dt = " + fmt(s.prm.dt_s) + " s, column top " + fmt(ztop / C.diameter_m, 3) +
-       " d, rms " + fmt(rms_speed(s)) + " m/s)");
+       " steps, dt = " + format_number(s.prm.dt_s) + " s, column top " +
+       format_number(ztop / C.diameter_m, 3) + " d, rms " + format_number(rms_speed(s)) + " m/s)");
   // lift: the rim rises from z = 0 to the column top + d
   sched->change(s.t_s, {0, 0, C.lift_speed_m_per_s}, true);
   const double t_lift = (ztop + C.diameter_m) / C.lift_speed_m_per_s;
@@ -178,12 +178,14 @@ ReposeResult run_repose(const ReposeConfig& C, std::uint64_t seed, Log* log, Tim
       heap_flank_angle_deg(res.cells, base, C.fit_low, C.fit_high, &res.fit_cells, &res.fit_rms_m);
   res.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
   info("repose seed " + std::to_string(seed) + ": lift " + std::to_string(k_lift) + " + rest " +
-       std::to_string(k_rest) + " steps (rms " + fmt(rms_speed(s)) + " m/s); heap height " +
-       fmt(res.heap_height_m / C.diameter_m, 3) + " d, radius " +
-       fmt(res.heap_radius_m / C.diameter_m, 3) + " d; angle " +
-       (std::isfinite(res.angle_deg) ? fmt(res.angle_deg, 4) + " deg" : std::string("undefined")) +
+       std::to_string(k_rest) + " steps (rms " + format_number(rms_speed(s)) +
+       " m/s); heap height " + format_number(res.heap_height_m / C.diameter_m, 3) + " d, radius " +
+       format_number(res.heap_radius_m / C.diameter_m, 3) + " d; angle " +
+       (std::isfinite(res.angle_deg) ? format_number(res.angle_deg, 4) + " deg"
+                                     : std::string("undefined")) +
        " from " + std::to_string(res.fit_cells) + " cells (rms residual " +
-       fmt(res.fit_rms_m / C.diameter_m, 3) + " d), " + fmt(res.wall_s, 3) + " s wall");
+       format_number(res.fit_rms_m / C.diameter_m, 3) + " d), " + format_number(res.wall_s, 3) +
+       " s wall");
   return res;
 }
 
@@ -274,8 +276,9 @@ void run(RunContext& ctx) {
   S.set("angle_of_repose_deg", mean);
   if (ang.size() > 1)
     S.set("angle_of_repose_std_deg", std::sqrt(var / static_cast<double>(ang.size() - 1)));
-  ctx.log.info("angle of repose " + fmt(mean, 4) + " deg over " + std::to_string(ang.size()) +
-               " repeats (cohesion " + C.cohesion + " " + fmt(C.cohesion_value) + ")");
+  ctx.log.info("angle of repose " + format_number(mean, 4) + " deg over " +
+               std::to_string(ang.size()) + " repeats (cohesion " + C.cohesion + " " +
+               format_number(C.cohesion_value) + ")");
 }
 
 }  // namespace

@@ -6,16 +6,10 @@
 #include <sstream>
 #include <string>
 
+#include "common/format.hpp"
 #include "granular/system.hpp"
 
 namespace fj::granular::protocol {
-
-/// A number for log lines, `prec` significant digits.
-inline std::string fmt(double x, int prec = 4) {
-  std::ostringstream o;
-  o << std::setprecision(prec) << x;
-  return o.str();
-}
 
 /// Mass-weighted rms speed of the grains still in the domain [m/s].
 inline double rms_speed(const System& s) {

@@ -4,6 +4,7 @@
 // tube; Pan et al. 2017 (PNAS 114): cavitation number Ca = (p_r - p_v)/(rho a L);
 // Kurihara, Kiyama & Tagawa 2024: St = L/(c dt); bubble models in bubble.hpp.
 #include "liquid/cavitation/module.hpp"
+#include "common/format.hpp"
 
 #include <cmath>
 #include <iomanip>
@@ -55,12 +56,6 @@ std::vector<PhysicsItem> physics(const Case& c) {
   return v;
 }
 
-std::string fmt(double x) {
-  std::ostringstream os;
-  os << std::setprecision(5) << x;
-  return os.str();
-}
-
 void run(RunContext& ctx) {
   const CavitationParams p = cavitation_params_from(ctx.cfg);
   CavitationRun r;
@@ -69,12 +64,13 @@ void run(RunContext& ctx) {
     r = simulate_cavitation(p, &ctx.log);
   }
   const CavitationCheck& k = r.check;
-  ctx.log.info("impact: " + k.impact_source + ", tau = " + fmt(k.impact_duration_s) +
-               " s, U0 = " + fmt(k.U0_m_per_s) +
-               " m/s, a = U0/tau = " + fmt(k.impact_acceleration_m_per_s2) + " m/s^2");
-  ctx.log.info("Ca = " + fmt(k.cavitation_number) + ", St = " + fmt(k.strouhal_number) +
-               ", c_eff = " + fmt(k.sound_speed_effective_m_per_s) +
-               " m/s, rho c U0 = " + fmt(k.water_hammer_pressure_Pa) + " Pa");
+  ctx.log.info("impact: " + k.impact_source + ", tau = " + format_number(k.impact_duration_s, 5) +
+               " s, U0 = " + format_number(k.U0_m_per_s, 5) +
+               " m/s, a = U0/tau = " + format_number(k.impact_acceleration_m_per_s2, 5) + " m/s^2");
+  ctx.log.info("Ca = " + format_number(k.cavitation_number, 5) +
+               ", St = " + format_number(k.strouhal_number, 5) +
+               ", c_eff = " + format_number(k.sound_speed_effective_m_per_s, 5) +
+               " m/s, rho c U0 = " + format_number(k.water_hammer_pressure_Pa, 5) + " Pa");
   ScopedTimer t(ctx.timers, "output");
   auto& s = ctx.summary;
   write_summary(k, s);

@@ -4,6 +4,7 @@
 // scene, the free-surface potential flow after the stop by the boundary-integral method, and
 // V_jet = L_jet / dt at dt = jet.measurement_time_s, relative to the tube.
 #include "liquid/jet/module.hpp"
+#include "common/format.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -57,12 +58,6 @@ JetParams params_from(const Case& c) {
   return p;
 }
 
-std::string fmt(double x) {
-  char b[64];
-  std::snprintf(b, sizeof b, "%.6g", x);
-  return b;
-}
-
 /// An XDMF grid of n_triangles triangles over n_points points stored in interface.h5 under
 /// `group` (its /triangles and /points), at time t.
 XdmfIndex::Grid triangle_grid(const std::string& name, double t, const std::string& group,
@@ -105,8 +100,9 @@ void report_matched_window(RunContext& ctx, const JetParams& p, const JetResult&
   } else if (r.t_end_s > 0) {
     ctx.summary.set("vjet_over_U0_matched", r.L_jet_m / r.t_end_s / p.U0_m_per_s);
     ctx.summary.set("matched_window_reached_s", r.t_end_s);
-    ctx.log.warn("the run stopped at " + fmt(r.t_end_s) + " s, before the matched window " +
-                 fmt(tw) + " s: vjet_over_U0_matched is over the window reached");
+    ctx.log.warn("the run stopped at " + format_number(r.t_end_s, 6) +
+                 " s, before the matched window " + format_number(tw, 6) +
+                 " s: vjet_over_U0_matched is over the window reached");
   }
 }
 
@@ -179,9 +175,9 @@ std::string apply_forcing(RunContext& ctx, JetParams& p) {
     };
   }
   ctx.summary.set("forcing_impact_duration_s", loading->duration_s);
-  return f + ": " + loading->source + ", duration " + fmt(loading->duration_s) +
-         " s, U0 = " + fmt(p.U0_m_per_s) + " m/s" +
-         (tw ? ", cavity piston to " + fmt(t_cav) + " s (then frozen)" : "");
+  return f + ": " + loading->source + ", duration " + format_number(loading->duration_s, 6) +
+         " s, U0 = " + format_number(p.U0_m_per_s, 6) + " m/s" +
+         (tw ? ", cavity piston to " + format_number(t_cav, 6) + " s (then frozen)" : "");
 }
 
 /// One frame of the interface series: the surface of revolution (triangles) with velocity,
@@ -290,7 +286,8 @@ void compare_with_impulsive_run(RunContext& ctx, const JetResult& r, double U0_s
       ctx.summary.set("vjet_over_U0_incompressible_same_window", z / r.t_end_s / q.U0_m_per_s);
   }
   ctx.log.info("reference impulsive run: V_jet/U0 = " +
-               fmt(ri.L_jet_m / ri.t_end_s / q.U0_m_per_s) + " (" + ri.stop_reason + ")");
+               format_number(ri.L_jet_m / ri.t_end_s / q.U0_m_per_s, 6) + " (" + ri.stop_reason +
+               ")");
 }
 
 void run(RunContext& ctx) {
@@ -300,13 +297,14 @@ void run(RunContext& ctx) {
   const double U0_scene = p.U0_m_per_s;
   ctx.log.info("bottom forcing: " + apply_forcing(ctx, p));
   const double out_dt = ctx.cfg.real("jet.output_interval_s");
-  ctx.log.info("liquid.jet: R = " + fmt(p.R_m) + " m, L_G = " + fmt(p.fill_height_m) +
-               " m, U0 = " + fmt(p.U0_m_per_s) + " m/s, meniscus " + p.meniscus +
-               ", contact line " + p.contact_line + ", g after stop = " + fmt(p.gravity_m_per_s2));
+  ctx.log.info("liquid.jet: R = " + format_number(p.R_m, 6) + " m, L_G = " +
+               format_number(p.fill_height_m, 6) + " m, U0 = " + format_number(p.U0_m_per_s, 6) +
+               " m/s, meniscus " + p.meniscus + ", contact line " + p.contact_line +
+               ", g after stop = " + format_number(p.gravity_m_per_s2, 6));
   if (p.sigma_N_per_m > 0) {
     const double Bo = p.rho_kg_per_m3 * 9.81 * p.R_m * p.R_m / p.sigma_N_per_m;
     const double We = p.rho_kg_per_m3 * p.U0_m_per_s * p.U0_m_per_s * p.R_m / p.sigma_N_per_m;
-    ctx.log.info("Bond (1 g) = " + fmt(Bo) + ", Weber = " + fmt(We));
+    ctx.log.info("Bond (1 g) = " + format_number(Bo, 6) + ", Weber = " + format_number(We, 6));
   }
   // Interface series: the surface of revolution (triangles) with velocity, potential, curvature.
   H5Writer h5(ctx.path("interface.h5"));
@@ -377,21 +375,23 @@ void run(RunContext& ctx) {
   ctx.summary.set("contact_angle_limited_steps", r.contact_angle_limited);
   ctx.summary.set("step_retries", r.step_retries);
   report_matched_window(ctx, p, r);
-  ctx.log.info("stop: " + r.stop_reason + " at t = " + fmt(r.t_end_s) + " s after " +
+  ctx.log.info("stop: " + r.stop_reason + " at t = " + format_number(r.t_end_s, 6) + " s after " +
                std::to_string(r.steps) + " steps");
-  ctx.log.info("apex jump f = " + fmt(r.apex_jump_over_U0) + ", V_jet/U0 = " + fmt(vjet / U0) +
-               " (tube frame), tip max " + fmt(r.tip_velocity_max_m_per_s / U0));
+  ctx.log.info("apex jump f = " + format_number(r.apex_jump_over_U0, 6) +
+               ", V_jet/U0 = " + format_number(vjet / U0, 6) + " (tube frame), tip max " +
+               format_number(r.tip_velocity_max_m_per_s / U0, 6));
   // V_jet is asked for over jet.measurement_time_s: a run that stopped before it (a drop pinching
   // off at the tip, a surface or time step that could not be followed) has it only over the
   // window reached; its summary says so (t_end_s, stop_reason), the status is incomplete
   if (!r.reached)
     throw RunIncomplete(
-        "the jet stopped at t = " + fmt(r.t_end_s) +
-        " s, before jet.measurement_time_s = " + fmt(p.t_end_s) + " s: " + r.stop_reason +
+        "the jet stopped at t = " + format_number(r.t_end_s, 6) +
+        " s, before jet.measurement_time_s = " + format_number(p.t_end_s, 6) +
+        " s: " + r.stop_reason +
         (r.stop_reason.rfind("pinch_off", 0) == 0
              ? " (a drop pinches off at the tip; the single surface cannot follow it)"
              : "") +
-        "; V_jet/U0 = " + fmt(vjet / U0) + " is over the window reached, t_end_s");
+        "; V_jet/U0 = " + format_number(vjet / U0, 6) + " is over the window reached, t_end_s");
 }
 
 /// `focusjet converge` on a liquid.jet case (issue 4, item 5): the impulsive-stop jet at the
@@ -438,9 +438,9 @@ void converge_jet(RunContext& ctx) {
     row.r = run_jet(p);
     row.run_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     row.vjet = row.r.t_end_s > 0 ? row.r.L_jet_m / row.r.t_end_s / p.U0_m_per_s : NAN;
-    ctx.log.info("level f = " + fmt(f[k]) + ": V_jet/U0 = " + fmt(row.vjet) + " (" +
-                 row.r.stop_reason + ", " + std::to_string(row.r.steps) + " steps, " +
-                 fmt(row.run_s) + " s)");
+    ctx.log.info("level f = " + format_number(f[k], 6) +
+                 ": V_jet/U0 = " + format_number(row.vjet, 6) + " (" + row.r.stop_reason + ", " +
+                 std::to_string(row.r.steps) + " steps, " + format_number(row.run_s, 6) + " s)");
     rows.push_back(std::move(row));
     prog.update(static_cast<std::int64_t>(k + 1), static_cast<double>(k + 1));
   }
@@ -476,7 +476,8 @@ void converge_jet(RunContext& ctx) {
     tab << buf;
   }
   ctx.log.info("V_jet/U0 under combined refinement (errors against the finest level, factor " +
-               fmt(ref.f) + "; observed order " + fmt(order) + "):\n" + tab.str());
+               format_number(ref.f, 6) + "; observed order " + format_number(order, 6) + "):\n" +
+               tab.str());
   atomic_write(ctx.path("converge.csv"), csv.str());
   ctx.summary.set("converge_table", "converge.csv");
   ctx.summary.set("reference_vjet_over_U0", ref.vjet);
@@ -578,7 +579,7 @@ void register_module(Registry& r) {
                              ? sc.tube_radius_m() / std::cos(theta) * (1 - std::sin(theta))
                              : 0.0;
     if (depth >= sc.fill_height_m)
-      throw c.error("scene.fill_height_m", "the meniscus (depth " + fmt(depth) +
+      throw c.error("scene.fill_height_m", "the meniscus (depth " + format_number(depth, 6) +
                                                " m) reaches the tube bottom; allowed "
                                                "L_G > meniscus depth");
   };
