@@ -3,14 +3,14 @@
 //
 // One parallel region per force evaluation (compute_forces_t), each thread running the phases of
 // its block of rows (BlockPass): cut_blocks (the row blocks from the group weights),
-// apply_gravity, pair_pass (the block's rows, backwards), wall_pass (the block's grains),
-// wait_for_earlier_blocks (the one wait), merge_reactions (the reactions queued for this block
-// by the earlier ones, from the nearest block back, then the held-back wall forces),
-// half_kick_block (in System::step, the second half kick) and record_block (the next weights);
-// ForceEval holds what the threads share and merges their sums afterwards. Every sum has an order
-// fixed by the state, so the cut of the blocks changes no bit and the runs are bitwise equal
-// across thread counts. Pair contacts of the models pair_batch.hpp covers go through its
-// vectorised kernel (bitwise the scalar kernel).
+// apply_body_forces (gravity and the body-force module), pair_pass (the block's rows, backwards),
+// wall_pass (the block's grains), wait_for_earlier_blocks (the one wait), merge_reactions (the
+// reactions queued for this block by the earlier ones, from the nearest block back, then the
+// held-back wall forces), half_kick_block (in System::step, the second half kick) and record_block
+// (the next weights); ForceEval holds what the threads share and merges their sums afterwards.
+// Every sum has an order fixed by the state, so the cut of the blocks changes no bit and the runs
+// are bitwise equal across thread counts. Pair contacts of the models pair_batch.hpp covers go
+// through its vectorised kernel (bitwise the scalar kernel).
 #include <omp.h>
 
 #include <algorithm>
@@ -112,9 +112,10 @@ constexpr std::size_t kRowWeight = 6, kContactWeight = 17, kWallWeight = 2,
 /// (group weights, shares, the wall-gap skip's wall translations, per-thread counters) and the
 /// sums after it (ForceEval::merge_into_system).
 struct ForceEval {
-  ForceEval(System& sys, bool kick_after);
+  ForceEval(System& sys, EngineState& eng, bool kick_after);
 
   System& s;
+  EngineState& es;  ///< the system's lists, histories and thread blocks
   const bool kick;
   const std::size_t n;
   const int T;
@@ -149,16 +150,16 @@ struct ForceEval {
   /// The estimated work of group q from its rows, list entries, active contacts, near-wall
   /// entries and grains with wall contacts.
   std::uint64_t weigh(std::size_t q) const {
-    const std::uint8_t* const on_c = s.nb.on.data();
-    const std::uint8_t* const won_c = s.wall_on.data();
-    const std::size_t* const nbs = s.nb.start.data();
+    const std::uint8_t* const on_c = es.nb.on.data();
+    const std::uint8_t* const won_c = es.wall_on.data();
+    const std::size_t* const nbs = es.nb.start.data();
     const std::size_t r0 = q * kGroupRows, r1 = std::min(n, r0 + kGroupRows);
     std::uint64_t c = 0;
     for (std::size_t k = nbs[r0]; k < nbs[r1]; ++k) c += on_c[k];
     std::uint64_t wc = 0;
     for (std::size_t k = r0; k < r1; ++k) wc += won_c[k];
     return kRowWeight * (r1 - r0) + (nbs[r1] - nbs[r0]) + kContactWeight * c +
-           kWallWeight * (s.near.start[r1] - s.near.start[r0]) + kWallContactWeight * wc;
+           kWallWeight * (es.near.start[r1] - es.near.start[r0]) + kWallContactWeight * wc;
   }
   /// Thread 0 adds the time since the last mark to a timer section.
   void mark(int t, const char* section) {
@@ -172,14 +173,15 @@ struct ForceEval {
   void merge_into_system();
 };
 
-ForceEval::ForceEval(System& sys, bool kick_after)
+ForceEval::ForceEval(System& sys, EngineState& eng, bool kick_after)
     : s(sys),
+      es(eng),
       kick(kick_after),
       n(sys.p.size()),
       T(sys.force_threads()),
       TS(static_cast<std::size_t>(T)),
       dt(sys.prm.dt_s),
-      ext(sys.nb.range_ext_m),
+      ext(eng.nb.range_ext_m),
       track(sys.prm.energy_tracking || !kick_after),
       ng((n + kGroupRows - 1) / kGroupRows),
       gdis(track ? ng : 0),
@@ -187,26 +189,26 @@ ForceEval::ForceEval(System& sys, bool kick_after)
       lanes(TS, 0),
       skips(TS, 0),
       use_cand(sys.candidates_valid()),
-      gap_skip(sys.prm.wall_gap_skip && sys.near.gap_m.size() == sys.near.w.size() &&
-               sys.near.x_gap.size() == n && sys.near.wall_ref_m.size() == sys.walls.size()),
+      gap_skip(sys.prm.wall_gap_skip && eng.near.gap_m.size() == eng.near.w.size() &&
+               eng.near.x_gap.size() == n && eng.near.wall_ref_m.size() == sys.walls.size()),
       wall_move(sys.walls.size(), std::numeric_limits<double>::infinity()),
       busy(TS, 0.0),
       block_work(TS, 0),
       by_time(sys.prm.balance == Balance::time && T > 1),
       clocked(sys.timers != nullptr || by_time),
       t_mark(Clock::now()),
-      gw(sys.team.group_weight[sys.team.weight_buf]),
-      gw_next(sys.team.group_weight[sys.team.weight_buf ^ 1]),
+      gw(eng.team.group_weight[eng.team.weight_buf]),
+      gw_next(eng.team.group_weight[eng.team.weight_buf ^ 1]),
       weighed(gw.size() == ng),
       share_prefix(TS + 1, 0.0),
       loops_done(TS) {
   if (gap_skip)
     for (std::size_t w = 0; w < s.walls.size(); ++w)
-      if (s.near.wall_ref_m[w])
+      if (es.near.wall_ref_m[w])
         if (const std::optional<Vec3> tr = s.walls[w]->translation_m())
-          wall_move[w] = norm(*tr - *s.near.wall_ref_m[w]);
-  if (s.team.pending.size() < TS * TS) s.team.pending.resize(TS * TS);
-  if (s.team.wall_forces.size() < TS) s.team.wall_forces.resize(TS);
+          wall_move[w] = norm(*tr - *es.near.wall_ref_m[w]);
+  if (es.team.pending.size() < TS * TS) es.team.pending.resize(TS * TS);
+  if (es.team.wall_forces.size() < TS) es.team.wall_forces.resize(TS);
   if (T > 1) {
     if (!weighed) gw.assign(ng, 0);
     gw_next.resize(ng);
@@ -214,21 +216,21 @@ ForceEval::ForceEval(System& sys, bool kick_after)
     gw.clear();
     gw_next.clear();
   }
-  const bool shares_set = s.team.balance_share.size() == TS;
+  const bool shares_set = es.team.balance_share.size() == TS;
   for (std::size_t b = 0; b < TS; ++b)
     share_prefix[b + 1] =
-        share_prefix[b] + (shares_set ? s.team.balance_share[b] : 1.0 / static_cast<double>(TS));
-  s.team.blocks.assign(TS + 1, 0);
-  s.team.n_blocks = 0;
+        share_prefix[b] + (shares_set ? es.team.balance_share[b] : 1.0 / static_cast<double>(TS));
+  es.team.blocks.assign(TS + 1, 0);
+  es.team.n_blocks = 0;
   for (auto& f : loops_done) f.store(0, std::memory_order_relaxed);
 }
 
 void ForceEval::merge_into_system() {
-  if (T > 1) s.team.weight_buf ^= 1;
+  if (T > 1) es.team.weight_buf ^= 1;
   if (by_time) s.update_balance(busy, block_work);
   if (s.timers) {
-    if (s.team.busy_s.size() < busy.size()) s.team.busy_s.resize(busy.size(), 0.0);
-    for (std::size_t t = 0; t < busy.size(); ++t) s.team.busy_s[t] += busy[t];
+    if (es.team.busy_s.size() < busy.size()) es.team.busy_s.resize(busy.size(), 0.0);
+    for (std::size_t t = 0; t < busy.size(); ++t) es.team.busy_s[t] += busy[t];
   }
   if (track) {
     for (const auto& d : gdis) s.dissipated += d;
@@ -236,8 +238,8 @@ void ForceEval::merge_into_system() {
   } else {
     s.energy_exact = false;
   }
-  for (std::int64_t c : lanes) s.batched_lanes += c;
-  for (std::int64_t c : skips) s.near.skips += c;
+  for (std::int64_t c : lanes) es.batched_lanes += c;
+  for (std::int64_t c : skips) es.near.skips += c;
   if (overflow)
     throw RunRefused("a grain touches more than " + std::to_string(WallSlots::kCapacity) +
                      " wall features at once (WallSlots::kCapacity); the wall mesh is too fine "
@@ -258,14 +260,15 @@ class BlockPass {
   explicit BlockPass(ForceEval& e)
       : e_(e),
         s(e.s),
+        es(e.es),
         P(e.s.p),
         t(omp_get_thread_num()),
         t_enter(e.clocked ? Clock::now() : Clock::time_point{}),
         TT(omp_get_num_threads()),  // (<= T if the runtime gives fewer)
         tt(static_cast<std::size_t>(t)),
         TTs(static_cast<std::size_t>(TT)),
-        pend(s.team.pending.data() + tt * e.TS),
-        on(s.nb.on.data()),
+        pend(es.team.pending.data() + tt * e.TS),
+        on(es.nb.on.data()),
         rc(TTs + 1, e.n) {
     for (std::size_t u = 0; u < TTs; ++u) pend[u].clear();
     rc[0] = 0;
@@ -300,11 +303,20 @@ class BlockPass {
     i1 = rc[tt + 1];
   }
 
-  /// The block's forces start from gravity (none on a lost grain), its torques from zero.
-  void apply_gravity() {
+  /// The block's forces start from gravity plus the body-force module's force (none on a lost
+  /// grain; System::BodyForce), its torques from zero.
+  void apply_body_forces() {
     const Vec3 g = s.prm.gravity_m_per_s2;
+    if (es.body_f_N.empty()) {
+      for (std::size_t i = i0; i < i1; ++i) {
+        P.f_N[i] = P.lost[i] ? Vec3{} : P.m_kg[i] * g;
+        P.t_Nm[i] = {};
+      }
+      return;
+    }
+    const Vec3* const fb = es.body_f_N.data();
     for (std::size_t i = i0; i < i1; ++i) {
-      P.f_N[i] = P.lost[i] ? Vec3{} : P.m_kg[i] * g;
+      P.f_N[i] = P.lost[i] ? Vec3{} : P.m_kg[i] * g + fb[i];
       P.t_Nm[i] = {};
     }
   }
@@ -339,20 +351,20 @@ class BlockPass {
     gd_ = e_.gwdis.data();
     std::vector<WallHit> hits;
     std::vector<WallContact> old;
-    std::vector<PendingForce>& wadd = s.team.wall_forces[tt];
+    std::vector<PendingForce>& wadd = es.team.wall_forces[tt];
     wadd.clear();
-    const auto ngrains = static_cast<std::ptrdiff_t>(s.near.grains.size());
-    const std::uint32_t* const ngr = s.near.grains.data();
+    const auto ngrains = static_cast<std::ptrdiff_t>(es.near.grains.size());
+    const std::uint32_t* const ngr = es.near.grains.data();
     const std::ptrdiff_t g0 =
         std::lower_bound(ngr, ngr + ngrains, static_cast<std::uint32_t>(i0)) - ngr;
     const std::ptrdiff_t g1 =
         std::lower_bound(ngr, ngr + ngrains, static_cast<std::uint32_t>(i1)) - ngr;
     for (std::ptrdiff_t g_i = g0; g_i < g1; ++g_i) {
-      if (g_i + 4 < g1) __builtin_prefetch(s.wall_hist.data() + ngr[g_i + 4]);
+      if (g_i + 4 < g1) __builtin_prefetch(es.wall_hist.data() + ngr[g_i + 4]);
       const std::size_t i = ngr[g_i];
       if (P.lost[i]) continue;
       dis_row(i);
-      if (e_.gap_skip && !s.wall_on[i] && walls_out_of_reach(i)) {
+      if (e_.gap_skip && !es.wall_on[i] && walls_out_of_reach(i)) {
         ++e_.skips[tt];
         continue;
       }
@@ -383,8 +395,8 @@ class BlockPass {
     const auto add_queued = [&](const std::vector<PendingForce>& queue) {
       for (const PendingForce& q : queue) add_force(q.j, q.f_N, q.t_Nm);
     };
-    for (std::size_t u = tt; u-- > 0;) add_queued(s.team.pending[u * e_.TS + tt]);
-    add_queued(s.team.wall_forces[tt]);
+    for (std::size_t u = tt; u-- > 0;) add_queued(es.team.pending[u * e_.TS + tt]);
+    add_queued(es.team.wall_forces[tt]);
     e_.mark(t, "pair reactions");
   }
 
@@ -401,9 +413,9 @@ class BlockPass {
   void record_block() {
     if (!e_.gw_next.empty())
       for (std::size_t q = i0 >> kGroupShift; q * kGroupRows < i1; ++q) e_.gw_next[q] = e_.weigh(q);
-    s.team.blocks[tt] = i0;
-    if (t == TT - 1) s.team.blocks[TTs] = i1;
-    if (t == 0) s.team.n_blocks = TT;
+    es.team.blocks[tt] = i0;
+    if (t == TT - 1) es.team.blocks[TTs] = i1;
+    if (t == 0) es.team.n_blocks = TT;
     if (e_.clocked)  // this thread's busy time (without the waits at the barrier and the end)
       e_.busy[tt] = std::chrono::duration<double>(t_work_ - t_enter).count() +
                     std::chrono::duration<double>(Clock::now() - t_resume_).count();
@@ -441,8 +453,8 @@ class BlockPass {
   FJ_DEM_INLINE void scalar_entry(std::size_t i, std::size_t k) {
     const double dt = e_.dt;
     dis_row(i);
-    const std::size_t j = s.nb.j[k];
-    ContactState& st = s.nb.hist[k];
+    const std::size_t j = es.nb.j[k];
+    ContactState& st = es.nb.hist[k];
     const Vec3 xi = P.x_m[i];
     const double ri = P.r_m[i];
     const Vec3 dx = xi - P.x_m[j];
@@ -483,12 +495,12 @@ class BlockPass {
   // skipped without reading their history), visit(k, j, dx, d2, rj) in reverse list order.
   template <class Visit>
   FJ_DEM_INLINE void row_entries(std::size_t i, Visit&& visit) {
-    const std::size_t* const nbs = s.nb.start.data();
+    const std::size_t* const nbs = es.nb.start.data();
     const double ext = e_.ext;
     const Vec3 xi = P.x_m[i];
     const double ri = P.r_m[i];
     for (std::size_t k = nbs[i + 1]; k-- > nbs[i];) {
-      const std::size_t j = s.nb.j[k];
+      const std::size_t j = es.nb.j[k];
       const Vec3 dx = xi - P.x_m[j];
       const double rj = P.r_m[j];
       const double cut = ri + rj + ext;
@@ -523,9 +535,9 @@ class BlockPass {
   FJ_DEM_INLINE void candidate_entries(Visit& visit) {
     const double ext = e_.ext;
     const bool track = e_.track;
-    const std::uint32_t* const ck = s.nb.cand_k.data();
-    const std::uint32_t* const ci = s.nb.cand_i.data();
-    const std::uint32_t* const ce = ci + s.nb.cand_i.size();
+    const std::uint32_t* const ck = es.nb.cand_k.data();
+    const std::uint32_t* const ci = es.nb.cand_i.data();
+    const std::uint32_t* const ce = ci + es.nb.cand_i.size();
     const std::size_t c0 =
         static_cast<std::size_t>(std::lower_bound(ci, ce, static_cast<std::uint32_t>(i0)) - ci);
     const std::size_t c1 =
@@ -537,7 +549,7 @@ class BlockPass {
       const std::size_t m = std::min(kChunk, c_end - c0), cb = c_end - m;
       c_end = cb;
       for (std::size_t q = 0; q < m; ++q) {
-        const std::size_t c = cb + q, i = ci[c], k = ck[c], j = s.nb.j[k];
+        const std::size_t c = cb + q, i = ci[c], k = ck[c], j = es.nb.j[k];
         const Vec3 dx = P.x_m[i] - P.x_m[j];
         const double cut = P.r_m[i] + P.r_m[j] + ext;
         pass[q] = static_cast<std::uint8_t>((norm2(dx) >= cut * cut ? 0 : 1) | on[k]);
@@ -556,14 +568,14 @@ class BlockPass {
       for (std::size_t q = ns; q-- > 0;) {
         if (q >= kAhead) {
           const char* h =
-              reinterpret_cast<const char*>(s.nb.hist.data() + ck[cb + sel[q - kAhead]]);
+              reinterpret_cast<const char*>(es.nb.hist.data() + ck[cb + sel[q - kAhead]]);
           __builtin_prefetch(h);  // (the springs: the first cache line)
           if (track) __builtin_prefetch(h + sizeof(ContactState) - 1);
         }
         const std::size_t c = cb + sel[q];
         const std::size_t i = ci[c], k = ck[c];
         if (P.lost[i]) continue;
-        const std::size_t j = s.nb.j[k];
+        const std::size_t j = es.nb.j[k];
         const Vec3 dx = P.x_m[i] - P.x_m[j];
         const double rj = P.r_m[j];
         visit(i, k, j, dx, norm2(dx), rj);
@@ -587,10 +599,10 @@ class BlockPass {
     b.n = 0;
     // one grain material: every lane's material pair set once here
     const bool single_mat =
-        s.grain_material >= 0 && static_cast<std::size_t>(s.grain_material) < s.materials.size();
+        es.grain_material >= 0 && static_cast<std::size_t>(es.grain_material) < s.materials.size();
     if (single_mat)
       for (int l = 0; l < Batch::kC; ++l)
-        b.set_material(l, s.material_pair(s.grain_material, s.grain_material));
+        b.set_material(l, s.material_pair(es.grain_material, es.grain_material));
     block_entries([&](std::size_t i, std::size_t k, std::size_t j, const Vec3& dx, double d2,
                       double rj) FJ_DEM_INLINE {
       fill_lane<kE>(b, single_mat, i, k, j, dx, d2, rj);
@@ -611,7 +623,7 @@ class BlockPass {
     b.k[l] = static_cast<std::uint32_t>(k);
     b.i[l] = static_cast<std::uint32_t>(i);
     b.j[l] = static_cast<std::uint32_t>(j);
-    const ContactState& st = s.nb.hist[k];
+    const ContactState& st = es.nb.hist[k];
     // (a radius unknown since a format-1 restart matters only to the bookkeeping)
     if constexpr (kE)
       b.special[l] = (P.lost[j] || (st.flags & ContactState::kRadiusUnknown)) ? 1 : 0;
@@ -672,7 +684,7 @@ class BlockPass {
         scalar_entry(i, k);
         continue;
       }
-      ContactState& st = s.nb.hist[k];
+      ContactState& st = es.nb.hist[k];
       if constexpr (kE) dis_row(i);
       st.shear_m = {b.sx[l], b.sy[l], b.sz[l]};
       if constexpr (kRoll<M>) st.roll_torque_Nm = {b.rx[l], b.ry[l], b.rz[l]};
@@ -710,11 +722,11 @@ class BlockPass {
   // (near.gap_m), so the queries would find no overlapping hit and its forces and (empty) slots
   // stay as they are.
   bool walls_out_of_reach(std::size_t i) const {
-    const std::uint32_t q0 = s.near.start[i], q1 = s.near.start[i + 1];
-    const double disp = norm(P.x_m[i] - s.near.x_gap[i]), lim = P.r_m[i] + s.cand_eps_m();
+    const std::uint32_t q0 = es.near.start[i], q1 = es.near.start[i + 1];
+    const double disp = norm(P.x_m[i] - es.near.x_gap[i]), lim = P.r_m[i] + s.cand_eps_m();
     bool far = true;
     for (std::uint32_t q = q0; q < q1 && far; ++q)
-      far = s.near.gap_m[q] - e_.wall_move[s.near.w[q]] - disp >= lim;
+      far = es.near.gap_m[q] - e_.wall_move[es.near.w[q]] - disp >= lim;
     return far;
   }
 
@@ -724,25 +736,25 @@ class BlockPass {
   void wall_grain(std::size_t i, std::vector<WallHit>& hits, std::vector<WallContact>& old,
                   std::vector<PendingForce>& wadd) {
     const double dt = e_.dt;
-    const std::uint32_t q0 = s.near.start[i], q1 = s.near.start[i + 1];
+    const std::uint32_t q0 = es.near.start[i], q1 = es.near.start[i + 1];
     Vec3 f{}, tq{};  // (this grain's wall forces and torques)
     bool touched = false;
     // the old contacts (usually none or one) are copied out; the new ones are written in place
-    WallSlots& slots = s.wall_hist[i];
+    WallSlots& slots = es.wall_hist[i];
     old.assign(slots.c.begin(), slots.c.begin() + slots.n);
     int n_now = 0;
     std::array<bool, WallSlots::kCapacity> used{};
     const Vec3 xi = P.x_m[i];
     const double ri = P.r_m[i];
     for (std::uint32_t q = q0; q < q1; ++q) {
-      const std::uint32_t w = s.near.w[q];
+      const std::uint32_t w = es.near.w[q];
       hits.clear();
-      if (s.near.cached[q])
-        s.walls[w]->contacts_cached(xi, ri, s.near.skin_m,
-                                    s.near.cand.data() + s.near.cand_start[q],
-                                    s.near.cand_start[q + 1] - s.near.cand_start[q], hits);
+      if (es.near.cached[q])
+        s.walls[w]->contacts_cached(xi, ri, es.near.skin_m,
+                                    es.near.cand.data() + es.near.cand_start[q],
+                                    es.near.cand_start[q + 1] - es.near.cand_start[q], hits);
       else
-        s.walls[w]->contacts(xi, ri, s.near.skin_m, hits);
+        s.walls[w]->contacts(xi, ri, es.near.skin_m, hits);
       for (const WallHit& hit : hits) {
         ContactState st;
         for (std::size_t k = 0; k < old.size(); ++k)
@@ -782,19 +794,19 @@ class BlockPass {
     if (e_.gap_skip && n_now == 0) {
       // no contact now: the distance bounds from here, for the skip of the next steps
       for (std::uint32_t q = q0; q < q1; ++q)
-        if (s.near.cached[q])
-          s.near.gap_m[q] = s.walls[s.near.w[q]]->candidates_distance_bound(
-                                xi, s.near.cand.data() + s.near.cand_start[q],
-                                s.near.cand_start[q + 1] - s.near.cand_start[q]) -
-                            e_.wall_move[s.near.w[q]];
-      s.near.x_gap[i] = xi;
+        if (es.near.cached[q])
+          es.near.gap_m[q] = s.walls[es.near.w[q]]->candidates_distance_bound(
+                                 xi, es.near.cand.data() + es.near.cand_start[q],
+                                 es.near.cand_start[q + 1] - es.near.cand_start[q]) -
+                             e_.wall_move[es.near.w[q]];
+      es.near.x_gap[i] = xi;
     }
     // clear the slots that were freed (a restart file and readers see zeros past n)
     for (int k = n_now; k < slots.n; ++k) slots.c[k] = WallContact{};
     slots.n = n_now;
-    s.wall_on[i] = n_now > 0 ? 1 : 0;
+    es.wall_on[i] = n_now > 0 ? 1 : 0;
     if (touched) {
-      if (i0 > 0 && i < i0 + s.nb.reach) {  // (an earlier block may hold a reaction on i)
+      if (i0 > 0 && i < i0 + es.nb.reach) {  // (an earlier block may hold a reaction on i)
         wadd.push_back({static_cast<std::uint32_t>(i), f, tq});
       } else {
         add_force(i, f, tq);
@@ -804,6 +816,7 @@ class BlockPass {
 
   ForceEval& e_;
   System& s;
+  EngineState& es;
   Particles& P;
   const int t;
   const Clock::time_point t_enter;
@@ -824,13 +837,13 @@ class BlockPass {
 /// One force evaluation (ForceFn) of contact model M: the threads cut the rows into blocks, each
 /// runs its phases in one parallel region, and the sums go to the system.
 template <class M>
-void compute_forces_t(System& s, bool kick) {
-  ForceEval e(s, kick);
+void compute_forces_t(System& s, EngineState& es, bool kick) {
+  ForceEval e(s, es, kick);
 #pragma omp parallel num_threads(e.T)
   {
     BlockPass<M> b(e);
     b.cut_blocks();
-    b.apply_gravity();
+    b.apply_body_forces();
     b.pair_pass();
     b.wall_pass();
     b.wait_for_earlier_blocks();

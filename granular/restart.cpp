@@ -139,11 +139,11 @@ void System::save(const std::filesystem::path& file) const {
     put_vec(os, p.I_kg_m2);
     put_vec(os, p.mat);
     put_vec(os, p.lost);
-    put_vec(os, nb.start);
-    put_vec(os, nb.j);
-    put_vec(os, nb.hist);
-    put_vec(os, nb.x_ref);
-    put_vec(os, wall_hist);
+    put_vec(os, eng_.nb.start);
+    put_vec(os, eng_.nb.j);
+    put_vec(os, eng_.nb.hist);
+    put_vec(os, eng_.nb.x_ref);
+    put_vec(os, eng_.wall_hist);
     put_vec(os, lost_ids);
   });
 }
@@ -205,46 +205,48 @@ void System::load(const std::filesystem::path& file) try {
   get_vec(is, p.I_kg_m2);
   get_vec(is, p.mat);
   get_vec(is, p.lost);
-  get_vec(is, nb.start);
-  get_vec(is, nb.j);
+  get_vec(is, eng_.nb.start);
+  get_vec(is, eng_.nb.j);
   if (v1) {
     std::vector<ContactStateV1> h1;
     get_vec(is, h1);
-    nb.hist.resize(h1.size());
-    for (std::size_t k = 0; k < h1.size(); ++k) nb.hist[k] = from_v1(h1[k]);
+    eng_.nb.hist.resize(h1.size());
+    for (std::size_t k = 0; k < h1.size(); ++k) eng_.nb.hist[k] = from_v1(h1[k]);
   } else if (v2) {
     std::vector<ContactStateV2> h2;
     get_vec(is, h2);
-    nb.hist.resize(h2.size());
-    for (std::size_t k = 0; k < h2.size(); ++k) nb.hist[k] = from_v2(h2[k]);
+    eng_.nb.hist.resize(h2.size());
+    for (std::size_t k = 0; k < h2.size(); ++k) eng_.nb.hist[k] = from_v2(h2[k]);
   } else {
-    get_vec(is, nb.hist);
+    get_vec(is, eng_.nb.hist);
   }
-  get_vec(is, nb.x_ref);
+  get_vec(is, eng_.nb.x_ref);
   if (v1) {
     std::vector<WallSlotsV1> w1;
     get_vec(is, w1);
-    wall_hist.assign(w1.size(), WallSlots{});
+    eng_.wall_hist.assign(w1.size(), WallSlots{});
     for (std::size_t i = 0; i < w1.size(); ++i) {
-      wall_hist[i].n = w1[i].n;
+      eng_.wall_hist[i].n = w1[i].n;
       for (int k = 0; k < WallSlots::kCapacity; ++k)
-        wall_hist[i].c[k] = WallContact{w1[i].c[k].wall, w1[i].c[k].feature, from_v1(w1[i].c[k].s)};
+        eng_.wall_hist[i].c[k] =
+            WallContact{w1[i].c[k].wall, w1[i].c[k].feature, from_v1(w1[i].c[k].s)};
     }
   } else if (v2) {
     std::vector<WallSlotsV2> w2;
     get_vec(is, w2);
-    wall_hist.assign(w2.size(), WallSlots{});
+    eng_.wall_hist.assign(w2.size(), WallSlots{});
     for (std::size_t i = 0; i < w2.size(); ++i) {
-      wall_hist[i].n = w2[i].n;
+      eng_.wall_hist[i].n = w2[i].n;
       for (int k = 0; k < WallSlots::kCapacity; ++k)
-        wall_hist[i].c[k] = WallContact{w2[i].c[k].wall, w2[i].c[k].feature, from_v2(w2[i].c[k].s)};
+        eng_.wall_hist[i].c[k] =
+            WallContact{w2[i].c[k].wall, w2[i].c[k].feature, from_v2(w2[i].c[k].s)};
     }
   } else {
-    get_vec(is, wall_hist);
+    get_vec(is, eng_.wall_hist);
   }
   get_vec(is, lost_ids);
   sync_active();
-  near.valid = false;
+  eng_.near.valid = false;
   restored_ = true;
 } catch (const std::exception& e) {  // a truncated or corrupt restart file is bad input
   const std::string m = e.what();

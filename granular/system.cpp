@@ -18,7 +18,7 @@ namespace fj::granular {
 namespace {
 template <class T>
 void permute(std::vector<T>& v, const std::vector<std::size_t>& perm) {
-  std::vector<T> out;  // (no value-initialisation: wall_hist is 0.7 kB per grain)
+  std::vector<T> out;  // (no value-initialisation: eng_.wall_hist is 0.7 kB per grain)
   out.reserve(perm.size());
   for (std::size_t k = 0; k < perm.size(); ++k) out.push_back(v[perm[k]]);
   v.swap(out);
@@ -85,16 +85,16 @@ void System::add_particle(std::uint64_t id, Vec3 x, Vec3 v, Vec3 w, double r, in
   p.I_kg_m2.push_back(0.4 * m * r * r);
   p.mat.push_back(material);
   p.lost.push_back(0);
-  wall_hist.push_back({});
-  wall_on.push_back(0);
-  near.valid = false;
+  eng_.wall_hist.push_back({});
+  eng_.wall_on.push_back(0);
+  eng_.near.valid = false;
 }
 
 void System::add_wall(std::unique_ptr<Wall> w) {
   if (w->material() < 0 || w->material() >= static_cast<int>(materials.size()))
     throw std::invalid_argument("wall " + w->name() + ": unknown material index");
   walls.push_back(std::move(w));
-  near.valid = false;
+  eng_.near.valid = false;
 }
 
 void System::build_table() {
@@ -126,17 +126,18 @@ void System::init() {
   }
   if (p.size() == 0) rmin = rmax = 0;
   // JKR: a neck survives to the pull-off separation; the list and wall queries must see it.
-  nb.range_ext_m = 0;
+  eng_.nb.range_ext_m = 0;
   if (prm.model.find("/jkr") != std::string::npos && rmax > 0) {
     for (int a = 0; a < nmat_; ++a)
       for (int b = 0; b < nmat_; ++b) {
         ContactProps c = mix(material_pair(a, b), Body{rmax, 1, 1}, Body::wall());
-        if (c.W_J_per_m2 > 0) nb.range_ext_m = std::max(nb.range_ext_m, -jkr_pulloff_overlap(c));
+        if (c.W_J_per_m2 > 0)
+          eng_.nb.range_ext_m = std::max(eng_.nb.range_ext_m, -jkr_pulloff_overlap(c));
       }
   }
   if (prm.skin_m <= 0) prm.skin_m = 0.2 * rmin;
-  if (prm.skin_m < 3.0 * nb.range_ext_m) prm.skin_m = 3.0 * nb.range_ext_m;
-  near.skin_m = nb.range_ext_m * 1.01;
+  if (prm.skin_m < 3.0 * eng_.nb.range_ext_m) prm.skin_m = 3.0 * eng_.nb.range_ext_m;
+  eng_.near.skin_m = eng_.nb.range_ext_m * 1.01;
   if (!restored_) {
     rebuild();
     rebuilds = 0;
@@ -164,8 +165,8 @@ void System::set_dt(double dt_s) {
     return;
   }
   prm.dt_s = dt_s;
-  for (auto& h : nb.hist) h = ContactState{};
-  for (auto& w : wall_hist) w = WallSlots{};
+  for (auto& h : eng_.nb.hist) h = ContactState{};
+  for (auto& w : eng_.wall_hist) w = WallSlots{};
   sync_active();
   dissipated = Dissipation{};
   energy_exact = true;
@@ -184,24 +185,25 @@ void System::sort_by_cell(const std::vector<std::size_t>& perm) {
   permute(p.I_kg_m2, perm);
   permute(p.mat, perm);
   permute(p.lost, perm);
-  permute_slots(wall_hist, perm);
-  if (wall_on.size() == perm.size()) permute(wall_on, perm);
+  permute_slots(eng_.wall_hist, perm);
+  if (eng_.wall_on.size() == perm.size()) permute(eng_.wall_on, perm);
 }
 
 void System::rebuild() {
   const std::size_t n = p.size();
-  for (auto& gw : team.group_weight) gw.clear();  // (weighed afresh by the next force evaluation)
+  for (auto& gw : eng_.team.group_weight)
+    gw.clear();  // (weighed afresh by the next force evaluation)
   // 1. the active contacts of the old list (old slots i < j, entry k); their history follows the
   //    grains through the re-sort below (a contact is a pair of grains, i.e. of stable ids)
   struct Active {
     std::uint32_t i, j, k;
   };
   std::vector<Active> act;
-  for (std::size_t i = 0; i + 1 < nb.start.size(); ++i)
-    for (std::size_t k = nb.start[i]; k < nb.start[i + 1]; ++k)
-      if (nb.hist[k].flags & ContactState::kActive)
-        act.push_back({static_cast<std::uint32_t>(i), nb.j[k], static_cast<std::uint32_t>(k)});
-  std::vector<ContactState> old_hist = std::move(nb.hist);
+  for (std::size_t i = 0; i + 1 < eng_.nb.start.size(); ++i)
+    for (std::size_t k = eng_.nb.start[i]; k < eng_.nb.start[i + 1]; ++k)
+      if (eng_.nb.hist[k].flags & ContactState::kActive)
+        act.push_back({static_cast<std::uint32_t>(i), eng_.nb.j[k], static_cast<std::uint32_t>(k)});
+  std::vector<ContactState> old_hist = std::move(eng_.nb.hist);
   // 2. cell grid over the active particles
   Vec3 lo{1e300, 1e300, 1e300}, hi{-1e300, -1e300, -1e300};
   double rmax = 0;
@@ -214,7 +216,7 @@ void System::rebuild() {
     hi = {std::max(hi.x, x.x), std::max(hi.y, x.y), std::max(hi.z, x.z)};
     rmax = std::max(rmax, p.r_m[i]);
   }
-  double cell = 2.0 * rmax + prm.skin_m + nb.range_ext_m;
+  double cell = 2.0 * rmax + prm.skin_m + eng_.nb.range_ext_m;
   if (nact == 0) lo = hi = {};
   auto dims = [&](double c) {
     return std::array<std::int64_t, 3>{
@@ -296,7 +298,7 @@ void System::rebuild() {
               if (x < 0 || y < 0 || z < 0 || x >= nd[0] || y >= nd[1] || z >= nd[2]) continue;
               const auto cc = static_cast<std::size_t>((z * nd[1] + y) * nd[0] + x);
               for (std::size_t j = std::max(cstart[cc], i + 1); j < cstart[cc + 1]; ++j) {
-                const double cut = p.r_m[i] + p.r_m[j] + prm.skin_m + nb.range_ext_m;
+                const double cut = p.r_m[i] + p.r_m[j] + prm.skin_m + eng_.nb.range_ext_m;
                 if (norm2(p.x_m[i] - p.x_m[j]) < cut * cut) {
                   lj.push_back(static_cast<std::uint32_t>(j));
                   ContactState h;
@@ -314,76 +316,79 @@ void System::rebuild() {
     }
   }
   std::vector<ContactState>().swap(old_hist);  // (peak memory: at most two copies of the history)
-  nb.start.assign(n + 1, 0);
-  for (std::size_t i = 0; i < n; ++i) nb.start[i + 1] = nb.start[i] + row_len[i];
+  eng_.nb.start.assign(n + 1, 0);
+  for (std::size_t i = 0; i < n; ++i) eng_.nb.start[i + 1] = eng_.nb.start[i] + row_len[i];
   if (T == 1) {
-    nb.j.swap(part_j[0]);
-    nb.hist.swap(part_h[0]);
+    eng_.nb.j.swap(part_j[0]);
+    eng_.nb.hist.swap(part_h[0]);
   } else {
-    nb.j.clear();
-    nb.j.reserve(nb.start[n]);
-    nb.hist.clear();
-    nb.hist.reserve(nb.start[n]);
+    eng_.nb.j.clear();
+    eng_.nb.j.reserve(eng_.nb.start[n]);
+    eng_.nb.hist.clear();
+    eng_.nb.hist.reserve(eng_.nb.start[n]);
     for (std::size_t t = 0; t < part_j.size(); ++t) {
-      nb.j.insert(nb.j.end(), part_j[t].begin(), part_j[t].end());
-      nb.hist.insert(nb.hist.end(), part_h[t].begin(), part_h[t].end());
+      eng_.nb.j.insert(eng_.nb.j.end(), part_j[t].begin(), part_j[t].end());
+      eng_.nb.hist.insert(eng_.nb.hist.end(), part_h[t].begin(), part_h[t].end());
       std::vector<std::uint32_t>().swap(part_j[t]);
       std::vector<ContactState>().swap(part_h[t]);
     }
   }
   sync_active();
-  nb.x_ref = p.x_m;
+  eng_.nb.x_ref = p.x_m;
   ++rebuilds;
-  near.valid = false;  // slots were re-sorted: rebuilt by the next compute_forces()
+  eng_.near.valid = false;  // slots were re-sorted: rebuilt by the next compute_forces()
 }
 
 void System::build_candidates(double tau_m) {
   const std::size_t n = p.size();
-  if (nb.on.size() != nb.hist.size() || wall_on.size() != wall_hist.size()) sync_active();
-  nb.cand_k.clear();
-  nb.cand_i.clear();
-  for (std::size_t i = 0; i + 1 < nb.start.size() && i < n; ++i) {
-    const Vec3 xi = nb.x_ref[i];
-    const double ri = p.r_m[i] + nb.range_ext_m;
-    for (std::size_t k = nb.start[i]; k < nb.start[i + 1]; ++k) {
-      const std::uint32_t j = nb.j[k];
-      const double gap = std::sqrt(norm2(xi - nb.x_ref[j])) - (ri + p.r_m[j]);
-      if (gap <= tau_m || nb.on[k]) {
-        nb.cand_k.push_back(static_cast<std::uint32_t>(k));
-        nb.cand_i.push_back(static_cast<std::uint32_t>(i));
+  if (eng_.nb.on.size() != eng_.nb.hist.size() || eng_.wall_on.size() != eng_.wall_hist.size())
+    sync_active();
+  eng_.nb.cand_k.clear();
+  eng_.nb.cand_i.clear();
+  for (std::size_t i = 0; i + 1 < eng_.nb.start.size() && i < n; ++i) {
+    const Vec3 xi = eng_.nb.x_ref[i];
+    const double ri = p.r_m[i] + eng_.nb.range_ext_m;
+    for (std::size_t k = eng_.nb.start[i]; k < eng_.nb.start[i + 1]; ++k) {
+      const std::uint32_t j = eng_.nb.j[k];
+      const double gap = std::sqrt(norm2(xi - eng_.nb.x_ref[j])) - (ri + p.r_m[j]);
+      if (gap <= tau_m || eng_.nb.on[k]) {
+        eng_.nb.cand_k.push_back(static_cast<std::uint32_t>(k));
+        eng_.nb.cand_i.push_back(static_cast<std::uint32_t>(i));
       }
     }
   }
-  nb.cand_tau_m = tau_m;
-  ++nb.cand_builds;
+  eng_.nb.cand_tau_m = tau_m;
+  ++eng_.nb.cand_builds;
 }
 
 void System::sync_active() {
-  nb.cand_tau_m = -1;  // the active flags may have changed outside the pair loop
-  grain_material = p.mat.empty() ? -1 : p.mat[0];
+  eng_.nb.cand_tau_m = -1;  // the active flags may have changed outside the pair loop
+  eng_.grain_material = p.mat.empty() ? -1 : p.mat[0];
   for (int m : p.mat)
-    if (m != grain_material) grain_material = -1;
-  nb.reach = 0;
-  for (std::size_t i = 0; i + 1 < nb.start.size(); ++i)
-    for (std::size_t k = nb.start[i]; k < nb.start[i + 1]; ++k)
-      nb.reach = std::max<std::size_t>(nb.reach, nb.j[k] - i);
-  nb.on.resize(nb.hist.size());
-  for (std::size_t k = 0; k < nb.hist.size(); ++k)
-    nb.on[k] = (nb.hist[k].flags & ContactState::kActive) ? 1 : 0;
-  wall_on.resize(wall_hist.size());
-  for (std::size_t i = 0; i < wall_hist.size(); ++i) wall_on[i] = wall_hist[i].n > 0 ? 1 : 0;
+    if (m != eng_.grain_material) eng_.grain_material = -1;
+  eng_.nb.reach = 0;
+  for (std::size_t i = 0; i + 1 < eng_.nb.start.size(); ++i)
+    for (std::size_t k = eng_.nb.start[i]; k < eng_.nb.start[i + 1]; ++k)
+      eng_.nb.reach = std::max<std::size_t>(eng_.nb.reach, eng_.nb.j[k] - i);
+  eng_.nb.on.resize(eng_.nb.hist.size());
+  for (std::size_t k = 0; k < eng_.nb.hist.size(); ++k)
+    eng_.nb.on[k] = (eng_.nb.hist[k].flags & ContactState::kActive) ? 1 : 0;
+  eng_.wall_on.resize(eng_.wall_hist.size());
+  for (std::size_t i = 0; i < eng_.wall_hist.size(); ++i)
+    eng_.wall_on[i] = eng_.wall_hist[i].n > 0 ? 1 : 0;
 }
 
 void System::build_near_walls() {
   const std::size_t n = p.size(), nw = walls.size();
-  for (auto& gw : team.group_weight) gw.clear();  // (weighed afresh by the next force evaluation)
-  near.wall_ref_m.assign(nw, std::nullopt);
+  for (auto& gw : eng_.team.group_weight)
+    gw.clear();  // (weighed afresh by the next force evaluation)
+  eng_.near.wall_ref_m.assign(nw, std::nullopt);
   if (prm.near_wall_list)
-    for (std::size_t w = 0; w < nw; ++w) near.wall_ref_m[w] = walls[w]->translation_m();
-  // reach: the force query's (near.skin_m) plus more than the largest relative displacement of a
-  // grain and a wall allowed before the next refresh (see check_near_walls and the rebuild
+    for (std::size_t w = 0; w < nw; ++w) eng_.near.wall_ref_m[w] = walls[w]->translation_m();
+  // reach: the force query's (eng_.near.skin_m) plus more than the largest relative displacement of
+  // a grain and a wall allowed before the next refresh (see check_near_walls and the rebuild
   // trigger: both keep it below the skin)
-  const double reach_skin = near.skin_m + 1.1 * prm.skin_m;
+  const double reach_skin = eng_.near.skin_m + 1.1 * prm.skin_m;
   // per grain and wall: listed?, and the wall's candidate cache (a mesh: its triangles in reach).
   // Rows are split in contiguous chunks over the threads, each filling flat arrays that are
   // concatenated in row order (the same list for any thread count, no per-grain allocation).
@@ -391,7 +396,7 @@ void System::build_near_walls() {
     std::vector<std::uint32_t> n_listed;  // per row of the chunk
     std::vector<std::uint32_t> w, cand_len, cand;
     std::vector<std::uint8_t> cached;
-    std::vector<double> gap;  // the entries' distance bounds (near.gap_m)
+    std::vector<double> gap;  // the entries' distance bounds (eng_.near.gap_m)
   };
   const int T = force_threads();
   std::vector<Part> parts(static_cast<std::size_t>(T));
@@ -408,7 +413,7 @@ void System::build_near_walls() {
         for (std::size_t w = 0; w < nw; ++w) {
           bool mark = true, cached = false;
           const std::size_t c0 = pt.cand.size();
-          if (near.wall_ref_m[w]) {
+          if (eng_.near.wall_ref_m[w]) {
             if (walls[w]->candidates(p.x_m[i], p.r_m[i], reach_skin, pt.cand)) {
               cached = true;
               mark = pt.cand.size() > c0;
@@ -430,42 +435,42 @@ void System::build_near_walls() {
       pt.n_listed.push_back(listed);
     }
   }
-  near.start.assign(n + 1, 0);
-  near.w.clear();
-  near.grains.clear();
-  near.cached.clear();
-  near.cand_start.assign(1, 0);
-  near.cand.clear();
-  near.gap_m.clear();
+  eng_.near.start.assign(n + 1, 0);
+  eng_.near.w.clear();
+  eng_.near.grains.clear();
+  eng_.near.cached.clear();
+  eng_.near.cand_start.assign(1, 0);
+  eng_.near.cand.clear();
+  eng_.near.gap_m.clear();
   std::size_t i = 0;
   for (const Part& pt : parts) {
     std::size_t q = 0;
     for (std::uint32_t listed : pt.n_listed) {
-      near.start[i] = static_cast<std::uint32_t>(near.w.size());
+      eng_.near.start[i] = static_cast<std::uint32_t>(eng_.near.w.size());
       for (std::uint32_t e = 0; e < listed; ++e, ++q) {
-        near.w.push_back(pt.w[q]);
-        near.gap_m.push_back(pt.gap[q]);
-        near.cached.push_back(pt.cached[q]);
-        near.cand_start.push_back(near.cand_start.back() + pt.cand_len[q]);
+        eng_.near.w.push_back(pt.w[q]);
+        eng_.near.gap_m.push_back(pt.gap[q]);
+        eng_.near.cached.push_back(pt.cached[q]);
+        eng_.near.cand_start.push_back(eng_.near.cand_start.back() + pt.cand_len[q]);
       }
       // a grain with old wall contacts but no listed wall is visited once to end them
-      if (listed > 0 || (i < wall_on.size() && wall_on[i]))
-        near.grains.push_back(static_cast<std::uint32_t>(i));
+      if (listed > 0 || (i < eng_.wall_on.size() && eng_.wall_on[i]))
+        eng_.near.grains.push_back(static_cast<std::uint32_t>(i));
       ++i;
     }
-    near.cand.insert(near.cand.end(), pt.cand.begin(), pt.cand.end());
+    eng_.near.cand.insert(eng_.near.cand.end(), pt.cand.begin(), pt.cand.end());
   }
-  near.start[n] = static_cast<std::uint32_t>(near.w.size());
-  near.x_ref = p.x_m;
-  near.x_gap = p.x_m;
-  near.valid = true;
-  ++near.builds;
+  eng_.near.start[n] = static_cast<std::uint32_t>(eng_.near.w.size());
+  eng_.near.x_ref = p.x_m;
+  eng_.near.x_gap = p.x_m;
+  eng_.near.valid = true;
+  ++eng_.near.builds;
 }
 
 void System::check_near_walls() {
-  if (!near.valid) return;
-  if (near.wall_ref_m.size() != walls.size() || near.x_ref.size() != p.size()) {
-    near.valid = false;
+  if (!eng_.near.valid) return;
+  if (eng_.near.wall_ref_m.size() != walls.size() || eng_.near.x_ref.size() != p.size()) {
+    eng_.near.valid = false;
     return;
   }
   // A grain not listed for wall w was farther than r + wall_skin + 1.1 skin from it at the build.
@@ -475,20 +480,20 @@ void System::check_near_walls() {
   const double lim = 0.9 * prm.skin_m;
   const auto ni = static_cast<std::ptrdiff_t>(p.size());
   for (std::size_t w = 0; w < walls.size(); ++w) {
-    if (!near.wall_ref_m[w]) continue;
+    if (!eng_.near.wall_ref_m[w]) continue;
     const std::optional<Vec3> tr = walls[w]->translation_m();
     if (!tr) {
-      near.valid = false;
+      eng_.near.valid = false;
       return;
     }
-    const Vec3 dw = *tr - *near.wall_ref_m[w];
+    const Vec3 dw = *tr - *eng_.near.wall_ref_m[w];
     if (dw.x == 0 && dw.y == 0 && dw.z == 0) continue;
     double m2 = 0;
 #pragma omp parallel for schedule(static) num_threads(force_threads()) reduction(max : m2)
     for (std::ptrdiff_t i = 0; i < ni; ++i)
-      if (!p.lost[i]) m2 = std::max(m2, norm2(p.x_m[i] - near.x_ref[i] - dw));
+      if (!p.lost[i]) m2 = std::max(m2, norm2(p.x_m[i] - eng_.near.x_ref[i] - dw));
     if (m2 > lim * lim) {
-      near.valid = false;
+      eng_.near.valid = false;
       return;
     }
   }
@@ -496,21 +501,36 @@ void System::check_near_walls() {
 
 void System::compute_forces() {
   disp_bound_m_ = -1;  // (outside step(): every list entry is filtered)
-  if (nb.on.size() != nb.hist.size() || wall_on.size() != wall_hist.size()) {
+  if (eng_.nb.on.size() != eng_.nb.hist.size() || eng_.wall_on.size() != eng_.wall_hist.size()) {
     sync_active();
-    near.valid = false;  // near.grains includes the grains holding wall history
+    eng_.near.valid = false;  // eng_.near.grains includes the grains holding wall history
   }
-  if (!near.valid || near.start.size() != p.size() + 1) build_near_walls();
-  forces_(*this, false);
+  if (!eng_.near.valid || eng_.near.start.size() != p.size() + 1) build_near_walls();
+  evaluate_body_force();
+  forces_(*this, eng_, false);
 }
 
 void System::compute_forces_and_kick() {
-  if (nb.on.size() != nb.hist.size() || wall_on.size() != wall_hist.size()) {
+  if (eng_.nb.on.size() != eng_.nb.hist.size() || eng_.wall_on.size() != eng_.wall_hist.size()) {
     sync_active();
-    near.valid = false;
+    eng_.near.valid = false;
   }
-  if (!near.valid || near.start.size() != p.size() + 1) build_near_walls();
-  forces_(*this, true);
+  if (!eng_.near.valid || eng_.near.start.size() != p.size() + 1) build_near_walls();
+  evaluate_body_force();
+  forces_(*this, eng_, true);
+}
+
+void System::evaluate_body_force() {
+  if (!body_force_) {
+    eng_.body_f_N.clear();
+    return;
+  }
+  eng_.body_f_N.assign(p.size(), Vec3{});
+  body_force_(*this, eng_.body_f_N);
+  if (eng_.body_f_N.size() != p.size())
+    throw std::logic_error("the body-force module resized its force array (" +
+                           std::to_string(eng_.body_f_N.size()) + " for " +
+                           std::to_string(p.size()) + " grains)");
 }
 
 void System::step() {
@@ -521,9 +541,10 @@ void System::step() {
   // half kick, drift, leak detector and the largest displacement since the list build in one
   // parallel loop (a grain that leaves the domain does not count: it is frozen below)
   double dmax2 = 0;
-  if (team.leaving.size() < static_cast<std::size_t>(T))
-    team.leaving.resize(static_cast<std::size_t>(T));
-  for (auto& l : team.leaving) l.clear();  // (also the lists of threads the runtime may not start)
+  if (eng_.team.leaving.size() < static_cast<std::size_t>(T))
+    eng_.team.leaving.resize(static_cast<std::size_t>(T));
+  for (auto& l : eng_.team.leaving)
+    l.clear();  // (also the lists of threads the runtime may not start)
   {
     ScopedTimerOpt t(timers, "integrate");
     const bool dc = prm.domain_check;
@@ -531,14 +552,14 @@ void System::step() {
 #pragma omp parallel num_threads(T) reduction(max : dmax2)
     {
       const int th = omp_get_thread_num(), TT = omp_get_num_threads();
-      std::vector<std::uint32_t>& out = team.leaving[static_cast<std::size_t>(th)];
+      std::vector<std::uint32_t>& out = eng_.team.leaving[static_cast<std::size_t>(th)];
       // each thread a contiguous ascending range, so the lists in thread order are in slot
       // order: the grains of its block of the last force evaluation (if the partition fits)
       std::ptrdiff_t r0 = ni * th / TT, r1 = ni * (th + 1) / TT;
-      if (team.n_blocks == TT && team.blocks.size() == static_cast<std::size_t>(TT) + 1 &&
-          team.blocks[static_cast<std::size_t>(TT)] == n) {
-        r0 = static_cast<std::ptrdiff_t>(team.blocks[static_cast<std::size_t>(th)]);
-        r1 = static_cast<std::ptrdiff_t>(team.blocks[static_cast<std::size_t>(th) + 1]);
+      if (eng_.team.n_blocks == TT && eng_.team.blocks.size() == static_cast<std::size_t>(TT) + 1 &&
+          eng_.team.blocks[static_cast<std::size_t>(TT)] == n) {
+        r0 = static_cast<std::ptrdiff_t>(eng_.team.blocks[static_cast<std::size_t>(th)]);
+        r1 = static_cast<std::ptrdiff_t>(eng_.team.blocks[static_cast<std::size_t>(th) + 1]);
       }
       const auto i0 = static_cast<std::size_t>(r0), i1 = static_cast<std::size_t>(r1);
       kick_drift(p.x_m.data(), p.v_m_per_s.data(), p.w_rad_s.data(), p.f_N.data(), p.t_Nm.data(),
@@ -551,8 +572,8 @@ void System::step() {
             out.push_back(static_cast<std::uint32_t>(i));
         }
       // (a grain leaving now does not count: it is frozen below)
-      dmax2 = std::max(dmax2, max_displacement2(p.x_m.data(), nb.x_ref.data(), p.lost.data(), i0,
-                                                i1, out.data(), out.size()));
+      dmax2 = std::max(dmax2, max_displacement2(p.x_m.data(), eng_.nb.x_ref.data(), p.lost.data(),
+                                                i0, i1, out.data(), out.size()));
     }
   }
   {
@@ -562,7 +583,7 @@ void System::step() {
   ++steps;
   t_s = static_cast<double>(steps) * dt;
   for (int th = 0; th < T; ++th)
-    for (std::uint32_t i : team.leaving[static_cast<std::size_t>(th)]) {
+    for (std::uint32_t i : eng_.team.leaving[static_cast<std::size_t>(th)]) {
       p.lost[i] = 1;
       ++lost_count;
       lost_ids.push_back(p.id[i]);
@@ -573,7 +594,7 @@ void System::step() {
     }
   {
     ScopedTimerOpt t(timers, "neighbour");
-    const double dmax = std::sqrt(dmax2), margin = prm.skin_m - nb.range_ext_m;
+    const double dmax = std::sqrt(dmax2), margin = prm.skin_m - eng_.nb.range_ext_m;
     double bound = dmax;
     if (2.0 * dmax > margin) {
       if (dmax > margin) ++dangerous_builds;
@@ -585,11 +606,12 @@ void System::step() {
     // 2 dmax plus a margin of a sixteenth of the skin, or twice the growth of 2 dmax since the
     // last take if that is more (grains that move fast retake less often, with more entries)
     if (prm.candidate_list) {
-      if (nb.cand_tau_m < 2.0 * bound + cand_eps_m()) {
-        const double grown =
-            nb.cand_tau_m < 0 || bound < nb.cand_bound_m ? 0 : bound - nb.cand_bound_m;
+      if (eng_.nb.cand_tau_m < 2.0 * bound + cand_eps_m()) {
+        const double grown = eng_.nb.cand_tau_m < 0 || bound < eng_.nb.cand_bound_m
+                                 ? 0
+                                 : bound - eng_.nb.cand_bound_m;
         build_candidates(2.0 * bound + std::max(prm.skin_m / 16.0, 0.0 * grown) + cand_eps_m());
-        nb.cand_bound_m = bound;
+        eng_.nb.cand_bound_m = bound;
       }
       disp_bound_m_ = bound;
     }
@@ -610,9 +632,10 @@ void System::update_balance(const std::vector<double>& busy_s,
     v[t] = static_cast<double>(work[t]) / busy_s[t];
     sum += v[t];
   }
-  if (team.balance_share.size() != T) team.balance_share.assign(T, 1.0 / static_cast<double>(T));
+  if (eng_.team.balance_share.size() != T)
+    eng_.team.balance_share.assign(T, 1.0 / static_cast<double>(T));
   for (std::size_t t = 0; t < T; ++t)
-    team.balance_share[t] += kRate * (v[t] / sum - team.balance_share[t]);
+    eng_.team.balance_share[t] += kRate * (v[t] / sum - eng_.team.balance_share[t]);
 }
 
 Energies System::energies() const {
@@ -625,9 +648,9 @@ Energies System::energies() const {
   }
   e.exact = energy_exact;
   if (!energy_exact) return e;
-  for (const auto& s : nb.hist)
+  for (const auto& s : eng_.nb.hist)
     if (s.flags & ContactState::kActive) e.elastic += s.e_el_J;
-  for (const auto& w : wall_hist)
+  for (const auto& w : eng_.wall_hist)
     for (int k = 0; k < w.n; ++k) e.elastic += w.c[k].s.e_el_J;
   e.dissipated = dissipated;
   return e;
@@ -635,8 +658,8 @@ Energies System::energies() const {
 
 std::size_t System::n_contacts() const {
   std::size_t c = 0;
-  for (const auto& s : nb.hist) c += (s.flags & ContactState::kActive) ? 1 : 0;
-  for (const auto& w : wall_hist) c += static_cast<std::size_t>(w.n);
+  for (const auto& s : eng_.nb.hist) c += (s.flags & ContactState::kActive) ? 1 : 0;
+  for (const auto& w : eng_.wall_hist) c += static_cast<std::size_t>(w.n);
   return c;
 }
 
@@ -648,17 +671,17 @@ std::ptrdiff_t System::index_of(std::uint64_t id) const {
 
 const ContactState* System::pair_state(std::uint64_t a, std::uint64_t b) const {
   std::ptrdiff_t i = index_of(a), j = index_of(b);
-  if (i < 0 || j < 0 || nb.start.size() != p.size() + 1) return nullptr;
+  if (i < 0 || j < 0 || eng_.nb.start.size() != p.size() + 1) return nullptr;
   if (i > j) std::swap(i, j);
-  for (std::size_t k = nb.start[i]; k < nb.start[i + 1]; ++k)
-    if (nb.j[k] == static_cast<std::uint32_t>(j)) return &nb.hist[k];
+  for (std::size_t k = eng_.nb.start[i]; k < eng_.nb.start[i + 1]; ++k)
+    if (eng_.nb.j[k] == static_cast<std::uint32_t>(j)) return &eng_.nb.hist[k];
   return nullptr;
 }
 
 const ContactState* System::wall_state(std::uint64_t id) const {
   const std::ptrdiff_t i = index_of(id);
-  if (i < 0 || wall_hist[i].n == 0) return nullptr;
-  return &wall_hist[i].c[0].s;
+  if (i < 0 || eng_.wall_hist[i].n == 0) return nullptr;
+  return &eng_.wall_hist[i].c[0].s;
 }
 
 }  // namespace fj::granular

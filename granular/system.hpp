@@ -1,11 +1,14 @@
 // focusjet granular: the DEM system (particles in structure-of-arrays storage with stable ids,
 // materials, walls, contact history keyed by stable ids, cell-list Verlet neighbour search,
-// velocity-Verlet integration, energy bookkeeping, binary restart). Its state: what probes and
-// protocols read (parameters, grains, walls, clock, counters, energies) and the engine's working
-// parts (NeighbourList, NearWallList, ThreadBlocks, the wall-contact slots); the contact queries
-// (find_pair_entry, find_wall_contact, wall_slots) are the probes' view of the histories. The
-// list builds and the step are in system.cpp, the force loops in forces.cpp, the restart formats
-// in restart.cpp.
+// velocity-Verlet integration, energy bookkeeping, binary restart). Its interface: the model
+// state that probes and protocols read and set (parameters, materials, grains, walls, clock),
+// the counters and energies, the contact queries (find_pair_entry, find_wall_contact,
+// wall_slots, pair_state: the probes' view of the histories) and a body-force module
+// (set_body_force: a force beside the contacts reads the grains by slot and adds one force per
+// slot). The engine's working state (EngineState: NeighbourList, NearWallList, ThreadBlocks, the
+// wall-contact slots) is private, passed to the force routine of the contact model and readable
+// by diagnostics (engine()). The list builds and the step are in system.cpp, the force loops in
+// forces.cpp, the restart formats in restart.cpp.
 //
 // Contact history: a pair contact is keyed by (lower id, higher id), a wall contact by
 // (particle id, wall index, feature id); both survive neighbour rebuilds, re-sorting and restarts.
@@ -218,10 +221,29 @@ struct ThreadBlocks {
   std::vector<std::vector<std::uint32_t>> leaving;
 };
 
+/// The engine's working state: the lists and histories written by the list builds (system.cpp),
+/// the force routines (forces.cpp) and restarts (restart.cpp), and read by the contact queries.
+/// System keeps it private and passes it to its force routine; diagnostics read it through
+/// System::engine().
+struct EngineState {
+  NeighbourList nb;                  ///< the pair contacts' list and history
+  std::vector<WallSlots> wall_hist;  ///< per slot: its wall contacts' history
+  /// per slot: 1 if wall_hist may hold a contact (conservative; a compact mirror, so the force
+  /// loops skip wall-free grains without reading their history; System::sync_active)
+  std::vector<std::uint8_t> wall_on;
+  NearWallList near;               ///< the walls each grain queries
+  ThreadBlocks team;               ///< the threads' row blocks and queues
+  std::int64_t batched_lanes = 0;  ///< pair contacts evaluated by the vectorised kernel
+  int grain_material = -1;  ///< the material of every grain, -1 if mixed (set by sync_active)
+  /// per slot: the force of the body-force module of this evaluation [N] (System::BodyForce;
+  /// empty without one)
+  std::vector<Vec3> body_f_N;
+};
+
 class System;
 /// Pair and wall forces; kick: then the second half kick of velocity Verlet, in the same
 /// parallel region (System::step).
-using ForceFn = void (*)(System&, bool kick);
+using ForceFn = void (*)(System&, EngineState&, bool kick);
 /// The registry of instantiated contact models: name -> force routine. Names:
 /// "hertz/mindlin/<none|epsd2|epsd>/<none|sjkr|jkr>".
 ForceFn find_model(const std::string& name);
@@ -270,20 +292,22 @@ class System {
   /// state is inactive for pairs not in contact) until it returns true; true if one did.
   template <class Visit>
   bool find_pair_entry(Visit&& visit) const {
+    const NeighbourList& nb = eng_.nb;
     for (std::size_t i = 0; i + 1 < nb.start.size(); ++i)
       for (std::size_t k = nb.start[i]; k < nb.start[i + 1]; ++k)
         if (visit(i, static_cast<std::size_t>(nb.j[k]), nb.hist[k])) return true;
     return false;
   }
   /// The wall contacts of slot i (with their history).
-  const WallSlots& wall_slots(std::size_t i) const { return wall_hist[i]; }
+  const WallSlots& wall_slots(std::size_t i) const { return eng_.wall_hist[i]; }
   /// Calls visit(i, contact) for every stored wall contact (slot order, then the grain's order)
   /// until it returns true; true if one did.
   template <class Visit>
   bool find_wall_contact(Visit&& visit) const {
-    for (std::size_t i = 0; i < wall_hist.size(); ++i)
-      for (int k = 0; k < wall_hist[i].n; ++k)
-        if (visit(i, wall_hist[i].c[static_cast<std::size_t>(k)])) return true;
+    const std::vector<WallSlots>& wh = eng_.wall_hist;
+    for (std::size_t i = 0; i < wh.size(); ++i)
+      for (int k = 0; k < wh[i].n; ++k)
+        if (visit(i, wh[i].c[static_cast<std::size_t>(k)])) return true;
     return false;
   }
 
@@ -304,18 +328,24 @@ class System {
   Timers* timers = nullptr;  ///< optional section timers
   int threads = 1;           ///< OpenMP threads used (fixed at init)
 
-  // --- the engine's working state: written by the list builds (system.cpp), the force routines
-  // (forces.cpp) and restarts (restart.cpp); read by the contact probes (probe.hpp) and by
-  // diagnostics
-  NeighbourList nb;                  ///< the pair contacts' list and history
-  std::vector<WallSlots> wall_hist;  ///< per slot: its wall contacts' history
-  /// per slot: 1 if wall_hist may hold a contact (conservative; a compact mirror, so the force
-  /// loops skip wall-free grains without reading their history; sync_active)
-  std::vector<std::uint8_t> wall_on;
-  NearWallList near;               ///< the walls each grain queries
-  ThreadBlocks team;               ///< the threads' row blocks and queues
-  std::int64_t batched_lanes = 0;  ///< pair contacts evaluated by the vectorised kernel
-  int grain_material = -1;  ///< the material of every grain, -1 if mixed (set by sync_active)
+  // --- a force module beside the contacts (a gas phase: drag and pore pressure)
+  /// Called at every force evaluation, after the drift and any list rebuild, with the grains as
+  /// they are then (it reads p.x_m, p.v_m_per_s, p.r_m, ... by slot); it writes one force per
+  /// slot into f_N (p.size() entries, zero before the call) [N]. Each grain's force is gravity
+  /// plus this force, then its contact forces in their fixed order, so a run stays bitwise the
+  /// same for any thread count. The module sees the slots of this evaluation only (the list
+  /// builds re-sort them): it keeps nothing per slot between calls.
+  using BodyForce = std::function<void(const System&, std::vector<Vec3>& f_N)>;
+  /// Attaches a body-force module (an empty function detaches it).
+  void set_body_force(BodyForce f) { body_force_ = std::move(f); }
+
+  /// The engine's working state, for diagnostics and benchmarks (read only).
+  const EngineState& engine() const { return eng_; }
+  /// The same, writable: for tests that set a state up directly (cleared histories before a
+  /// load, the shares of a thread balance); a run never needs it.
+  EngineState& mutable_engine() { return eng_; }
+  /// Invalidates the near-wall list: the next force evaluation rebuilds it.
+  void invalidate_near_walls() { eng_.near.valid = false; }
 
   /// Re-syncs nb.on / wall_on from the histories (and drops the candidate list).
   void sync_active();
@@ -325,7 +355,7 @@ class System {
   void build_candidates(double tau_m);
   /// True if the current force evaluation may visit only the candidates.
   bool candidates_valid() const {
-    return disp_bound_m_ >= 0 && nb.cand_tau_m >= 2.0 * disp_bound_m_ + cand_eps_m();
+    return disp_bound_m_ >= 0 && eng_.nb.cand_tau_m >= 2.0 * disp_bound_m_ + cand_eps_m();
   }
   /// Balance::time: moves team.balance_share a tenth of the way toward the shares that would
   /// have given the threads equal busy times in the force region (busy_s, without its waits),
@@ -352,6 +382,10 @@ class System {
   void replay_walls();
   bool restored_ = false, replayed_ = false;
   double loaded_dt_s_ = 0;
+  /// the body forces of body_force_ into eng_.body_f_N (cleared without a module)
+  void evaluate_body_force();
+  EngineState eng_;
+  BodyForce body_force_;
   ForceFn forces_ = nullptr;  ///< the force routine of prm.model
   double disp_bound_m_ = -1;  ///< dmax [m] of the current force evaluation (step()); < 0: unknown
   std::vector<MaterialPair> table_;

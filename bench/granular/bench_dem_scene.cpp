@@ -265,28 +265,29 @@ int main(int argc, char** argv) {
         pk.size(), sys.threads, steps, prm.dt_s, model.c_str(), prim ? "prim" : "mesh", wall_s, cpu,
         n * static_cast<double>(steps) / wall_s, n * static_cast<double>(steps) / cpu,
         (rss1 - rss0) / n, static_cast<long>(sys.rebuilds) - rebuilds0, sys.n_contacts(),
-        sys.near.w.size(), sys.nb.j.size(), sys.near.cand.size(),
+        sys.engine().near.w.size(), sys.engine().nb.j.size(), sys.engine().near.cand.size(),
         static_cast<double>(sys.n_contacts()) / n, scalar ? "scalar" : "batched",
-        static_cast<long>(sys.batched_lanes), sys.nb.cand_tau_m >= 0 ? sys.nb.cand_k.size() : 0,
-        static_cast<long>(sys.nb.cand_builds), static_cast<long>(sys.near.skips),
+        static_cast<long>(sys.engine().batched_lanes),
+        sys.engine().nb.cand_tau_m >= 0 ? sys.engine().nb.cand_k.size() : 0,
+        static_cast<long>(sys.engine().nb.cand_builds), static_cast<long>(sys.engine().near.skips),
         no_energy ? "off" : "on", balance == Balance::time ? "time" : "work",
         static_cast<unsigned long long>(traj_hash), static_cast<unsigned long long>(hash));
     if (timers) {
       std::fprintf(stderr, "%s\n", tm.table().c_str());
       // load balance of the force regions: busy time per thread (up to the end barrier)
       double mx = 0, sum = 0;
-      for (double b : sys.team.busy_s) {
+      for (double b : sys.engine().team.busy_s) {
         mx = std::max(mx, b);
         sum += b;
       }
       std::fprintf(stderr, "force-region busy time per thread [s]:");
-      for (double b : sys.team.busy_s) std::fprintf(stderr, " %.4f", b);
+      for (double b : sys.engine().team.busy_s) std::fprintf(stderr, " %.4f", b);
       if (sum > 0)
         std::fprintf(stderr, "  imbalance max/mean %.3f\n",
-                     mx * static_cast<double>(sys.team.busy_s.size()) / sum);
-      if (!sys.team.balance_share.empty()) {
+                     mx * static_cast<double>(sys.engine().team.busy_s.size()) / sum);
+      if (!sys.engine().team.balance_share.empty()) {
         std::fprintf(stderr, "work shares of the row blocks at the end:");
-        for (double b : sys.team.balance_share) std::fprintf(stderr, " %.3f", b);
+        for (double b : sys.engine().team.balance_share) std::fprintf(stderr, " %.3f", b);
         std::fprintf(stderr, "\n");
       }
     }

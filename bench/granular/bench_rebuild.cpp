@@ -47,7 +47,7 @@ int main(int argc, char** argv) {
   double cr = (cpu() - c0) / 10;
   c0 = cpu();
   for (int k = 0; k < 10; ++k) {
-    sys.near.valid = false;
+    sys.invalidate_near_walls();
     sys.build_near_walls();
   }
   double cn = (cpu() - c0) / 10;

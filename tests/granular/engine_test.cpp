@@ -238,7 +238,7 @@ TEST(GranularRestart, TwoNStepsEqualNPlusRestartPlusNBitwise) {
   auto b = box(4, m, 22.5e-6, "hertz/mindlin/epsd2/jkr", {0, 0, -9.81}, 11, 0.3);
   b->materials[0].work_of_adhesion_J_per_m2 = 1e-3;
   b->p = Particles{};
-  b->wall_hist.clear();
+  b->mutable_engine().wall_hist.clear();
   b->load(file);
   b->init();
   b->run(600);
@@ -259,17 +259,18 @@ TEST(GranularRestart, TwoNStepsEqualNPlusRestartPlusNBitwise) {
     return std::memcmp(vx, vy, sizeof(vx)) == 0 && std::memcmp(sx, sy, sizeof(sx)) == 0 &&
            x.flags == y.flags;
   };
-  ASSERT_EQ(a->nb.hist.size(), b->nb.hist.size());
+  ASSERT_EQ(a->engine().nb.hist.size(), b->engine().nb.hist.size());
   std::size_t differ = 0, viscous = 0;
-  for (std::size_t k = 0; k < a->nb.hist.size(); ++k) {
-    differ += same_state(a->nb.hist[k], b->nb.hist[k]) ? 0 : 1;
-    viscous += norm2(a->nb.hist[k].fdt_prev_N) > 0 ? 1 : 0;
+  for (std::size_t k = 0; k < a->engine().nb.hist.size(); ++k) {
+    differ += same_state(a->engine().nb.hist[k], b->engine().nb.hist[k]) ? 0 : 1;
+    viscous += norm2(a->engine().nb.hist[k].fdt_prev_N) > 0 ? 1 : 0;
   }
-  ASSERT_EQ(a->wall_hist.size(), b->wall_hist.size());
-  for (std::size_t i = 0; i < a->wall_hist.size(); ++i) {
-    ASSERT_EQ(a->wall_hist[i].n, b->wall_hist[i].n);
-    for (int k = 0; k < a->wall_hist[i].n; ++k)
-      differ += same_state(a->wall_hist[i].c[k].s, b->wall_hist[i].c[k].s) ? 0 : 1;
+  ASSERT_EQ(a->engine().wall_hist.size(), b->engine().wall_hist.size());
+  for (std::size_t i = 0; i < a->engine().wall_hist.size(); ++i) {
+    ASSERT_EQ(a->engine().wall_hist[i].n, b->engine().wall_hist[i].n);
+    for (int k = 0; k < a->engine().wall_hist[i].n; ++k)
+      differ +=
+          same_state(a->engine().wall_hist[i].c[k].s, b->engine().wall_hist[i].c[k].s) ? 0 : 1;
   }
   EXPECT_EQ(differ, 0u);
   EXPECT_GT(viscous, 0u);  // (the new fields are live)
@@ -304,16 +305,16 @@ TEST(GranularRestart, FormatOneFilesStillLoadAndContinue) {
   a->run(600);
   auto a2 = make();
   a2->p = Particles{};
-  a2->wall_hist.clear();
+  a2->mutable_engine().wall_hist.clear();
   a2->load(file_a);
-  for (auto& h : a2->nb.hist) h.fdt_prev_N = Vec3{};
-  for (auto& w : a2->wall_hist)
+  for (auto& h : a2->mutable_engine().nb.hist) h.fdt_prev_N = Vec3{};
+  for (auto& w : a2->mutable_engine().wall_hist)
     for (auto& c : w.c) c.s.fdt_prev_N = Vec3{};
   a2->init();
   a2->run(600);
   auto b = make();
   b->p = Particles{};
-  b->wall_hist.clear();
+  b->mutable_engine().wall_hist.clear();
   b->load(std::filesystem::path(FOCUSJET_SOURCE_DIR) /
           "tests/granular/data/restart_format1_box3.bin");
   EXPECT_EQ(b->n_contacts(), 13u);
@@ -359,14 +360,14 @@ TEST(GranularRestart, FormatOneFilesStillLoadAndContinue) {
   const auto file = fj::test::scratch_dir("restart_v1") / "ck2.bin";
   auto c = make();
   c->p = Particles{};
-  c->wall_hist.clear();
+  c->mutable_engine().wall_hist.clear();
   c->load(std::filesystem::path(FOCUSJET_SOURCE_DIR) /
           "tests/granular/data/restart_format1_box3.bin");
   c->init();
   c->save(file);
   auto d = make();
   d->p = Particles{};
-  d->wall_hist.clear();
+  d->mutable_engine().wall_hist.clear();
   d->load(file);
   d->init();
   c->run(600);
@@ -479,11 +480,11 @@ TEST(GranularRestart, FormatTwoFilesStillLoadAndContinue) {
   const auto restore = [&](const std::filesystem::path& f, bool zero_fdt) {
     auto s = make();
     s->p = Particles{};
-    s->wall_hist.clear();
+    s->mutable_engine().wall_hist.clear();
     s->load(f);
     if (zero_fdt) {
-      for (auto& h : s->nb.hist) h.fdt_prev_N = Vec3{};
-      for (auto& w : s->wall_hist)
+      for (auto& h : s->mutable_engine().nb.hist) h.fdt_prev_N = Vec3{};
+      for (auto& w : s->mutable_engine().wall_hist)
         for (auto& c : w.c) c.s.fdt_prev_N = Vec3{};
     }
     s->init();
@@ -525,7 +526,7 @@ TEST(GranularRestart, BitwiseAtTwoThreads) {
   a->run(150);
   auto b = make();
   b->p = Particles{};
-  b->wall_hist.clear();
+  b->mutable_engine().wall_hist.clear();
   b->load(file);
   b->init();
   b->run(150);
@@ -858,9 +859,9 @@ TEST(GranularHistory, WallSlotsFollowTheirGrainsThroughAReSort) {
   std::map<std::uint64_t, WallSlots> before;
   std::size_t with_walls = 0, two_or_more = 0;
   for (std::size_t i = 0; i < s->p.size(); ++i) {
-    before[s->p.id[i]] = s->wall_hist[i];
-    with_walls += s->wall_hist[i].n > 0;
-    two_or_more += s->wall_hist[i].n > 1;
+    before[s->p.id[i]] = s->engine().wall_hist[i];
+    with_walls += s->engine().wall_hist[i].n > 0;
+    two_or_more += s->engine().wall_hist[i].n > 1;
   }
   ASSERT_GT(with_walls, 100u);
   ASSERT_GT(two_or_more, 0u);  // (grains at an edge of the box)
@@ -873,7 +874,7 @@ TEST(GranularHistory, WallSlotsFollowTheirGrainsThroughAReSort) {
   };
   for (std::size_t i = 0; i < s->p.size(); ++i) {
     moved += s->p.id[i] != ids_before[i];
-    const WallSlots &x = s->wall_hist[i], &y = before.at(s->p.id[i]);
+    const WallSlots &x = s->engine().wall_hist[i], &y = before.at(s->p.id[i]);
     ASSERT_EQ(x.n, y.n) << "grain " << s->p.id[i];
     for (std::size_t q = 0; q < static_cast<std::size_t>(WallSlots::kCapacity); ++q) {
       const WallContact &a = x.c[q], &b = y.c[q];
@@ -909,7 +910,7 @@ TEST(GranularThreads, BitwiseForAnyBlockCut) {
       omp_set_num_threads(threads);
       auto s = mixed_box(model, 2);
       s->prm.balance = bal;
-      s->team.balance_share = std::move(shares);
+      s->mutable_engine().team.balance_share = std::move(shares);
       s->init();
       s->run(300);
       return s;
@@ -922,15 +923,17 @@ TEST(GranularThreads, BitwiseForAnyBlockCut) {
     // reactions from both earlier blocks
     const auto n3 = run(3, Balance::work, {0.45, 0.05, 0.5});
     SCOPED_TRACE(model);
-    ASSERT_EQ(lo->team.blocks.size(), 3u);
-    ASSERT_EQ(hi->team.blocks.size(), 3u);
-    ASSERT_EQ(n3->team.blocks.size(), 4u);
-    EXPECT_GT(n3->team.blocks[2], n3->team.blocks[1]);
-    EXPECT_LE(n3->team.blocks[2] - n3->team.blocks[1], 128u);
-    EXPECT_LT(lo->team.blocks[1] + ref->p.size() / 4, hi->team.blocks[1]);  // (the cuts differ)
+    ASSERT_EQ(lo->engine().team.blocks.size(), 3u);
+    ASSERT_EQ(hi->engine().team.blocks.size(), 3u);
+    ASSERT_EQ(n3->engine().team.blocks.size(), 4u);
+    EXPECT_GT(n3->engine().team.blocks[2], n3->engine().team.blocks[1]);
+    EXPECT_LE(n3->engine().team.blocks[2] - n3->engine().team.blocks[1], 128u);
+    EXPECT_LT(lo->engine().team.blocks[1] + ref->p.size() / 4,
+              hi->engine().team.blocks[1]);  // (the cuts differ)
     EXPECT_EQ(t3->threads, 3);
-    ASSERT_EQ(tm->team.balance_share.size(), 2u);  // (the measured shares were taken)
-    EXPECT_NEAR(tm->team.balance_share[0] + tm->team.balance_share[1], 1.0, 1e-12);
+    ASSERT_EQ(tm->engine().team.balance_share.size(), 2u);  // (the measured shares were taken)
+    EXPECT_NEAR(tm->engine().team.balance_share[0] + tm->engine().team.balance_share[1], 1.0,
+                1e-12);
     EXPECT_GT(ref->rebuilds, 0);
     EXPECT_GT(ref->dissipated.sliding, 0.0);
     EXPECT_GT(ref->dissipated.cohesion + ref->dissipated.normal_damping, 0.0);
@@ -956,21 +959,24 @@ TEST(GranularThreads, CarriedGroupWeightsEqualAFreshWeighing) {
     s->run(150);
     SCOPED_TRACE(threads);
     ASSERT_GT(s->rebuilds, 0);
-    const std::vector<std::uint64_t> carried = s->team.group_weight[s->team.weight_buf];
+    const std::vector<std::uint64_t> carried =
+        s->engine().team.group_weight[s->engine().team.weight_buf];
     ASSERT_EQ(carried.size(), (s->p.size() + 63) / 64);
     // the same state weighed afresh: the next evaluation (no step between) finds no weights,
     // weighs every group before its loops into the buffer it cuts by, then swaps the buffers
-    for (auto& gw : s->team.group_weight) gw.clear();
-    const int buf = s->team.weight_buf;
+    for (auto& gw : s->mutable_engine().team.group_weight) gw.clear();
+    const int buf = s->engine().team.weight_buf;
     s->compute_forces();
-    EXPECT_EQ(s->team.weight_buf, buf ^ 1);
-    EXPECT_EQ(s->team.group_weight[buf], carried);
-    EXPECT_EQ(s->team.group_weight[buf ^ 1], carried);  // (what it left: its contacts are the same)
+    EXPECT_EQ(s->engine().team.weight_buf, buf ^ 1);
+    EXPECT_EQ(s->engine().team.group_weight[buf], carried);
+    EXPECT_EQ(s->engine().team.group_weight[buf ^ 1],
+              carried);  // (what it left: its contacts are the same)
     std::uint64_t total = 0;
     for (std::uint64_t w : carried) total += w;
     EXPECT_GT(total, 6u * s->p.size());  // (more than the rows: list entries and contacts)
     s->rebuild();
-    EXPECT_TRUE(s->team.group_weight[0].empty() && s->team.group_weight[1].empty());
+    EXPECT_TRUE(s->engine().team.group_weight[0].empty() &&
+                s->engine().team.group_weight[1].empty());
   }
   omp_set_num_threads(nmax);
 }
@@ -980,18 +986,18 @@ TEST(GranularThreads, CarriedGroupWeightsEqualAFreshWeighing) {
 TEST(GranularThreads, TimeBalanceMovesTheSharesTowardEqualBusyTimes) {
   System s(SystemParams{});
   s.update_balance({1.0, 0.5}, {100, 100});  // thread 1 twice as fast: shares -> 1/3, 2/3
-  ASSERT_EQ(s.team.balance_share.size(), 2u);
-  EXPECT_DOUBLE_EQ(s.team.balance_share[0], 0.5 + 0.1 * (1.0 / 3.0 - 0.5));
-  EXPECT_DOUBLE_EQ(s.team.balance_share[1], 0.5 + 0.1 * (2.0 / 3.0 - 0.5));
+  ASSERT_EQ(s.engine().team.balance_share.size(), 2u);
+  EXPECT_DOUBLE_EQ(s.engine().team.balance_share[0], 0.5 + 0.1 * (1.0 / 3.0 - 0.5));
+  EXPECT_DOUBLE_EQ(s.engine().team.balance_share[1], 0.5 + 0.1 * (2.0 / 3.0 - 0.5));
   for (int k = 0; k < 200; ++k) s.update_balance({1.0, 0.5}, {100, 100});
-  EXPECT_NEAR(s.team.balance_share[0], 1.0 / 3.0, 1e-9);
+  EXPECT_NEAR(s.engine().team.balance_share[0], 1.0 / 3.0, 1e-9);
   // with those shares the blocks hold 50 and 100 weight units in equal times: they stay
   for (int k = 0; k < 50; ++k) s.update_balance({1.0, 1.0}, {50, 100});
-  EXPECT_NEAR(s.team.balance_share[0], 1.0 / 3.0, 1e-9);
-  const std::vector<double> before = s.team.balance_share;
+  EXPECT_NEAR(s.engine().team.balance_share[0], 1.0 / 3.0, 1e-9);
+  const std::vector<double> before = s.engine().team.balance_share;
   s.update_balance({1.0, 0.0}, {100, 100});  // no time measured: nothing learnt
   s.update_balance({1.0, 1.0}, {100, 0});    // an empty block: nothing learnt
-  EXPECT_EQ(s.team.balance_share, before);
+  EXPECT_EQ(s.engine().team.balance_share, before);
 }
 
 TEST(GranularBatched, BitwiseTheScalarKernel) {
@@ -1007,10 +1013,10 @@ TEST(GranularBatched, BitwiseTheScalarKernel) {
       const auto a = run(true), b = run(false);
       SCOPED_TRACE(std::string(model) + " threads " + std::to_string(threads));
       expect_same_motion(*a, *b);
-      ASSERT_EQ(a->nb.hist.size(), b->nb.hist.size());
+      ASSERT_EQ(a->engine().nb.hist.size(), b->engine().nb.hist.size());
       std::size_t differ = 0;  // field by field (the padding after flags is not state)
-      for (std::size_t k = 0; k < a->nb.hist.size(); ++k) {
-        const ContactState &x = a->nb.hist[k], &y = b->nb.hist[k];
+      for (std::size_t k = 0; k < a->engine().nb.hist.size(); ++k) {
+        const ContactState &x = a->engine().nb.hist[k], &y = b->engine().nb.hist[k];
         const double fx[] = {
             x.shear_m.x,        x.shear_m.y,        x.shear_m.z,   x.roll_torque_Nm.x,
             x.roll_torque_Nm.y, x.roll_torque_Nm.z, x.u_coh_J,     x.f_coh_prev_N,
@@ -1035,8 +1041,8 @@ TEST(GranularBatched, BitwiseTheScalarKernel) {
         EXPECT_GT(a->dissipated.rolling, 0.0);
       }
       EXPECT_GT(a->rebuilds, 0);
-      EXPECT_GT(a->batched_lanes, 0);  // (the vectorised kernel did run)
-      EXPECT_EQ(b->batched_lanes, 0);
+      EXPECT_GT(a->engine().batched_lanes, 0);  // (the vectorised kernel did run)
+      EXPECT_EQ(b->engine().batched_lanes, 0);
     }
   }
   omp_set_num_threads(nmax);
@@ -1061,9 +1067,10 @@ TEST(GranularCandidates, BitwiseTheFullListFilter) {
         s->init();
         for (int k = 0; k < 1500; ++k) {
           s->step();
-          if (cand && s->nb.cand_tau_m >= 0 && !s->nb.j.empty())
-            least_fraction = std::min(least_fraction, static_cast<double>(s->nb.cand_k.size()) /
-                                                          static_cast<double>(s->nb.j.size()));
+          if (cand && s->engine().nb.cand_tau_m >= 0 && !s->engine().nb.j.empty())
+            least_fraction =
+                std::min(least_fraction, static_cast<double>(s->engine().nb.cand_k.size()) /
+                                             static_cast<double>(s->engine().nb.j.size()));
         }
         return s;
       };
@@ -1072,8 +1079,8 @@ TEST(GranularCandidates, BitwiseTheFullListFilter) {
       expect_same_motion(*a, *b);
       EXPECT_EQ(std::memcmp(&a->dissipated, &b->dissipated, sizeof(Dissipation)), 0);
       EXPECT_GT(a->rebuilds, 2);
-      EXPECT_GT(a->nb.cand_builds, a->rebuilds);  // retaken between list builds
-      EXPECT_EQ(b->nb.cand_builds, 0);
+      EXPECT_GT(a->engine().nb.cand_builds, a->rebuilds);  // retaken between list builds
+      EXPECT_EQ(b->engine().nb.cand_builds, 0);
       EXPECT_LT(least_fraction, 0.8);  // entries were skipped
       EXPECT_GT(a->n_contacts(), 0u);
     }
@@ -1296,30 +1303,30 @@ TEST(GranularEnergyTracking, OffGivesBitwiseTheSameTrajectoriesAndSprings) {
       const auto a = run(true), b = run(false);
       SCOPED_TRACE(std::string(model) + " threads " + std::to_string(threads));
       expect_same_motion(*a, *b);
-      ASSERT_EQ(a->nb.hist.size(), b->nb.hist.size());
+      ASSERT_EQ(a->engine().nb.hist.size(), b->engine().nb.hist.size());
       std::size_t differ = 0, active = 0;
-      for (std::size_t k = 0; k < a->nb.hist.size(); ++k) {
-        const ContactState &x = a->nb.hist[k], &y = b->nb.hist[k];
+      for (std::size_t k = 0; k < a->engine().nb.hist.size(); ++k) {
+        const ContactState &x = a->engine().nb.hist[k], &y = b->engine().nb.hist[k];
         const bool on_x = x.flags & ContactState::kActive, on_y = y.flags & ContactState::kActive;
         active += on_x ? 1 : 0;
-        if (on_x != on_y || a->nb.on[k] != b->nb.on[k] ||
+        if (on_x != on_y || a->engine().nb.on[k] != b->engine().nb.on[k] ||
             std::memcmp(&x.shear_m, &y.shear_m, sizeof(Vec3)) != 0 ||
             std::memcmp(&x.roll_torque_Nm, &y.roll_torque_Nm, sizeof(Vec3)) != 0)
           ++differ;
       }
       EXPECT_EQ(differ, 0u);
       EXPECT_GT(active, 20u);  // (the scene has contacts: 46-48 of 125 grains at 1 thread)
-      ASSERT_EQ(a->wall_hist.size(), b->wall_hist.size());
-      for (std::size_t i = 0; i < a->wall_hist.size(); ++i) {
-        ASSERT_EQ(a->wall_hist[i].n, b->wall_hist[i].n);
-        for (int q = 0; q < a->wall_hist[i].n; ++q)
-          EXPECT_EQ(std::memcmp(&a->wall_hist[i].c[q].s.shear_m, &b->wall_hist[i].c[q].s.shear_m,
-                                sizeof(Vec3)),
+      ASSERT_EQ(a->engine().wall_hist.size(), b->engine().wall_hist.size());
+      for (std::size_t i = 0; i < a->engine().wall_hist.size(); ++i) {
+        ASSERT_EQ(a->engine().wall_hist[i].n, b->engine().wall_hist[i].n);
+        for (int q = 0; q < a->engine().wall_hist[i].n; ++q)
+          EXPECT_EQ(std::memcmp(&a->engine().wall_hist[i].c[q].s.shear_m,
+                                &b->engine().wall_hist[i].c[q].s.shear_m, sizeof(Vec3)),
                     0);
       }
-      EXPECT_EQ(a->batched_lanes, b->batched_lanes);
+      EXPECT_EQ(a->engine().batched_lanes, b->engine().batched_lanes);
       if (std::string(model).find("jkr") == std::string::npos) {
-        EXPECT_GT(b->batched_lanes, 0);  // (the untracked vectorised kernel did run)
+        EXPECT_GT(b->engine().batched_lanes, 0);  // (the untracked vectorised kernel did run)
       }
       const Energies ea = a->energies(), eb = b->energies();
       EXPECT_TRUE(ea.exact);
@@ -1356,7 +1363,7 @@ TEST(GranularEnergyTracking, RestartsUntrackedBitwiseRefuseTrackingAndReadFormat
   a->run(300);
   auto b = make(false);
   b->p = Particles{};
-  b->wall_hist.clear();
+  b->mutable_engine().wall_hist.clear();
   b->load(dir / "u.bin");
   EXPECT_FALSE(b->energy_exact);
   b->init();
@@ -1365,7 +1372,7 @@ TEST(GranularEnergyTracking, RestartsUntrackedBitwiseRefuseTrackingAndReadFormat
   EXPECT_GT(a->n_contacts(), 10u);  // (18 of 64 grains)
   auto c = make(true);
   c->p = Particles{};
-  c->wall_hist.clear();
+  c->mutable_engine().wall_hist.clear();
   try {
     c->load(dir / "u.bin");
     ADD_FAILURE() << "an untracked restart continued with the bookkeeping";
@@ -1391,7 +1398,7 @@ TEST(GranularEnergyTracking, RestartsUntrackedBitwiseRefuseTrackingAndReadFormat
   auto restore = [&](const char* f) {
     auto s = make(true);
     s->p = Particles{};
-    s->wall_hist.clear();
+    s->mutable_engine().wall_hist.clear();
     s->load(dir / f);
     EXPECT_TRUE(s->energy_exact);
     s->init();
@@ -1442,4 +1449,34 @@ TEST(GranularEnergyTracking, ProtocolsRefuseTheKeyInsteadOfIgnoringIt) {
     EXPECT_NE(c.err.find("granular.energy_tracking"), std::string::npos) << c.err;
     EXPECT_NE(c.err.find(kind), std::string::npos) << c.err;
   }
+}
+
+// A body-force module (System::BodyForce, the interface of a force beside the contacts, such as
+// a gas phase) reads the grains by slot and adds one force per slot to gravity: gravity g plus a
+// body force m g by slot gives bitwise the trajectories of gravity 2 g (m (2 g) = m g + m g
+// exactly), through contacts, walls and the list builds that re-sort the slots (the masses
+// differ by slot, so a stale slot order would show); a module that resizes its array is refused.
+TEST(GranularBodyForce, GravityAsABodyForceIsBitwiseGravity) {
+  const Material m = glass(630e6, 0.3, 0.5, 0.05);
+  const Vec3 g{0.0, 0.0, -9.81};
+  auto a = box(5, m, 22.5e-6, "hertz/mindlin/epsd2/none", 2.0 * g, 5, 0.3);
+  auto b = box(5, m, 22.5e-6, "hertz/mindlin/epsd2/none", g, 5, 0.3);
+  std::int64_t calls = 0;
+  b->set_body_force([&](const System& s, std::vector<Vec3>& f) {
+    ++calls;
+    for (std::size_t i = 0; i < s.p.size(); ++i) f[i] = s.p.m_kg[i] * g;
+  });
+  a->init();
+  b->init();
+  a->run(1500);
+  b->run(1500);
+  EXPECT_GT(b->rebuilds, 1);
+  EXPECT_GE(calls, 1500);
+  EXPECT_TRUE(same_bits(a->p.x_m, b->p.x_m));
+  EXPECT_TRUE(same_bits(a->p.v_m_per_s, b->p.v_m_per_s));
+  EXPECT_TRUE(same_bits(a->p.w_rad_s, b->p.w_rad_s));
+  EXPECT_GT(a->n_contacts(), 0u);
+
+  b->set_body_force([](const System&, std::vector<Vec3>& f) { f.pop_back(); });
+  EXPECT_THROW(b->step(), std::logic_error);
 }

@@ -156,17 +156,17 @@ TEST(GranularGolden, BenchSceneHashesAtOneAndTwoThreads) {
       ASSERT_GE(s->p.size(), System::kMinParallel);
       s->run(kSteps);
       EXPECT_EQ(s->threads, threads);
-      EXPECT_EQ(s->team.n_blocks, threads);
+      EXPECT_EQ(s->engine().team.n_blocks, threads);
       // the run exercised what the hashes are to guard
       EXPECT_GT(s->rebuilds, 0);
       EXPECT_GT(s->n_contacts(), s->p.size() / 4);
       std::size_t wall_grains = 0;
-      for (std::uint8_t w : s->wall_on) wall_grains += w;
+      for (std::uint8_t w : s->engine().wall_on) wall_grains += w;
       EXPECT_GT(wall_grains, 10u);
       if (g.opt.batched_pairs && g.opt.model.find("/jkr") == std::string::npos) {
-        EXPECT_GT(s->batched_lanes, 0);
+        EXPECT_GT(s->engine().batched_lanes, 0);
       } else {
-        EXPECT_EQ(s->batched_lanes, 0);
+        EXPECT_EQ(s->engine().batched_lanes, 0);
       }
       const Hashes h = hash_state(*s);
       std::printf(

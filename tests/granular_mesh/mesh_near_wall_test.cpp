@@ -73,19 +73,19 @@ BoxRun run_box(bool mesh_walls, bool near, double lid_v_m_per_s, int steps, doub
   }
   s.init();
   BoxRun r;
-  r.listed = s.near.w.size();
+  r.listed = s.engine().near.w.size();
   for (int k = 0; k < steps; ++k) {
     s.step();
     std::size_t c = 0;
-    for (const auto& h : s.wall_hist) c += static_cast<std::size_t>(h.n);
+    for (const auto& h : s.engine().wall_hist) c += static_cast<std::size_t>(h.n);
     r.max_contacts = std::max(r.max_contacts, c);
   }
   r.x = s.p.x_m;
   r.v = s.p.v_m_per_s;
   r.w = s.p.w_rad_s;
   r.rebuilds = s.rebuilds;
-  r.near_builds = s.near.builds;
-  r.wall_skips = s.near.skips;
+  r.near_builds = s.engine().near.builds;
+  r.wall_skips = s.engine().near.skips;
   r.n = s.p.size();
   r.n_walls = s.walls.size();
   return r;

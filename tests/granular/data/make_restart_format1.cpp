@@ -37,6 +37,6 @@ int main(int, char** argv) {
       a->n_contacts(), (long)a->steps, e.dissipated.normal_damping, e.dissipated.tangential_damping,
       e.dissipated.sliding, e.dissipated.rolling, e.dissipated.cohesion, a->p.x_m[0].x);
   std::size_t wall = 0;
-  for (auto& w : a->wall_hist) wall += w.n;
+  for (auto& w : a->engine().wall_hist) wall += w.n;
   std::printf("wall contacts %zu\n", wall);
 }
