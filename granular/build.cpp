@@ -108,7 +108,7 @@ std::unique_ptr<System> build_system(const Record& cfg) {
 
 void check_initial_overlaps(const Record& cfg, const System& s) {
   const double lim = cfg.real("granular.max_initial_overlap_fraction");
-  if (s.steps > 0) return;  // a restart continues from a valid state
+  if (s.steps() > 0) return;  // a restart continues from a valid state
   s.find_pair_entry([&](std::size_t i, std::size_t j, const ContactState&) {
     const double d = s.p.r_m[i] + s.p.r_m[j] - norm(s.p.x_m[i] - s.p.x_m[j]);
     const double R = s.p.r_m[i] * s.p.r_m[j] / (s.p.r_m[i] + s.p.r_m[j]);

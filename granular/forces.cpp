@@ -233,10 +233,10 @@ void ForceEval::merge_into_system() {
     for (std::size_t t = 0; t < busy.size(); ++t) es.team.busy_s[t] += busy[t];
   }
   if (track) {
-    for (const auto& d : gdis) s.dissipated += d;
-    for (const auto& d : gwdis) s.dissipated += d;
+    for (const auto& d : gdis) es.dissipated += d;
+    for (const auto& d : gwdis) es.dissipated += d;
   } else {
-    s.energy_exact = false;
+    es.energy_exact = false;
   }
   for (std::int64_t c : lanes) es.batched_lanes += c;
   for (std::int64_t c : skips) es.near.skips += c;

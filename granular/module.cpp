@@ -88,23 +88,23 @@ std::int64_t steps_to_end(const Record& cfg, double dt_s) {
 /// (0: none), the finite-state check and the progress every 1000 steps and at the end.
 void step_to_end(RunContext& ctx, System& s, const StepReport& sr, std::int64_t n_total,
                  std::int64_t ckpt, bool probe_on, ImpactProbe& probe, Progress& prog) {
-  while (s.steps < n_total) {
+  while (s.steps() < n_total) {
     if (probe_on) probe.before_step(s);
     s.step();
     if (probe_on) probe.after_step(s);
-    if (ckpt > 0 && s.steps % ckpt == 0) {
+    if (ckpt > 0 && s.steps() % ckpt == 0) {
       ScopedTimer t(ctx.timers, "output");
       s.save(ctx.path("checkpoint.bin"));
     }
-    if (s.steps % 1000 == 0 || s.steps == n_total) {
+    if (s.steps() % 1000 == 0 || s.steps() == n_total) {
       const Energies e = s.energies();
       if (!std::isfinite(e.mechanical()) || !std::isfinite(e.dissipated.total()))
         throw RunRefused("non-finite state at t = " + format_number(s.t_s) + " s (step " +
-                         std::to_string(s.steps) +
+                         std::to_string(s.steps()) +
                          "): dt = " + format_number(sr.dt_s / sr.rayleigh_time_s) +
                          " T_R is above the stability limit of this contact; lower "
                          "granular.dt_rayleigh_fraction");
-      prog.update(s.steps, s.t_s);
+      prog.update(s.steps(), s.t_s);
     }
   }
 }
@@ -116,17 +116,17 @@ void summarize_run(Summary& S, const System& s, const StepReport& sr, const Ener
   const Energies e = s.energies();
   S.set("n_particles", s.p.size());
   S.set("model", s.prm.model);
-  S.set("steps", s.steps);                    // the clock (a restart counts on)
-  S.set("time_steps", s.steps - start_step);  // the steps this run took
+  S.set("steps", s.steps());                    // the clock (a restart counts on)
+  S.set("time_steps", s.steps() - start_step);  // the steps this run took
   S.set("time_s", s.t_s);
   S.set("dt_s", sr.dt_s);
   S.set("rayleigh_time_s", sr.rayleigh_time_s);
   S.set("dt_over_rayleigh_time", sr.dt_s / sr.rayleigh_time_s);
   if (std::isfinite(sr.hertz_time_s)) S.set("hertz_time_s", sr.hertz_time_s);
   S.set("max_impact_speed_m_per_s", sr.max_impact_speed_m_per_s);
-  S.set("neighbour_rebuilds", s.rebuilds);
-  S.set("dangerous_builds", s.dangerous_builds);
-  S.set("lost_particles", s.lost_count);
+  S.set("neighbour_rebuilds", s.rebuilds());
+  S.set("dangerous_builds", s.dangerous_builds());
+  S.set("lost_particles", s.lost_count());
   S.set("energy_tracking", s.prm.energy_tracking);
   S.set("kinetic_energy_J", e.kinetic);
   S.set("rotational_energy_J", e.rotational);
@@ -143,7 +143,7 @@ void summarize_run(Summary& S, const System& s, const StepReport& sr, const Ener
           e.mechanical() + e.dissipated.total() - e0.mechanical() - e0.dissipated.total());
   }
   S.set("contacts_at_end", s.n_contacts());
-  const double ps = static_cast<double>(s.p.size()) * static_cast<double>(s.steps - start_step);
+  const double ps = static_cast<double>(s.p.size()) * static_cast<double>(s.steps() - start_step);
   if (wall_s > 0) S.set("particle_steps_per_s", ps / wall_s);
 }
 
@@ -172,14 +172,14 @@ void summarize_impact(Summary& S, bool probe_on, const ImpactProbe& probe) {
 
 /// Warns of the grains that left the domain (the first 20 ids).
 void warn_lost_grains(Log& log, const System& s) {
-  if (s.lost_count > 0) {
+  if (s.lost_count() > 0) {
     std::string ids;
-    for (std::size_t k = 0; k < s.lost_ids.size() && k < 20; ++k) {
+    for (std::size_t k = 0; k < s.lost_ids().size() && k < 20; ++k) {
       if (k) ids += ' ';
-      ids += std::to_string(s.lost_ids[k]);
+      ids += std::to_string(s.lost_ids()[k]);
     }
-    log.warn(std::to_string(s.lost_count) + " grains left the domain (ids " + ids +
-             (s.lost_ids.size() > 20 ? " ..." : "") + "); frozen and excluded");
+    log.warn(std::to_string(s.lost_count()) + " grains left the domain (ids " + ids +
+             (s.lost_ids().size() > 20 ? " ..." : "") + "); frozen and excluded");
   }
 }
 
@@ -191,7 +191,7 @@ void run_particles(RunContext& ctx) {
   const std::string restart = cfg.str("granular.restart_from");
   if (!restart.empty()) {
     s.load(restart);
-    ctx.log.info("restarted from " + restart + " at step " + std::to_string(s.steps));
+    ctx.log.info("restarted from " + restart + " at step " + std::to_string(s.steps()));
   }
   s.init();
   check_initial_overlaps(cfg, s);
@@ -202,7 +202,7 @@ void run_particles(RunContext& ctx) {
                " T_R (T_R = " + format_number(sr.rayleigh_time_s) + " s), Hertz time " +
                format_number(sr.hertz_time_s) + " s at " +
                format_number(sr.max_impact_speed_m_per_s) + " m/s, threads " +
-               std::to_string(s.threads));
+               std::to_string(s.threads()));
   const double t_end = cfg.real("granular.end_time_s");
   const std::int64_t n_total = steps_to_end(cfg, sr.dt_s);
   const std::int64_t ckpt = cfg.integer("granular.checkpoint_every_steps");
@@ -212,9 +212,9 @@ void run_particles(RunContext& ctx) {
   const Energies e0 = s.energies();
   Progress prog(ctx.log, "granular", t_end, n_total);
   const auto t0 = std::chrono::steady_clock::now();
-  const std::int64_t start_step = s.steps;
+  const std::int64_t start_step = s.steps();
   step_to_end(ctx, s, sr, n_total, ckpt, probe_on, probe, prog);
-  prog.finish(s.steps, s.t_s);
+  prog.finish(s.steps(), s.t_s);
   const double wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   for (std::size_t i = 0; i < s.p.size(); ++i)
@@ -259,9 +259,9 @@ void run_particles(RunContext& ctx) {
       xi.write(ctx.path("particles.xdmf"));
     }
   }
-  ctx.log.info("neighbour rebuilds " + std::to_string(s.rebuilds) + ", dangerous builds " +
-               std::to_string(s.dangerous_builds) + ", lost grains " +
-               std::to_string(s.lost_count));
+  ctx.log.info("neighbour rebuilds " + std::to_string(s.rebuilds()) + ", dangerous builds " +
+               std::to_string(s.dangerous_builds()) + ", lost grains " +
+               std::to_string(s.lost_count()));
 }
 
 // ---------------------------------------------------------------- focusjet converge

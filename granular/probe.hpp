@@ -43,7 +43,7 @@ class ImpactProbe {
     if (!started_) {
       if (!find_first(s)) return;
       started_ = true;
-      start_step_ = s.steps - 1;
+      start_step_ = s.steps() - 1;
       r_.start_time_s = static_cast<double>(start_step_) * s.prm.dt_s;
       const Vec3 vin = rel_velocity(s, true);
       vin_ = vin;
@@ -61,7 +61,7 @@ class ImpactProbe {
     }
     done_ = true;
     r_.complete = true;
-    r_.contact_duration_s = static_cast<double>(s.steps - 1 - start_step_) * s.prm.dt_s;
+    r_.contact_duration_s = static_cast<double>(s.steps() - 1 - start_step_) * s.prm.dt_s;
     const Vec3 vout = rel_velocity(s, false);
     r_.normal_speed_out_m_per_s = dot(vout, n_);
     r_.restitution_normal = r_.normal_speed_in_m_per_s > 0

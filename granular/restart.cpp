@@ -122,12 +122,12 @@ void System::save(const std::filesystem::path& file) const {
     put(os, static_cast<std::uint64_t>(materials.size()));
     put(os, static_cast<std::uint64_t>(walls.size()));
     put(os, t_s);
-    put(os, steps);
-    put(os, rebuilds);
-    put(os, dangerous_builds);
-    put(os, lost_count);
-    put(os, dissipated);
-    put(os, static_cast<std::uint8_t>(energy_exact ? 1 : 0));
+    put(os, steps_);
+    put(os, rebuilds_);
+    put(os, dangerous_builds_);
+    put(os, lost_count_);
+    put(os, eng_.dissipated);
+    put(os, static_cast<std::uint8_t>(eng_.energy_exact ? 1 : 0));
     put_vec(os, p.id);
     put_vec(os, p.x_m);
     put_vec(os, p.v_m_per_s);
@@ -144,7 +144,7 @@ void System::save(const std::filesystem::path& file) const {
     put_vec(os, eng_.nb.hist);
     put_vec(os, eng_.nb.x_ref);
     put_vec(os, eng_.wall_hist);
-    put_vec(os, lost_ids);
+    put_vec(os, lost_ids_);
   });
 }
 
@@ -168,21 +168,21 @@ void System::load(const std::filesystem::path& file) try {
                              ": restart does not match this case (materials or walls differ)");
   loaded_dt_s_ = dt;
   get(is, t_s);
-  get(is, steps);
-  get(is, rebuilds);
-  get(is, dangerous_builds);
-  get(is, lost_count);
+  get(is, steps_);
+  get(is, rebuilds_);
+  get(is, dangerous_builds_);
+  get(is, lost_count_);
   if (v1) {
     DissipationV1 d1;
     get(is, d1);
-    dissipated = Dissipation{};
-    dissipated.normal_damping = d1.normal_damping;
-    dissipated.tangential_damping = d1.tangential_damping;
-    dissipated.sliding = d1.sliding;
-    dissipated.rolling = d1.rolling;
-    dissipated.cohesion = d1.cohesion;
+    eng_.dissipated = Dissipation{};
+    eng_.dissipated.normal_damping = d1.normal_damping;
+    eng_.dissipated.tangential_damping = d1.tangential_damping;
+    eng_.dissipated.sliding = d1.sliding;
+    eng_.dissipated.rolling = d1.rolling;
+    eng_.dissipated.cohesion = d1.cohesion;
   } else {
-    get(is, dissipated);
+    get(is, eng_.dissipated);
   }
   std::uint8_t exact = 1;
   if (!v1 && !v2 && !v3) get(is, exact);
@@ -193,7 +193,7 @@ void System::load(const std::filesystem::path& file) try {
         ": the restart was written without the energy bookkeeping (granular.energy_tracking = "
         "false), so its contacts carry no elastic energy or dissipation history; continue it "
         "with energy_tracking = false, or start the run afresh");
-  energy_exact = exact == 1;
+  eng_.energy_exact = exact == 1;
   get_vec(is, p.id);
   get_vec(is, p.x_m);
   get_vec(is, p.v_m_per_s);
@@ -244,7 +244,7 @@ void System::load(const std::filesystem::path& file) try {
   } else {
     get_vec(is, eng_.wall_hist);
   }
-  get_vec(is, lost_ids);
+  get_vec(is, lost_ids_);
   sync_active();
   eng_.near.valid = false;
   restored_ = true;

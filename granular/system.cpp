@@ -118,7 +118,7 @@ void System::init() {
   forces_ = find_model(prm.model);
   if (!forces_) throw std::invalid_argument("unknown contact model '" + prm.model + "'");
   build_table();
-  threads = std::max(1, omp_get_max_threads());
+  threads_ = std::max(1, omp_get_max_threads());
   double rmin = 1e300, rmax = 0;
   for (double r : p.r_m) {
     rmin = std::min(rmin, r);
@@ -140,7 +140,7 @@ void System::init() {
   eng_.near.skin_m = eng_.nb.range_ext_m * 1.01;
   if (!restored_) {
     rebuild();
-    rebuilds = 0;
+    rebuilds_ = 0;
     compute_forces();
   } else if (prm.dt_s == loaded_dt_s_) {
     replay_walls();
@@ -149,7 +149,7 @@ void System::init() {
 
 void System::replay_walls() {
   // walls were built at t = 0: replay their prescribed motion to the restored time
-  for (std::int64_t k = 0; k < steps; ++k)
+  for (std::int64_t k = 0; k < steps_; ++k)
     for (auto& w : walls) w->advance(static_cast<double>(k) * prm.dt_s, prm.dt_s);
   replayed_ = true;
 }
@@ -168,8 +168,8 @@ void System::set_dt(double dt_s) {
   for (auto& h : eng_.nb.hist) h = ContactState{};
   for (auto& w : eng_.wall_hist) w = WallSlots{};
   sync_active();
-  dissipated = Dissipation{};
-  energy_exact = true;
+  eng_.dissipated = Dissipation{};
+  eng_.energy_exact = true;
   compute_forces();
 }
 
@@ -335,7 +335,7 @@ void System::rebuild() {
   }
   sync_active();
   eng_.nb.x_ref = p.x_m;
-  ++rebuilds;
+  ++rebuilds_;
   eng_.near.valid = false;  // slots were re-sorted: rebuilt by the next compute_forces()
 }
 
@@ -580,13 +580,13 @@ void System::step() {
     ScopedTimerOpt t(timers, "walls");
     for (auto& w : walls) w->advance(t_s, dt);
   }
-  ++steps;
-  t_s = static_cast<double>(steps) * dt;
+  ++steps_;
+  t_s = static_cast<double>(steps_) * dt;
   for (int th = 0; th < T; ++th)
     for (std::uint32_t i : eng_.team.leaving[static_cast<std::size_t>(th)]) {
       p.lost[i] = 1;
-      ++lost_count;
-      lost_ids.push_back(p.id[i]);
+      ++lost_count_;
+      lost_ids_.push_back(p.id[i]);
       p.v_m_per_s[i] = {};
       p.w_rad_s[i] = {};
       p.f_N[i] = {};
@@ -597,7 +597,7 @@ void System::step() {
     const double dmax = std::sqrt(dmax2), margin = prm.skin_m - eng_.nb.range_ext_m;
     double bound = dmax;
     if (2.0 * dmax > margin) {
-      if (dmax > margin) ++dangerous_builds;
+      if (dmax > margin) ++dangerous_builds_;
       rebuild();
       bound = 0;  // (x_ref = x now)
     }
@@ -646,13 +646,13 @@ Energies System::energies() const {
     e.rotational += 0.5 * p.I_kg_m2[i] * norm2(p.w_rad_s[i]);
     e.gravitational -= p.m_kg[i] * dot(prm.gravity_m_per_s2, p.x_m[i]);
   }
-  e.exact = energy_exact;
-  if (!energy_exact) return e;
+  e.exact = eng_.energy_exact;
+  if (!eng_.energy_exact) return e;
   for (const auto& s : eng_.nb.hist)
     if (s.flags & ContactState::kActive) e.elastic += s.e_el_J;
   for (const auto& w : eng_.wall_hist)
     for (int k = 0; k < w.n; ++k) e.elastic += w.c[k].s.e_el_J;
-  e.dissipated = dissipated;
+  e.dissipated = eng_.dissipated;
   return e;
 }
 

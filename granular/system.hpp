@@ -238,6 +238,8 @@ struct EngineState {
   /// per slot: the force of the body-force module of this evaluation [N] (System::BodyForce;
   /// empty without one)
   std::vector<Vec3> body_f_N;
+  Dissipation dissipated;    ///< summed over the evaluations since the start [J]
+  bool energy_exact = true;  ///< every evaluation so far kept the energy bookkeeping
 };
 
 class System;
@@ -319,14 +321,38 @@ class System {
   Particles p;
   std::vector<std::unique_ptr<Wall>> walls;
   double t_s = 0;
-  std::int64_t steps = 0, rebuilds = 0, dangerous_builds = 0, lost_count = 0;
-  std::vector<std::uint64_t> lost_ids;  ///< ids of the grains that left the domain
-  Dissipation dissipated;
+  Timers* timers = nullptr;  ///< optional section timers
+
+  // --- counters and sums (kept by restarts)
+  std::int64_t steps() const { return steps_; }
+  std::int64_t rebuilds() const { return rebuilds_; }  ///< neighbour-list builds
+  /// list builds after a grain had moved by more than the list's margin (skin less the contact
+  /// range extension) since the last one: a pair may have touched unlisted
+  std::int64_t dangerous_builds() const { return dangerous_builds_; }
+  std::int64_t lost_count() const { return lost_count_; }  ///< grains that left the domain
+  const std::vector<std::uint64_t>& lost_ids() const { return lost_ids_; }  ///< their ids
+  /// energy dissipated since the start, by mechanism [J]
+  const Dissipation& dissipated() const { return eng_.dissipated; }
   /// the energy bookkeeping ran at every evaluation so far (see SystemParams::energy_tracking;
   /// kept by restarts: a restart without it cannot be continued with it)
-  bool energy_exact = true;
-  Timers* timers = nullptr;  ///< optional section timers
-  int threads = 1;           ///< OpenMP threads used (fixed at init)
+  bool energy_exact() const { return eng_.energy_exact; }
+  int threads() const { return threads_; }  ///< OpenMP threads used (set by init)
+  /// The OpenMP threads of the next steps (a benchmark's interleaved thread counts); the results
+  /// are bitwise the same for any count.
+  void set_threads(int n) { threads_ = n < 1 ? 1 : n; }
+  /// Sets the step clock: steps() = n_steps and t_s = n_steps dt (a protocol's new system or
+  /// time step continues the clock without running it backwards).
+  void set_clock(std::int64_t n_steps) {
+    steps_ = n_steps;
+    t_s = static_cast<double>(n_steps) * prm.dt_s;
+  }
+  /// Takes over the lost grains (count and ids) and the dissipation so far of the system this
+  /// one continues (a protocol's transfer of the grains into a new system).
+  void continue_counters_of(const System& old) {
+    lost_count_ = old.lost_count_;
+    lost_ids_ = old.lost_ids_;
+    eng_.dissipated = old.eng_.dissipated;
+  }
 
   // --- a force module beside the contacts (a gas phase: drag and pore pressure)
   /// Called at every force evaluation, after the drift and any list rebuild, with the grains as
@@ -373,7 +399,7 @@ class System {
   /// region (used by step(); the same numbers as the two separately).
   void compute_forces_and_kick();
   /// Threads of the force loop: 1 for small systems (thread start-up would dominate), else all.
-  int force_threads() const { return p.size() < kMinParallel ? 1 : threads; }
+  int force_threads() const { return p.size() < kMinParallel ? 1 : threads_; }
   static constexpr std::size_t kMinParallel = 1024;
 
  private:
@@ -386,6 +412,9 @@ class System {
   void evaluate_body_force();
   EngineState eng_;
   BodyForce body_force_;
+  std::int64_t steps_ = 0, rebuilds_ = 0, dangerous_builds_ = 0, lost_count_ = 0;
+  std::vector<std::uint64_t> lost_ids_;
+  int threads_ = 1;
   ForceFn forces_ = nullptr;  ///< the force routine of prm.model
   double disp_bound_m_ = -1;  ///< dmax [m] of the current force evaluation (step()); < 0: unknown
   std::vector<MaterialPair> table_;

@@ -100,7 +100,7 @@ int run_interleaved(fj::granular::System& sys, long rounds, long steps) {
   const double n = static_cast<double>(sys.p.size());
   constexpr long kSettle = 100;  // untimed steps after a change (the idle worker stops spinning)
   const auto chunk = [&](int threads, int cpu) {
-    sys.threads = threads;
+    sys.set_threads(threads);
     if (!(threads == 1 ? pin(cpu) : pin_team()))
       throw std::runtime_error("sched_setaffinity failed");
     sys.run(kSettle);
@@ -129,7 +129,7 @@ int run_interleaved(fj::granular::System& sys, long rounds, long steps) {
         "CPU 0 %.3f, CPU 1 %.3f)\n",
         r + 1, rate[0], rate[1], rate[2], vs_mean.back(), vs0.back(), vs1.back());
   }
-  sys.threads = 2;
+  sys.set_threads(2);
 #pragma omp parallel num_threads(2)
   pin(-1);
   const double R = static_cast<double>(rounds);
@@ -235,7 +235,7 @@ int main(int argc, char** argv) {
     sys.run(warmup);
     const double rss1 = rss_bytes();
     if (interleave > 0) return run_interleaved(sys, interleave, steps);
-    const long rebuilds0 = static_cast<long>(sys.rebuilds);
+    const long rebuilds0 = static_cast<long>(sys.rebuilds());
     fj::Timers tm;  // --timers: section times of the timed loop on stderr
     if (timers) sys.timers = &tm;
     const double c0 = cpu_s();
@@ -255,16 +255,16 @@ int main(int argc, char** argv) {
     for (const auto* v : {&sys.p.x_m, &sys.p.v_m_per_s, &sys.p.w_rad_s, &sys.p.f_N, &sys.p.t_Nm})
       mix_in(v->data(), v->size() * sizeof(Vec3));
     const std::uint64_t traj_hash = hash;  // (trajectories only: x, v, w, f, t)
-    mix_in(&sys.dissipated, sizeof(sys.dissipated));
+    mix_in(&sys.dissipated(), sizeof(sys.dissipated()));
     std::printf(
         "FOCUSJET N=%zu threads=%d steps=%ld dt=%.6e model=%s walls=%s loop_s=%.4f cpu_s=%.4f "
         "psteps_per_s=%.4e psteps_per_cpu_s=%.4e bytes_per_particle=%.1f rebuilds=%ld "
         "contacts=%zu near_wall_entries=%zu neighbour_entries=%zu wall_candidates=%zu "
         "contacts_per_particle=%.3f kernel=%s batched_lanes=%ld candidates=%zu cand_builds=%ld "
         "wall_skips=%ld energy=%s balance=%s traj_hash=%016llx state_hash=%016llx\n",
-        pk.size(), sys.threads, steps, prm.dt_s, model.c_str(), prim ? "prim" : "mesh", wall_s, cpu,
-        n * static_cast<double>(steps) / wall_s, n * static_cast<double>(steps) / cpu,
-        (rss1 - rss0) / n, static_cast<long>(sys.rebuilds) - rebuilds0, sys.n_contacts(),
+        pk.size(), sys.threads(), steps, prm.dt_s, model.c_str(), prim ? "prim" : "mesh", wall_s,
+        cpu, n * static_cast<double>(steps) / wall_s, n * static_cast<double>(steps) / cpu,
+        (rss1 - rss0) / n, static_cast<long>(sys.rebuilds()) - rebuilds0, sys.n_contacts(),
         sys.engine().near.w.size(), sys.engine().nb.j.size(), sys.engine().near.cand.size(),
         static_cast<double>(sys.n_contacts()) / n, scalar ? "scalar" : "batched",
         static_cast<long>(sys.engine().batched_lanes),

@@ -62,10 +62,10 @@ struct JetProtocol::Impl::ImpactSampler {
         C(m.cfg),
         S(*m.sys),
         res(r),
-        d0(S.dissipated),
+        d0(S.dissipated()),
         check_energy(C.frame == "tube"),
         e_mech0_J(check_energy ? S.energies().mechanical() : 0.0),
-        lost0(S.lost_count) {
+        lost0(S.lost_count()) {
     every = std::max<std::int64_t>(1, std::llround(C.sample_interval_s / S.prm.dt_s));
     every_early = std::max<std::int64_t>(1, std::llround(C.early_sample_interval_s / S.prm.dt_s));
     n_early = static_cast<std::int64_t>(std::floor(C.early_sampling_time_s / S.prm.dt_s));
@@ -79,7 +79,7 @@ struct JetProtocol::Impl::ImpactSampler {
   /// Everything due at step k (counted from the stop) of an impact of n_imp steps.
   void at(std::int64_t k, std::int64_t n_imp) {
     if (k % every == 0 || k == n_imp || (k <= n_early && k % every_early == 0)) sample(k);
-    if (check_energy && (k % every == 0 || k == n_imp) && S.lost_count == lost0) balance(k);
+    if (check_energy && (k % every == 0 || k == n_imp) && S.lost_count() == lost0) balance(k);
     if (snap_every && k % snap_every == 0) snapshot(k);
     for (auto ks : slice_steps)
       if (ks == k) slice(k);
@@ -97,7 +97,7 @@ struct JetProtocol::Impl::ImpactSampler {
   void balance(std::int64_t k) {
     ScopedTimerOpt t(M.timers, "observables");
     const double loss_J = e_mech0_J - S.energies().mechanical();
-    const double r = ((S.dissipated - d0).total() - loss_J) / res.impact_kinetic_J;
+    const double r = ((S.dissipated() - d0).total() - loss_J) / res.impact_kinetic_J;
     if (!(std::abs(r) <= std::abs(res.energy_balance_residual))) res.energy_balance_residual = r;
     res.energy_balance_until_s = static_cast<double>(k) * S.prm.dt_s;
   }
@@ -118,7 +118,7 @@ struct JetProtocol::Impl::ImpactSampler {
         vmax = std::max(vmax, S.p.v_m_per_s[i].z - vw.z);
     res.tip_vz_max_m_per_s.push_back(vmax > -1e300 ? vmax : 0.0);
     res.slab_force_N.push_back(slab_mean(xrel, fmag, S.p.lost, res.slabs));
-    res.dissipated.push_back(S.dissipated - d0);  // every bucket, relative to the impact
+    res.dissipated.push_back(S.dissipated() - d0);  // every bucket, relative to the impact
   }
 
   void snapshot(std::int64_t k) {
@@ -312,7 +312,7 @@ JetResults JetProtocol::Impl::results() {
     }
   res.bed_mean_vz_end_m_per_s = mm > 0 ? mv / mm : 0.0;
   derive_jet_observables(res, cfg, cfg.impact_time_s(), log);
-  res.lost = S.lost_count;
+  res.lost = S.lost_count();
   // the steps of the stages this run ran (a run from a checkpoint leaves out the stages the
   // checkpoint had done, `restored:...`); S.steps is the clock, restarted at each change of dt
   res.steps_total = 0;

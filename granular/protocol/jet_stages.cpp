@@ -114,8 +114,7 @@ void JetProtocol::Impl::restore(const std::string& restart) {
     // run backwards, or the walls' schedules (the cap's removal at the stop, the tube's motion
     // in the lab frame) would replay; restart it at a step count whose time is not earlier
     // than the checkpoint's, as transfer() does
-    sys->steps = static_cast<std::int64_t>(std::ceil(sys->t_s / sys->prm.dt_s));
-    sys->t_s = static_cast<double>(sys->steps) * sys->prm.dt_s;
+    sys->set_clock(static_cast<std::int64_t>(std::ceil(sys->t_s / sys->prm.dt_s)));
   }
   sync_wall_time(*sys);
   sys->init();
@@ -378,16 +377,12 @@ std::unique_ptr<System> JetProtocol::Impl::transfer(const System& old, double E,
     s->add_particle(old.p.id[i], old.p.x_m[i], old.p.v_m_per_s[i], old.p.w_rad_s[i], old.p.r_m[i],
                     0);
   }
-  s->steps = old.steps;
-  s->lost_count = old.lost_count;
-  s->lost_ids = old.lost_ids;
-  s->dissipated = old.dissipated;
-  if (std::abs(s->prm.dt_s - old.prm.dt_s) > 0) {
-    // a different step (soft settle -> real modulus): restart the clock of the new system at a
-    // step count whose time is not earlier than the old one
-    s->steps = static_cast<std::int64_t>(std::ceil(old.t_s / s->prm.dt_s));
-  }
-  s->t_s = static_cast<double>(s->steps) * s->prm.dt_s;
+  s->continue_counters_of(old);
+  // a different step (soft settle -> real modulus): restart the clock of the new system at a
+  // step count whose time is not earlier than the old one
+  s->set_clock(std::abs(s->prm.dt_s - old.prm.dt_s) > 0
+                   ? static_cast<std::int64_t>(std::ceil(old.t_s / s->prm.dt_s))
+                   : old.steps());
   sync_wall_time(*s);
   s->init();
   return s;

@@ -161,7 +161,7 @@ ReposeResult run_repose(const ReposeConfig& C, std::uint64_t seed, Log* log, Tim
                                         C.rest_rms_speed_m_per_s, C.check_every_steps);
   ReposeResult res;
   res.steps = k_fill + k_lift + k_rest;
-  res.lost = s.lost_count;
+  res.lost = s.lost_count();
   double rm = 0;
   for (std::size_t i = 0; i < s.p.size(); ++i)
     if (!s.p.lost[i]) {

@@ -245,12 +245,12 @@ TEST(GranularRestart, TwoNStepsEqualNPlusRestartPlusNBitwise) {
   EXPECT_TRUE(same_bits(a->p.x_m, b->p.x_m));
   EXPECT_TRUE(same_bits(a->p.v_m_per_s, b->p.v_m_per_s));
   EXPECT_TRUE(same_bits(a->p.w_rad_s, b->p.w_rad_s));
-  EXPECT_EQ(a->steps, b->steps);
+  EXPECT_EQ(a->steps(), b->steps());
   EXPECT_GT(a->n_contacts(), 0u);
   EXPECT_EQ(a->energies().dissipated.total(), b->energies().dissipated.total());
   // every bucket, and the pair and wall histories incl. the viscous forces of the last
   // evaluation (format 3), bitwise
-  EXPECT_EQ(std::memcmp(&a->dissipated, &b->dissipated, sizeof(Dissipation)), 0);
+  EXPECT_EQ(std::memcmp(&a->dissipated(), &b->dissipated(), sizeof(Dissipation)), 0);
   const auto same_state = [](const ContactState& x, const ContactState& y) {
     const Vec3 vx[] = {x.shear_m, x.roll_torque_Nm, x.fdt_prev_N};
     const Vec3 vy[] = {y.shear_m, y.roll_torque_Nm, y.fdt_prev_N};
@@ -297,7 +297,7 @@ TEST(GranularRestart, FormatOneFilesStillLoadAndContinue) {
   a->run(600);
   // the old code's value at step 600, of grain id 0
   EXPECT_EQ(a->p.x_m[static_cast<std::size_t>(a->index_of(0))].x, 2.2399274942927078e-05);
-  const Dissipation d600 = a->dissipated;
+  const Dissipation d600 = a->dissipated();
   const std::size_t contacts600 = a->n_contacts();
   // this state as a format-1 file restores it: the tangential damping forces of step 600 set to 0
   const auto file_a = fj::test::scratch_dir("restart_v1") / "a600.bin";
@@ -319,30 +319,30 @@ TEST(GranularRestart, FormatOneFilesStillLoadAndContinue) {
           "tests/granular/data/restart_format1_box3.bin");
   EXPECT_EQ(b->n_contacts(), 13u);
   EXPECT_EQ(contacts600, 13u);
-  EXPECT_EQ(b->dissipated.stiffness_change, 0.0);  // format 1 did not count it
+  EXPECT_EQ(b->dissipated().stiffness_change, 0.0);  // format 1 did not count it
   // (its sliding and rolling buckets hold the Coulomb-work form of format 1: compare increments)
-  const Dissipation b600 = b->dissipated;
+  const Dissipation b600 = b->dissipated();
   // the file holds the old count gamma_n v_n^2 dt, read back bitwise; this code's exact count of
   // the same 600 steps is 1.4 % lower (dt = 0.05 T_R)
   EXPECT_EQ(b600.normal_damping, 8.9012691821088189e-11);
   EXPECT_GT(b600.normal_damping, d600.normal_damping);
   b->init();
   b->run(600);
-  ASSERT_EQ(b->steps, 1200);
+  ASSERT_EQ(b->steps(), 1200);
   const auto xa = by_id(*a, a->p.x_m), xb = by_id(*b, b->p.x_m);
   double dx = 0;
   for (std::size_t i = 0; i < xa.size(); ++i) dx = std::max(dx, norm(xa[i] - xb[i]));
   std::printf(
       "format-1 restart: max position difference %.3e m; stiffness change %.6e J "
       "(continuous run %.6e J)\n",
-      dx, b->dissipated.stiffness_change, (a->dissipated - d600).stiffness_change);
+      dx, b->dissipated().stiffness_change, (a->dissipated() - d600).stiffness_change);
   EXPECT_LT(dx, 1e-15);
   // (the continuous run also counts the second half step of the tangential damping work of step
   // 600, which a format-1 state does not hold: compare with the continuous state restarted
   // without it)
-  const Dissipation da = a2->dissipated - d600;
-  const Dissipation db = b->dissipated - b600;
-  const Dissipation dc = a->dissipated - d600;
+  const Dissipation da = a2->dissipated() - d600;
+  const Dissipation db = b->dissipated() - b600;
+  const Dissipation dc = a->dissipated() - d600;
   std::printf(
       "format-1 restart misses half a step of damping per contact: normal %.3e J, tangential "
       "%.3e J of %.3e J, %.3e J\n",
@@ -373,7 +373,7 @@ TEST(GranularRestart, FormatOneFilesStillLoadAndContinue) {
   c->run(600);
   d->run(600);
   EXPECT_TRUE(same_bits(c->p.x_m, d->p.x_m));
-  EXPECT_EQ(c->dissipated.stiffness_change, d->dissipated.stiffness_change);
+  EXPECT_EQ(c->dissipated().stiffness_change, d->dissipated().stiffness_change);
   std::ifstream f(file, std::ios::binary);
   char magic[8] = {};
   f.read(magic, 8);
@@ -496,15 +496,15 @@ TEST(GranularRestart, FormatTwoFilesStillLoadAndContinue) {
   EXPECT_TRUE(same_bits(b->p.x_m, c->p.x_m));
   EXPECT_TRUE(same_bits(b->p.v_m_per_s, c->p.v_m_per_s));
   EXPECT_TRUE(same_bits(b->p.w_rad_s, c->p.w_rad_s));
-  EXPECT_EQ(std::memcmp(&b->dissipated, &c->dissipated, sizeof(Dissipation)), 0);
+  EXPECT_EQ(std::memcmp(&b->dissipated(), &c->dissipated(), sizeof(Dissipation)), 0);
   EXPECT_TRUE(same_bits(a->p.x_m, b->p.x_m));  // (the history's new field is bookkeeping only)
   // the tangential damping work not counted: half a step of the contacts sticking at step 600
-  const double missed = a->dissipated.tangential_damping - b->dissipated.tangential_damping;
+  const double missed = a->dissipated().tangential_damping - b->dissipated().tangential_damping;
   std::printf("format-2 restart: tangential damping %.6e J, continuous %.6e J\n",
-              b->dissipated.tangential_damping, a->dissipated.tangential_damping);
+              b->dissipated().tangential_damping, a->dissipated().tangential_damping);
   EXPECT_NE(missed, 0.0);
-  EXPECT_LT(std::abs(missed), 0.01 * a->dissipated.tangential_damping);
-  EXPECT_EQ(a->dissipated.normal_damping, b->dissipated.normal_damping);  // (from fn_N)
+  EXPECT_LT(std::abs(missed), 0.01 * a->dissipated().tangential_damping);
+  EXPECT_EQ(a->dissipated().normal_damping, b->dissipated().normal_damping);  // (from fn_N)
 }
 
 // With threads the pair loop's row blocks are cut by the work of the state and the threads'
@@ -531,7 +531,7 @@ TEST(GranularRestart, BitwiseAtTwoThreads) {
   b->init();
   b->run(150);
   omp_set_num_threads(nmax);
-  EXPECT_EQ(a->threads, 2);
+  EXPECT_EQ(a->threads(), 2);
   EXPECT_GT(a->n_contacts(), 100u);
   EXPECT_TRUE(same_bits(a->p.x_m, b->p.x_m));
   EXPECT_TRUE(same_bits(a->p.v_m_per_s, b->p.v_m_per_s));
@@ -549,7 +549,7 @@ TEST(GranularThreads, BitwiseAtFixedThreadsAndAcrossThreadCounts) {
     s->init();
     EXPECT_GE(s->p.size(), System::kMinParallel);
     s->run(150);
-    EXPECT_EQ(s->threads, threads);
+    EXPECT_EQ(s->threads(), threads);
     return by_id(*s, s->p.x_m);
   };
   const auto a = run(2), b = run(2), c = run(1), d = run(3);
@@ -586,7 +586,7 @@ TEST(GranularHistory, SurvivesNeighbourRebuildsAndResorting) {
       if (st && (st->flags & ContactState::kActive))
         shear_max = std::max(shear_max, norm(st->shear_m));
     }
-    *rebuilds = s.rebuilds;
+    *rebuilds = s.rebuilds();
     EXPECT_GT(shear_max, 0.0) << "the pair must slide in contact";
     return by_id(s, s.p.x_m);
   };
@@ -611,9 +611,9 @@ TEST(GranularLeaks, GrainsLeavingTheDomainAreCountedAndReported) {
   s.add_particle(5, {0.9e-3, 0, 0}, {1.0, 0, 0}, {}, 22.5e-6, 0);
   s.init();
   s.run(static_cast<std::int64_t>(2e-4 / prm.dt_s));
-  EXPECT_EQ(s.lost_count, 1);
-  ASSERT_EQ(s.lost_ids.size(), 1u);
-  EXPECT_EQ(s.lost_ids[0], 5u);
+  EXPECT_EQ(s.lost_count(), 1);
+  ASSERT_EQ(s.lost_ids().size(), 1u);
+  EXPECT_EQ(s.lost_ids()[0], 5u);
   EXPECT_EQ(s.p.size(), 2u);  // never dropped
 }
 
@@ -930,16 +930,16 @@ TEST(GranularThreads, BitwiseForAnyBlockCut) {
     EXPECT_LE(n3->engine().team.blocks[2] - n3->engine().team.blocks[1], 128u);
     EXPECT_LT(lo->engine().team.blocks[1] + ref->p.size() / 4,
               hi->engine().team.blocks[1]);  // (the cuts differ)
-    EXPECT_EQ(t3->threads, 3);
+    EXPECT_EQ(t3->threads(), 3);
     ASSERT_EQ(tm->engine().team.balance_share.size(), 2u);  // (the measured shares were taken)
     EXPECT_NEAR(tm->engine().team.balance_share[0] + tm->engine().team.balance_share[1], 1.0,
                 1e-12);
-    EXPECT_GT(ref->rebuilds, 0);
-    EXPECT_GT(ref->dissipated.sliding, 0.0);
-    EXPECT_GT(ref->dissipated.cohesion + ref->dissipated.normal_damping, 0.0);
+    EXPECT_GT(ref->rebuilds(), 0);
+    EXPECT_GT(ref->dissipated().sliding, 0.0);
+    EXPECT_GT(ref->dissipated().cohesion + ref->dissipated().normal_damping, 0.0);
     for (const System* x : {lo.get(), hi.get(), eq.get(), tm.get(), t3.get(), n3.get()}) {
       expect_same_motion(*ref, *x);
-      EXPECT_EQ(std::memcmp(&ref->dissipated, &x->dissipated, sizeof(Dissipation)), 0);
+      EXPECT_EQ(std::memcmp(&ref->dissipated(), &x->dissipated(), sizeof(Dissipation)), 0);
       EXPECT_EQ(ref->n_contacts(), x->n_contacts());
     }
   }
@@ -958,7 +958,7 @@ TEST(GranularThreads, CarriedGroupWeightsEqualAFreshWeighing) {
     s->init();
     s->run(150);
     SCOPED_TRACE(threads);
-    ASSERT_GT(s->rebuilds, 0);
+    ASSERT_GT(s->rebuilds(), 0);
     const std::vector<std::uint64_t> carried =
         s->engine().team.group_weight[s->engine().team.weight_buf];
     ASSERT_EQ(carried.size(), (s->p.size() + 63) / 64);
@@ -1030,17 +1030,17 @@ TEST(GranularBatched, BitwiseTheScalarKernel) {
         if (std::memcmp(fx, fy, sizeof(fx)) != 0 || x.flags != y.flags) ++differ;
       }
       EXPECT_EQ(differ, 0u);
-      EXPECT_EQ(std::memcmp(&a->dissipated, &b->dissipated, sizeof(Dissipation)), 0);
+      EXPECT_EQ(std::memcmp(&a->dissipated(), &b->dissipated(), sizeof(Dissipation)), 0);
       // the run exercised what the kernel covers: sliding, damping, stiffness change, rolling
       // limit (epsd2), ended contacts (rebuilds with history), cohesion (sjkr, in e_el)
-      EXPECT_GT(a->dissipated.sliding, 0.0);
-      EXPECT_GT(a->dissipated.normal_damping, 0.0);
-      EXPECT_GT(a->dissipated.tangential_damping, 0.0);
-      EXPECT_NE(a->dissipated.stiffness_change, 0.0);
+      EXPECT_GT(a->dissipated().sliding, 0.0);
+      EXPECT_GT(a->dissipated().normal_damping, 0.0);
+      EXPECT_GT(a->dissipated().tangential_damping, 0.0);
+      EXPECT_NE(a->dissipated().stiffness_change, 0.0);
       if (std::string(model).find("epsd2") != std::string::npos) {
-        EXPECT_GT(a->dissipated.rolling, 0.0);
+        EXPECT_GT(a->dissipated().rolling, 0.0);
       }
-      EXPECT_GT(a->rebuilds, 0);
+      EXPECT_GT(a->rebuilds(), 0);
       EXPECT_GT(a->engine().batched_lanes, 0);  // (the vectorised kernel did run)
       EXPECT_EQ(b->engine().batched_lanes, 0);
     }
@@ -1077,9 +1077,9 @@ TEST(GranularCandidates, BitwiseTheFullListFilter) {
       const auto a = run(true), b = run(false);
       SCOPED_TRACE(std::string(model) + " threads " + std::to_string(threads));
       expect_same_motion(*a, *b);
-      EXPECT_EQ(std::memcmp(&a->dissipated, &b->dissipated, sizeof(Dissipation)), 0);
-      EXPECT_GT(a->rebuilds, 2);
-      EXPECT_GT(a->engine().nb.cand_builds, a->rebuilds);  // retaken between list builds
+      EXPECT_EQ(std::memcmp(&a->dissipated(), &b->dissipated(), sizeof(Dissipation)), 0);
+      EXPECT_GT(a->rebuilds(), 2);
+      EXPECT_GT(a->engine().nb.cand_builds, a->rebuilds());  // retaken between list builds
       EXPECT_EQ(b->engine().nb.cand_builds, 0);
       EXPECT_LT(least_fraction, 0.8);  // entries were skipped
       EXPECT_GT(a->n_contacts(), 0u);
@@ -1176,7 +1176,7 @@ TEST(GranularDashpot, NormalBucketIsTheExactDiscreteLossPairAndWall) {
     ASSERT_TRUE(touched);
     ASSERT_EQ(s.n_contacts(), 0u);
     const double loss = L.w_cons - (half_step_kinetic(s, +1) - k0);
-    const Dissipation& D = s.dissipated;
+    const Dissipation& D = s.dissipated();
     std::printf(
         "%s, normal damping at gamma_n dt/m* up to %.3f: loss %.12e J, bucket %.12e J "
         "(rel diff %.2e), old count %.6e J (%.4f x the loss)\n",
@@ -1229,7 +1229,7 @@ TEST(GranularDashpot, BucketsAreTheExactDiscreteLossOnAPlaneNormalAndTangential)
     s.add_wall(std::make_unique<PlaneWall>(Vec3{0, 0, 0}, Vec3{0, 0, 1}));
     s.init();  // (evaluation 0 at rest: no damping force yet)
     ASSERT_EQ(s.n_contacts(), 1u);
-    ASSERT_EQ(s.dissipated.total(), 0.0);
+    ASSERT_EQ(s.dissipated().total(), 0.0);
     if (tangential) s.p.v_m_per_s[0] = {vt0, 0, 0};
     const double dt = prm.dt_s, h = 0.5 * dt, I = s.p.I_kg_m2[0];
     const double k0 = half_step_kinetic(s, +1);
@@ -1264,7 +1264,7 @@ TEST(GranularDashpot, BucketsAreTheExactDiscreteLossOnAPlaneNormalAndTangential)
                         lend * cross(s.p.w_rad_s[0] + (h / I) * s.p.t_Nm[0], n);
     ASSERT_LT(norm(vc_end), 1e-11);
     const double loss = L.w_cons - (half_step_kinetic(s, +1) - k0);
-    const Dissipation& D = s.dissipated;
+    const Dissipation& D = s.dissipated();
     const double buckets = D.normal_damping + D.tangential_damping;
     std::printf(
         "plane, %s: gamma dt/m_eff up to %.3f: loss %.12e J, buckets %.12e J (n %.6e t %.6e, rel "
@@ -1365,7 +1365,7 @@ TEST(GranularEnergyTracking, RestartsUntrackedBitwiseRefuseTrackingAndReadFormat
   b->p = Particles{};
   b->mutable_engine().wall_hist.clear();
   b->load(dir / "u.bin");
-  EXPECT_FALSE(b->energy_exact);
+  EXPECT_FALSE(b->energy_exact());
   b->init();
   b->run(300);
   expect_same_motion(*a, *b);
@@ -1400,7 +1400,7 @@ TEST(GranularEnergyTracking, RestartsUntrackedBitwiseRefuseTrackingAndReadFormat
     s->p = Particles{};
     s->mutable_engine().wall_hist.clear();
     s->load(dir / f);
-    EXPECT_TRUE(s->energy_exact);
+    EXPECT_TRUE(s->energy_exact());
     s->init();
     s->run(300);
     return s;
@@ -1409,7 +1409,7 @@ TEST(GranularEnergyTracking, RestartsUntrackedBitwiseRefuseTrackingAndReadFormat
   t->run(300);
   expect_same_motion(*r3, *r4);
   expect_same_motion(*t, *r4);
-  EXPECT_EQ(std::memcmp(&r3->dissipated, &t->dissipated, sizeof(Dissipation)), 0);
+  EXPECT_EQ(std::memcmp(&r3->dissipated(), &t->dissipated(), sizeof(Dissipation)), 0);
 }
 
 // The case key: granular.energy_tracking = false runs without the energy entries in
@@ -1470,7 +1470,7 @@ TEST(GranularBodyForce, GravityAsABodyForceIsBitwiseGravity) {
   b->init();
   a->run(1500);
   b->run(1500);
-  EXPECT_GT(b->rebuilds, 1);
+  EXPECT_GT(b->rebuilds(), 1);
   EXPECT_GE(calls, 1500);
   EXPECT_TRUE(same_bits(a->p.x_m, b->p.x_m));
   EXPECT_TRUE(same_bits(a->p.v_m_per_s, b->p.v_m_per_s));

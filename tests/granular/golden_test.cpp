@@ -105,7 +105,7 @@ Hashes hash_state(const System& s) {
     mix_in(v->data(), v->size() * sizeof(Vec3));
   Hashes out;
   out.traj = h;
-  mix_in(&s.dissipated, sizeof(s.dissipated));
+  mix_in(&s.dissipated(), sizeof(s.dissipated()));
   out.state = h;
   return out;
 }
@@ -155,10 +155,10 @@ TEST(GranularGolden, BenchSceneHashesAtOneAndTwoThreads) {
       s->init();
       ASSERT_GE(s->p.size(), System::kMinParallel);
       s->run(kSteps);
-      EXPECT_EQ(s->threads, threads);
+      EXPECT_EQ(s->threads(), threads);
       EXPECT_EQ(s->engine().team.n_blocks, threads);
       // the run exercised what the hashes are to guard
-      EXPECT_GT(s->rebuilds, 0);
+      EXPECT_GT(s->rebuilds(), 0);
       EXPECT_GT(s->n_contacts(), s->p.size() / 4);
       std::size_t wall_grains = 0;
       for (std::uint8_t w : s->engine().wall_on) wall_grains += w;
@@ -172,7 +172,7 @@ TEST(GranularGolden, BenchSceneHashesAtOneAndTwoThreads) {
       std::printf(
           "%s, %d threads: N=%zu rebuilds=%ld contacts=%zu traj=0x%016llxull "
           "state=0x%016llxull\n",
-          g.label, threads, s->p.size(), static_cast<long>(s->rebuilds), s->n_contacts(),
+          g.label, threads, s->p.size(), static_cast<long>(s->rebuilds()), s->n_contacts(),
           static_cast<unsigned long long>(h.traj), static_cast<unsigned long long>(h.state));
       EXPECT_EQ(h.traj, g.traj);
       EXPECT_EQ(h.state, g.state);

@@ -61,7 +61,7 @@ std::uint64_t hash_run(const System& s, const JetResults& r) {
     h.v(s.p.v_m_per_s[i]);
     h.v(s.p.w_rad_s[i]);
   }
-  h.i(s.steps);
+  h.i(s.steps());
   h.d(s.t_s);
   h.series(r.t_s);
   h.series(r.tip_z_m);

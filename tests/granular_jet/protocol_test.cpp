@@ -64,7 +64,7 @@ Snap snap(const System& s) {
     o.x.push_back(s.p.x_m[i]);
     o.v.push_back(s.p.v_m_per_s[i]);
   }
-  o.steps = s.steps;
+  o.steps = s.steps();
   return o;
 }
 bool bitwise_equal(const Snap& a, const Snap& b) {

@@ -83,7 +83,7 @@ BoxRun run_box(bool mesh_walls, bool near, double lid_v_m_per_s, int steps, doub
   r.x = s.p.x_m;
   r.v = s.p.v_m_per_s;
   r.w = s.p.w_rad_s;
-  r.rebuilds = s.rebuilds;
+  r.rebuilds = s.rebuilds();
   r.near_builds = s.engine().near.builds;
   r.wall_skips = s.engine().near.skips;
   r.n = s.p.size();
