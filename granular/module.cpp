@@ -78,8 +78,8 @@ void validate_particles(const Case& c) {
 std::int64_t steps_to_end(const Record& cfg, double dt_s) {
   const double n = std::ceil(cfg.real("granular.end_time_s") / dt_s - 1e-9);
   if (!(n < 1e15))
-    throw RunRefused("granular.end_time_s = " + fmt(cfg.real("granular.end_time_s")) + " s needs " +
-                     fmt(n) + " steps of dt = " + fmt(dt_s) +
+    throw RunRefused("granular.end_time_s = " + format_number(cfg.real("granular.end_time_s")) +
+                     " s needs " + format_number(n) + " steps of dt = " + format_number(dt_s) +
                      " s, more than 1e15; lower granular.end_time_s");
   return static_cast<std::int64_t>(n);
 }
@@ -88,22 +88,23 @@ std::int64_t steps_to_end(const Record& cfg, double dt_s) {
 /// (0: none), the finite-state check and the progress every 1000 steps and at the end.
 void step_to_end(RunContext& ctx, System& s, const StepReport& sr, std::int64_t n_total,
                  std::int64_t ckpt, bool probe_on, ImpactProbe& probe, Progress& prog) {
-  while (s.steps < n_total) {
+  while (s.steps() < n_total) {
     if (probe_on) probe.before_step(s);
     s.step();
     if (probe_on) probe.after_step(s);
-    if (ckpt > 0 && s.steps % ckpt == 0) {
+    if (ckpt > 0 && s.steps() % ckpt == 0) {
       ScopedTimer t(ctx.timers, "output");
       s.save(ctx.path("checkpoint.bin"));
     }
-    if (s.steps % 1000 == 0 || s.steps == n_total) {
+    if (s.steps() % 1000 == 0 || s.steps() == n_total) {
       const Energies e = s.energies();
       if (!std::isfinite(e.mechanical()) || !std::isfinite(e.dissipated.total()))
-        throw RunRefused("non-finite state at t = " + fmt(s.t_s) + " s (step " +
-                         std::to_string(s.steps) + "): dt = " + fmt(sr.dt_s / sr.rayleigh_time_s) +
+        throw RunRefused("non-finite state at t = " + format_number(s.t_s) + " s (step " +
+                         std::to_string(s.steps()) +
+                         "): dt = " + format_number(sr.dt_s / sr.rayleigh_time_s) +
                          " T_R is above the stability limit of this contact; lower "
                          "granular.dt_rayleigh_fraction");
-      prog.update(s.steps, s.t_s);
+      prog.update(s.steps(), s.t_s);
     }
   }
 }
@@ -115,17 +116,17 @@ void summarize_run(Summary& S, const System& s, const StepReport& sr, const Ener
   const Energies e = s.energies();
   S.set("n_particles", s.p.size());
   S.set("model", s.prm.model);
-  S.set("steps", s.steps);                    // the clock (a restart counts on)
-  S.set("time_steps", s.steps - start_step);  // the steps this run took
+  S.set("steps", s.steps());                    // the clock (a restart counts on)
+  S.set("time_steps", s.steps() - start_step);  // the steps this run took
   S.set("time_s", s.t_s);
   S.set("dt_s", sr.dt_s);
   S.set("rayleigh_time_s", sr.rayleigh_time_s);
   S.set("dt_over_rayleigh_time", sr.dt_s / sr.rayleigh_time_s);
   if (std::isfinite(sr.hertz_time_s)) S.set("hertz_time_s", sr.hertz_time_s);
   S.set("max_impact_speed_m_per_s", sr.max_impact_speed_m_per_s);
-  S.set("neighbour_rebuilds", s.rebuilds);
-  S.set("dangerous_builds", s.dangerous_builds);
-  S.set("lost_particles", s.lost_count);
+  S.set("neighbour_rebuilds", s.rebuilds());
+  S.set("dangerous_builds", s.dangerous_builds());
+  S.set("lost_particles", s.lost_count());
   S.set("energy_tracking", s.prm.energy_tracking);
   S.set("kinetic_energy_J", e.kinetic);
   S.set("rotational_energy_J", e.rotational);
@@ -142,7 +143,7 @@ void summarize_run(Summary& S, const System& s, const StepReport& sr, const Ener
           e.mechanical() + e.dissipated.total() - e0.mechanical() - e0.dissipated.total());
   }
   S.set("contacts_at_end", s.n_contacts());
-  const double ps = static_cast<double>(s.p.size()) * static_cast<double>(s.steps - start_step);
+  const double ps = static_cast<double>(s.p.size()) * static_cast<double>(s.steps() - start_step);
   if (wall_s > 0) S.set("particle_steps_per_s", ps / wall_s);
 }
 
@@ -171,14 +172,14 @@ void summarize_impact(Summary& S, bool probe_on, const ImpactProbe& probe) {
 
 /// Warns of the grains that left the domain (the first 20 ids).
 void warn_lost_grains(Log& log, const System& s) {
-  if (s.lost_count > 0) {
+  if (s.lost_count() > 0) {
     std::string ids;
-    for (std::size_t k = 0; k < s.lost_ids.size() && k < 20; ++k) {
+    for (std::size_t k = 0; k < s.lost_ids().size() && k < 20; ++k) {
       if (k) ids += ' ';
-      ids += std::to_string(s.lost_ids[k]);
+      ids += std::to_string(s.lost_ids()[k]);
     }
-    log.warn(std::to_string(s.lost_count) + " grains left the domain (ids " + ids +
-             (s.lost_ids.size() > 20 ? " ..." : "") + "); frozen and excluded");
+    log.warn(std::to_string(s.lost_count()) + " grains left the domain (ids " + ids +
+             (s.lost_ids().size() > 20 ? " ..." : "") + "); frozen and excluded");
   }
 }
 
@@ -190,16 +191,18 @@ void run_particles(RunContext& ctx) {
   const std::string restart = cfg.str("granular.restart_from");
   if (!restart.empty()) {
     s.load(restart);
-    ctx.log.info("restarted from " + restart + " at step " + std::to_string(s.steps));
+    ctx.log.info("restarted from " + restart + " at step " + std::to_string(s.steps()));
   }
   s.init();
   check_initial_overlaps(cfg, s);
   const StepReport sr = choose_dt(cfg, s);
   ctx.log.info("model " + s.prm.model + ", " + std::to_string(s.p.size()) + " grains, " +
-               std::to_string(s.walls.size()) + " walls, dt = " + fmt(sr.dt_s) + " s = " +
-               fmt(sr.dt_s / sr.rayleigh_time_s) + " T_R (T_R = " + fmt(sr.rayleigh_time_s) +
-               " s), Hertz time " + fmt(sr.hertz_time_s) + " s at " +
-               fmt(sr.max_impact_speed_m_per_s) + " m/s, threads " + std::to_string(s.threads));
+               std::to_string(s.walls.size()) + " walls, dt = " + format_number(sr.dt_s) +
+               " s = " + format_number(sr.dt_s / sr.rayleigh_time_s) +
+               " T_R (T_R = " + format_number(sr.rayleigh_time_s) + " s), Hertz time " +
+               format_number(sr.hertz_time_s) + " s at " +
+               format_number(sr.max_impact_speed_m_per_s) + " m/s, threads " +
+               std::to_string(s.threads()));
   const double t_end = cfg.real("granular.end_time_s");
   const std::int64_t n_total = steps_to_end(cfg, sr.dt_s);
   const std::int64_t ckpt = cfg.integer("granular.checkpoint_every_steps");
@@ -209,9 +212,9 @@ void run_particles(RunContext& ctx) {
   const Energies e0 = s.energies();
   Progress prog(ctx.log, "granular", t_end, n_total);
   const auto t0 = std::chrono::steady_clock::now();
-  const std::int64_t start_step = s.steps;
+  const std::int64_t start_step = s.steps();
   step_to_end(ctx, s, sr, n_total, ckpt, probe_on, probe, prog);
-  prog.finish(s.steps, s.t_s);
+  prog.finish(s.steps(), s.t_s);
   const double wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   for (std::size_t i = 0; i < s.p.size(); ++i)
@@ -256,9 +259,9 @@ void run_particles(RunContext& ctx) {
       xi.write(ctx.path("particles.xdmf"));
     }
   }
-  ctx.log.info("neighbour rebuilds " + std::to_string(s.rebuilds) + ", dangerous builds " +
-               std::to_string(s.dangerous_builds) + ", lost grains " +
-               std::to_string(s.lost_count));
+  ctx.log.info("neighbour rebuilds " + std::to_string(s.rebuilds()) + ", dangerous builds " +
+               std::to_string(s.dangerous_builds()) + ", lost grains " +
+               std::to_string(s.lost_count()));
 }
 
 // ---------------------------------------------------------------- focusjet converge
@@ -295,9 +298,9 @@ ConvergeRow converge_level(const Case& cfg, double frac) {
     t_r = std::min(t_r, rayleigh_time_s(s.materials[s.p.mat[i]], s.p.r_m[i]));
   const double fmax = cfg.real("granular.dt_max_rayleigh_fraction");
   if (frac > fmax * (1 + 1e-12) && !cfg.boolean("granular.force_dt"))
-    throw RunRefused("granular.converge_dt_fractions: " + fmt(frac) +
+    throw RunRefused("granular.converge_dt_fractions: " + format_number(frac) +
                      " T_R exceeds the stable limit granular.dt_max_rayleigh_fraction = " +
-                     fmt(fmax) + "; lower it or set granular.force_dt = true");
+                     format_number(fmax) + "; lower it or set granular.force_dt = true");
   ConvergeRow row;
   row.frac = frac;
   row.dt_s = frac * t_r;
@@ -334,7 +337,8 @@ ConvergeRow converge_level(const Case& cfg, double frac) {
   const ImpactResult& r = probe.result();
   if (!r.complete || std::isnan(t_off))
     throw RunRefused("focusjet converge: the first contact did not end by granular.end_time_s = " +
-                     fmt(t_end) + " s at dt = " + fmt(frac) + " T_R; raise end_time_s");
+                     format_number(t_end) + " s at dt = " + format_number(frac) +
+                     " T_R; raise end_time_s");
   row.f_N = r.max_normal_force_N;
   row.t_s = t_off - t_on;
   row.e = r.restitution_normal;
@@ -422,7 +426,7 @@ void converge_particles(RunContext& ctx) {
     what = "elastic Hertz solution";
   } else {
     ref = {rows.back().f_N, rows.back().t_s, rows.back().e};
-    what = "the finest dt (" + fmt(rows.back().frac) + " T_R; e < 1, no closed form)";
+    what = "the finest dt (" + format_number(rows.back().frac) + " T_R; e < 1, no closed form)";
     n_err = rows.size() - 1;
   }
   for (std::size_t k = 0; k < rows.size(); ++k) {

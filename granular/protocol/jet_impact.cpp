@@ -62,10 +62,10 @@ struct JetProtocol::Impl::ImpactSampler {
         C(m.cfg),
         S(*m.sys),
         res(r),
-        d0(S.dissipated),
+        d0(S.dissipated()),
         check_energy(C.frame == "tube"),
         e_mech0_J(check_energy ? S.energies().mechanical() : 0.0),
-        lost0(S.lost_count) {
+        lost0(S.lost_count()) {
     every = std::max<std::int64_t>(1, std::llround(C.sample_interval_s / S.prm.dt_s));
     every_early = std::max<std::int64_t>(1, std::llround(C.early_sample_interval_s / S.prm.dt_s));
     n_early = static_cast<std::int64_t>(std::floor(C.early_sampling_time_s / S.prm.dt_s));
@@ -79,7 +79,7 @@ struct JetProtocol::Impl::ImpactSampler {
   /// Everything due at step k (counted from the stop) of an impact of n_imp steps.
   void at(std::int64_t k, std::int64_t n_imp) {
     if (k % every == 0 || k == n_imp || (k <= n_early && k % every_early == 0)) sample(k);
-    if (check_energy && (k % every == 0 || k == n_imp) && S.lost_count == lost0) balance(k);
+    if (check_energy && (k % every == 0 || k == n_imp) && S.lost_count() == lost0) balance(k);
     if (snap_every && k % snap_every == 0) snapshot(k);
     for (auto ks : slice_steps)
       if (ks == k) slice(k);
@@ -97,7 +97,7 @@ struct JetProtocol::Impl::ImpactSampler {
   void balance(std::int64_t k) {
     ScopedTimerOpt t(M.timers, "observables");
     const double loss_J = e_mech0_J - S.energies().mechanical();
-    const double r = ((S.dissipated - d0).total() - loss_J) / res.impact_kinetic_J;
+    const double r = ((S.dissipated() - d0).total() - loss_J) / res.impact_kinetic_J;
     if (!(std::abs(r) <= std::abs(res.energy_balance_residual))) res.energy_balance_residual = r;
     res.energy_balance_until_s = static_cast<double>(k) * S.prm.dt_s;
   }
@@ -118,7 +118,7 @@ struct JetProtocol::Impl::ImpactSampler {
         vmax = std::max(vmax, S.p.v_m_per_s[i].z - vw.z);
     res.tip_vz_max_m_per_s.push_back(vmax > -1e300 ? vmax : 0.0);
     res.slab_force_N.push_back(slab_mean(xrel, fmag, S.p.lost, res.slabs));
-    res.dissipated.push_back(S.dissipated - d0);  // every bucket, relative to the impact
+    res.dissipated.push_back(S.dissipated() - d0);  // every bucket, relative to the impact
   }
 
   void snapshot(std::int64_t k) {
@@ -271,9 +271,10 @@ StageRecord JetProtocol::Impl::impact() {
   // the measurement runs at least to the matched window (the paper's t U0 / R_T)
   const double t_meas = C.impact_time_s();
   if (t_meas > C.measurement_time_s)
-    info("impact: measuring to the matched window " + fmt(t_meas) + " s (the paper's " +
-         fmt(C.paper_window_s) + " s in its " + fmt(C.paper_tube_diameter_m) +
-         " m tube), past granular_jet.measurement_time_s = " + fmt(C.measurement_time_s) + " s");
+    info("impact: measuring to the matched window " + format_number(t_meas) + " s (the paper's " +
+         format_number(C.paper_window_s) + " s in its " + format_number(C.paper_tube_diameter_m) +
+         " m tube), past granular_jet.measurement_time_s = " + format_number(C.measurement_time_s) +
+         " s");
   const auto n_imp = static_cast<std::int64_t>(std::ceil(t_meas / S.prm.dt_s - 1e-9));
   StageRecord rec;
   rec.name = "impact";
@@ -293,8 +294,8 @@ StageRecord JetProtocol::Impl::impact() {
   rec.time_s = static_cast<double>(n_imp) * S.prm.dt_s;
   rec.rms_speed_m_per_s = rms_speed(S);
   rec.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
-  info("stage impact: " + std::to_string(n_imp) + " steps, " + fmt(rec.time_s * 1e3) +
-       " ms after the stop, " + fmt(rec.wall_s, 3) + " s wall");
+  info("stage impact: " + std::to_string(n_imp) + " steps, " + format_number(rec.time_s * 1e3) +
+       " ms after the stop, " + format_number(rec.wall_s, 3) + " s wall");
   res.impact_steps = n_imp;
   return rec;
 }
@@ -311,7 +312,7 @@ JetResults JetProtocol::Impl::results() {
     }
   res.bed_mean_vz_end_m_per_s = mm > 0 ? mv / mm : 0.0;
   derive_jet_observables(res, cfg, cfg.impact_time_s(), log);
-  res.lost = S.lost_count;
+  res.lost = S.lost_count();
   // the steps of the stages this run ran (a run from a checkpoint leaves out the stages the
   // checkpoint had done, `restored:...`); S.steps is the clock, restarted at each change of dt
   res.steps_total = 0;

@@ -4,6 +4,7 @@
 // tube; Pan et al. 2017 (PNAS 114): cavitation number Ca = (p_r - p_v)/(rho a L);
 // Kurihara, Kiyama & Tagawa 2024: St = L/(c dt); bubble models in bubble.hpp.
 #include "liquid/cavitation/module.hpp"
+#include "common/format.hpp"
 
 #include <cmath>
 #include <iomanip>
@@ -38,15 +39,16 @@ void validate(const Case& c) {
 }
 
 std::vector<PhysicsItem> physics(const Case& c) {
-  std::vector<PhysicsItem> v = cavitation_physics(c);
+  const CavitationParams p = cavitation_params_from(c);
+  std::vector<PhysicsItem> v = cavitation_physics(p);
   std::ostringstream k;
   k.precision(4);
-  k << "c_eff = " << effective_sound_speed(c) << " m/s"
-    << (c.boolean("cavitation.wall_compliance") ? " (Korteweg, glass wall)" : " (rigid wall)")
-    << ", bottom " << c.str("cavitation.bottom_impedance");
+  k << "c_eff = " << effective_sound_speed(p) << " m/s"
+    << (p.column.wall_compliance ? " (Korteweg, glass wall)" : " (rigid wall)") << ", bottom "
+    << p.column.bottom_impedance;
   v.push_back(
       {"1-D column acoustics (method of characteristics, Kiyama et al. 2016)", true, k.str()});
-  const std::string thr = c.str("cavitation.separation_threshold");
+  const std::string& thr = p.column.separation_threshold;
   v.push_back({"column separation and rejoining at the bottom", thr != "none",
                thr == "none" ? "cavitation.separation_threshold = none" : "threshold: " + thr});
   v.push_back({"coupling of the cavity to the jet (V_jet/U0 with cavitation)", false,
@@ -54,30 +56,25 @@ std::vector<PhysicsItem> physics(const Case& c) {
   return v;
 }
 
-std::string fmt(double x) {
-  std::ostringstream os;
-  os << std::setprecision(5) << x;
-  return os.str();
-}
-
 void run(RunContext& ctx) {
-  const Case& c = ctx.cfg;
+  const CavitationParams p = cavitation_params_from(ctx.cfg);
   CavitationRun r;
   {
     ScopedTimer t(ctx.timers, "cavitation");
-    r = simulate_cavitation(c, &ctx.log);
+    r = simulate_cavitation(p, &ctx.log);
   }
   const CavitationCheck& k = r.check;
-  ctx.log.info("impact: " + k.impact_source + ", tau = " + fmt(k.impact_duration_s) +
-               " s, U0 = " + fmt(k.U0_m_per_s) +
-               " m/s, a = U0/tau = " + fmt(k.impact_acceleration_m_per_s2) + " m/s^2");
-  ctx.log.info("Ca = " + fmt(k.cavitation_number) + ", St = " + fmt(k.strouhal_number) +
-               ", c_eff = " + fmt(k.sound_speed_effective_m_per_s) +
-               " m/s, rho c U0 = " + fmt(k.water_hammer_pressure_Pa) + " Pa");
+  ctx.log.info("impact: " + k.impact_source + ", tau = " + format_number(k.impact_duration_s, 5) +
+               " s, U0 = " + format_number(k.U0_m_per_s, 5) +
+               " m/s, a = U0/tau = " + format_number(k.impact_acceleration_m_per_s2, 5) + " m/s^2");
+  ctx.log.info("Ca = " + format_number(k.cavitation_number, 5) +
+               ", St = " + format_number(k.strouhal_number, 5) +
+               ", c_eff = " + format_number(k.sound_speed_effective_m_per_s, 5) +
+               " m/s, rho c U0 = " + format_number(k.water_hammer_pressure_Pa, 5) + " Pa");
   ScopedTimer t(ctx.timers, "output");
   auto& s = ctx.summary;
   write_summary(k, s);
-  s.set("impact_model", c.str("impact.model"));
+  s.set("impact_model", p.impact.model);
   s.set("rebound_velocity_m_per_s", r.impact.rebound_m_per_s);
   s.set("peak_pressure_Pa", r.column.peak_pressure_Pa);
   s.set("min_pressure_Pa", r.column.min_pressure_Pa);
@@ -113,7 +110,7 @@ void run(RunContext& ctx) {
     // degrades beyond |R'| ~ c (bubble.hpp): reported, not hidden.
     const double c_l = r.check.sound_speed_liquid_m_per_s;
     s.set("bubble_max_wall_mach", vmax / c_l);
-    const bool gilmore = c.str("bubble.model") == "gilmore";
+    const bool gilmore = p.bubble.model == BubbleModel::Gilmore;
     if (vmax > (gilmore ? 1.0 : 0.3) * c_l)
       ctx.log.warn("bubble wall speed reached " + std::to_string(vmax) +
                    " m/s = " + std::to_string(vmax / c_l) + " x the sound speed: " +

@@ -238,19 +238,19 @@ TEST(GranularRestart, TwoNStepsEqualNPlusRestartPlusNBitwise) {
   auto b = box(4, m, 22.5e-6, "hertz/mindlin/epsd2/jkr", {0, 0, -9.81}, 11, 0.3);
   b->materials[0].work_of_adhesion_J_per_m2 = 1e-3;
   b->p = Particles{};
-  b->wall_hist.clear();
+  b->mutable_engine().wall_hist.clear();
   b->load(file);
   b->init();
   b->run(600);
   EXPECT_TRUE(same_bits(a->p.x_m, b->p.x_m));
   EXPECT_TRUE(same_bits(a->p.v_m_per_s, b->p.v_m_per_s));
   EXPECT_TRUE(same_bits(a->p.w_rad_s, b->p.w_rad_s));
-  EXPECT_EQ(a->steps, b->steps);
+  EXPECT_EQ(a->steps(), b->steps());
   EXPECT_GT(a->n_contacts(), 0u);
   EXPECT_EQ(a->energies().dissipated.total(), b->energies().dissipated.total());
   // every bucket, and the pair and wall histories incl. the viscous forces of the last
   // evaluation (format 3), bitwise
-  EXPECT_EQ(std::memcmp(&a->dissipated, &b->dissipated, sizeof(Dissipation)), 0);
+  EXPECT_EQ(std::memcmp(&a->dissipated(), &b->dissipated(), sizeof(Dissipation)), 0);
   const auto same_state = [](const ContactState& x, const ContactState& y) {
     const Vec3 vx[] = {x.shear_m, x.roll_torque_Nm, x.fdt_prev_N};
     const Vec3 vy[] = {y.shear_m, y.roll_torque_Nm, y.fdt_prev_N};
@@ -259,17 +259,18 @@ TEST(GranularRestart, TwoNStepsEqualNPlusRestartPlusNBitwise) {
     return std::memcmp(vx, vy, sizeof(vx)) == 0 && std::memcmp(sx, sy, sizeof(sx)) == 0 &&
            x.flags == y.flags;
   };
-  ASSERT_EQ(a->nb.hist.size(), b->nb.hist.size());
+  ASSERT_EQ(a->engine().nb.hist.size(), b->engine().nb.hist.size());
   std::size_t differ = 0, viscous = 0;
-  for (std::size_t k = 0; k < a->nb.hist.size(); ++k) {
-    differ += same_state(a->nb.hist[k], b->nb.hist[k]) ? 0 : 1;
-    viscous += norm2(a->nb.hist[k].fdt_prev_N) > 0 ? 1 : 0;
+  for (std::size_t k = 0; k < a->engine().nb.hist.size(); ++k) {
+    differ += same_state(a->engine().nb.hist[k], b->engine().nb.hist[k]) ? 0 : 1;
+    viscous += norm2(a->engine().nb.hist[k].fdt_prev_N) > 0 ? 1 : 0;
   }
-  ASSERT_EQ(a->wall_hist.size(), b->wall_hist.size());
-  for (std::size_t i = 0; i < a->wall_hist.size(); ++i) {
-    ASSERT_EQ(a->wall_hist[i].n, b->wall_hist[i].n);
-    for (int k = 0; k < a->wall_hist[i].n; ++k)
-      differ += same_state(a->wall_hist[i].c[k].s, b->wall_hist[i].c[k].s) ? 0 : 1;
+  ASSERT_EQ(a->engine().wall_hist.size(), b->engine().wall_hist.size());
+  for (std::size_t i = 0; i < a->engine().wall_hist.size(); ++i) {
+    ASSERT_EQ(a->engine().wall_hist[i].n, b->engine().wall_hist[i].n);
+    for (int k = 0; k < a->engine().wall_hist[i].n; ++k)
+      differ +=
+          same_state(a->engine().wall_hist[i].c[k].s, b->engine().wall_hist[i].c[k].s) ? 0 : 1;
   }
   EXPECT_EQ(differ, 0u);
   EXPECT_GT(viscous, 0u);  // (the new fields are live)
@@ -296,7 +297,7 @@ TEST(GranularRestart, FormatOneFilesStillLoadAndContinue) {
   a->run(600);
   // the old code's value at step 600, of grain id 0
   EXPECT_EQ(a->p.x_m[static_cast<std::size_t>(a->index_of(0))].x, 2.2399274942927078e-05);
-  const Dissipation d600 = a->dissipated;
+  const Dissipation d600 = a->dissipated();
   const std::size_t contacts600 = a->n_contacts();
   // this state as a format-1 file restores it: the tangential damping forces of step 600 set to 0
   const auto file_a = fj::test::scratch_dir("restart_v1") / "a600.bin";
@@ -304,44 +305,44 @@ TEST(GranularRestart, FormatOneFilesStillLoadAndContinue) {
   a->run(600);
   auto a2 = make();
   a2->p = Particles{};
-  a2->wall_hist.clear();
+  a2->mutable_engine().wall_hist.clear();
   a2->load(file_a);
-  for (auto& h : a2->nb.hist) h.fdt_prev_N = Vec3{};
-  for (auto& w : a2->wall_hist)
+  for (auto& h : a2->mutable_engine().nb.hist) h.fdt_prev_N = Vec3{};
+  for (auto& w : a2->mutable_engine().wall_hist)
     for (auto& c : w.c) c.s.fdt_prev_N = Vec3{};
   a2->init();
   a2->run(600);
   auto b = make();
   b->p = Particles{};
-  b->wall_hist.clear();
+  b->mutable_engine().wall_hist.clear();
   b->load(std::filesystem::path(FOCUSJET_SOURCE_DIR) /
           "tests/granular/data/restart_format1_box3.bin");
   EXPECT_EQ(b->n_contacts(), 13u);
   EXPECT_EQ(contacts600, 13u);
-  EXPECT_EQ(b->dissipated.stiffness_change, 0.0);  // format 1 did not count it
+  EXPECT_EQ(b->dissipated().stiffness_change, 0.0);  // format 1 did not count it
   // (its sliding and rolling buckets hold the Coulomb-work form of format 1: compare increments)
-  const Dissipation b600 = b->dissipated;
+  const Dissipation b600 = b->dissipated();
   // the file holds the old count gamma_n v_n^2 dt, read back bitwise; this code's exact count of
   // the same 600 steps is 1.4 % lower (dt = 0.05 T_R)
   EXPECT_EQ(b600.normal_damping, 8.9012691821088189e-11);
   EXPECT_GT(b600.normal_damping, d600.normal_damping);
   b->init();
   b->run(600);
-  ASSERT_EQ(b->steps, 1200);
+  ASSERT_EQ(b->steps(), 1200);
   const auto xa = by_id(*a, a->p.x_m), xb = by_id(*b, b->p.x_m);
   double dx = 0;
   for (std::size_t i = 0; i < xa.size(); ++i) dx = std::max(dx, norm(xa[i] - xb[i]));
   std::printf(
       "format-1 restart: max position difference %.3e m; stiffness change %.6e J "
       "(continuous run %.6e J)\n",
-      dx, b->dissipated.stiffness_change, (a->dissipated - d600).stiffness_change);
+      dx, b->dissipated().stiffness_change, (a->dissipated() - d600).stiffness_change);
   EXPECT_LT(dx, 1e-15);
   // (the continuous run also counts the second half step of the tangential damping work of step
   // 600, which a format-1 state does not hold: compare with the continuous state restarted
   // without it)
-  const Dissipation da = a2->dissipated - d600;
-  const Dissipation db = b->dissipated - b600;
-  const Dissipation dc = a->dissipated - d600;
+  const Dissipation da = a2->dissipated() - d600;
+  const Dissipation db = b->dissipated() - b600;
+  const Dissipation dc = a->dissipated() - d600;
   std::printf(
       "format-1 restart misses half a step of damping per contact: normal %.3e J, tangential "
       "%.3e J of %.3e J, %.3e J\n",
@@ -359,20 +360,20 @@ TEST(GranularRestart, FormatOneFilesStillLoadAndContinue) {
   const auto file = fj::test::scratch_dir("restart_v1") / "ck2.bin";
   auto c = make();
   c->p = Particles{};
-  c->wall_hist.clear();
+  c->mutable_engine().wall_hist.clear();
   c->load(std::filesystem::path(FOCUSJET_SOURCE_DIR) /
           "tests/granular/data/restart_format1_box3.bin");
   c->init();
   c->save(file);
   auto d = make();
   d->p = Particles{};
-  d->wall_hist.clear();
+  d->mutable_engine().wall_hist.clear();
   d->load(file);
   d->init();
   c->run(600);
   d->run(600);
   EXPECT_TRUE(same_bits(c->p.x_m, d->p.x_m));
-  EXPECT_EQ(c->dissipated.stiffness_change, d->dissipated.stiffness_change);
+  EXPECT_EQ(c->dissipated().stiffness_change, d->dissipated().stiffness_change);
   std::ifstream f(file, std::ios::binary);
   char magic[8] = {};
   f.read(magic, 8);
@@ -479,11 +480,11 @@ TEST(GranularRestart, FormatTwoFilesStillLoadAndContinue) {
   const auto restore = [&](const std::filesystem::path& f, bool zero_fdt) {
     auto s = make();
     s->p = Particles{};
-    s->wall_hist.clear();
+    s->mutable_engine().wall_hist.clear();
     s->load(f);
     if (zero_fdt) {
-      for (auto& h : s->nb.hist) h.fdt_prev_N = Vec3{};
-      for (auto& w : s->wall_hist)
+      for (auto& h : s->mutable_engine().nb.hist) h.fdt_prev_N = Vec3{};
+      for (auto& w : s->mutable_engine().wall_hist)
         for (auto& c : w.c) c.s.fdt_prev_N = Vec3{};
     }
     s->init();
@@ -495,15 +496,15 @@ TEST(GranularRestart, FormatTwoFilesStillLoadAndContinue) {
   EXPECT_TRUE(same_bits(b->p.x_m, c->p.x_m));
   EXPECT_TRUE(same_bits(b->p.v_m_per_s, c->p.v_m_per_s));
   EXPECT_TRUE(same_bits(b->p.w_rad_s, c->p.w_rad_s));
-  EXPECT_EQ(std::memcmp(&b->dissipated, &c->dissipated, sizeof(Dissipation)), 0);
+  EXPECT_EQ(std::memcmp(&b->dissipated(), &c->dissipated(), sizeof(Dissipation)), 0);
   EXPECT_TRUE(same_bits(a->p.x_m, b->p.x_m));  // (the history's new field is bookkeeping only)
   // the tangential damping work not counted: half a step of the contacts sticking at step 600
-  const double missed = a->dissipated.tangential_damping - b->dissipated.tangential_damping;
+  const double missed = a->dissipated().tangential_damping - b->dissipated().tangential_damping;
   std::printf("format-2 restart: tangential damping %.6e J, continuous %.6e J\n",
-              b->dissipated.tangential_damping, a->dissipated.tangential_damping);
+              b->dissipated().tangential_damping, a->dissipated().tangential_damping);
   EXPECT_NE(missed, 0.0);
-  EXPECT_LT(std::abs(missed), 0.01 * a->dissipated.tangential_damping);
-  EXPECT_EQ(a->dissipated.normal_damping, b->dissipated.normal_damping);  // (from fn_N)
+  EXPECT_LT(std::abs(missed), 0.01 * a->dissipated().tangential_damping);
+  EXPECT_EQ(a->dissipated().normal_damping, b->dissipated().normal_damping);  // (from fn_N)
 }
 
 // With threads the pair loop's row blocks are cut by the work of the state and the threads'
@@ -525,12 +526,12 @@ TEST(GranularRestart, BitwiseAtTwoThreads) {
   a->run(150);
   auto b = make();
   b->p = Particles{};
-  b->wall_hist.clear();
+  b->mutable_engine().wall_hist.clear();
   b->load(file);
   b->init();
   b->run(150);
   omp_set_num_threads(nmax);
-  EXPECT_EQ(a->threads, 2);
+  EXPECT_EQ(a->threads(), 2);
   EXPECT_GT(a->n_contacts(), 100u);
   EXPECT_TRUE(same_bits(a->p.x_m, b->p.x_m));
   EXPECT_TRUE(same_bits(a->p.v_m_per_s, b->p.v_m_per_s));
@@ -548,7 +549,7 @@ TEST(GranularThreads, BitwiseAtFixedThreadsAndAcrossThreadCounts) {
     s->init();
     EXPECT_GE(s->p.size(), System::kMinParallel);
     s->run(150);
-    EXPECT_EQ(s->threads, threads);
+    EXPECT_EQ(s->threads(), threads);
     return by_id(*s, s->p.x_m);
   };
   const auto a = run(2), b = run(2), c = run(1), d = run(3);
@@ -585,7 +586,7 @@ TEST(GranularHistory, SurvivesNeighbourRebuildsAndResorting) {
       if (st && (st->flags & ContactState::kActive))
         shear_max = std::max(shear_max, norm(st->shear_m));
     }
-    *rebuilds = s.rebuilds;
+    *rebuilds = s.rebuilds();
     EXPECT_GT(shear_max, 0.0) << "the pair must slide in contact";
     return by_id(s, s.p.x_m);
   };
@@ -610,9 +611,9 @@ TEST(GranularLeaks, GrainsLeavingTheDomainAreCountedAndReported) {
   s.add_particle(5, {0.9e-3, 0, 0}, {1.0, 0, 0}, {}, 22.5e-6, 0);
   s.init();
   s.run(static_cast<std::int64_t>(2e-4 / prm.dt_s));
-  EXPECT_EQ(s.lost_count, 1);
-  ASSERT_EQ(s.lost_ids.size(), 1u);
-  EXPECT_EQ(s.lost_ids[0], 5u);
+  EXPECT_EQ(s.lost_count(), 1);
+  ASSERT_EQ(s.lost_ids().size(), 1u);
+  EXPECT_EQ(s.lost_ids()[0], 5u);
   EXPECT_EQ(s.p.size(), 2u);  // never dropped
 }
 
@@ -858,9 +859,9 @@ TEST(GranularHistory, WallSlotsFollowTheirGrainsThroughAReSort) {
   std::map<std::uint64_t, WallSlots> before;
   std::size_t with_walls = 0, two_or_more = 0;
   for (std::size_t i = 0; i < s->p.size(); ++i) {
-    before[s->p.id[i]] = s->wall_hist[i];
-    with_walls += s->wall_hist[i].n > 0;
-    two_or_more += s->wall_hist[i].n > 1;
+    before[s->p.id[i]] = s->engine().wall_hist[i];
+    with_walls += s->engine().wall_hist[i].n > 0;
+    two_or_more += s->engine().wall_hist[i].n > 1;
   }
   ASSERT_GT(with_walls, 100u);
   ASSERT_GT(two_or_more, 0u);  // (grains at an edge of the box)
@@ -873,7 +874,7 @@ TEST(GranularHistory, WallSlotsFollowTheirGrainsThroughAReSort) {
   };
   for (std::size_t i = 0; i < s->p.size(); ++i) {
     moved += s->p.id[i] != ids_before[i];
-    const WallSlots &x = s->wall_hist[i], &y = before.at(s->p.id[i]);
+    const WallSlots &x = s->engine().wall_hist[i], &y = before.at(s->p.id[i]);
     ASSERT_EQ(x.n, y.n) << "grain " << s->p.id[i];
     for (std::size_t q = 0; q < static_cast<std::size_t>(WallSlots::kCapacity); ++q) {
       const WallContact &a = x.c[q], &b = y.c[q];
@@ -909,7 +910,7 @@ TEST(GranularThreads, BitwiseForAnyBlockCut) {
       omp_set_num_threads(threads);
       auto s = mixed_box(model, 2);
       s->prm.balance = bal;
-      s->team.balance_share = std::move(shares);
+      s->mutable_engine().team.balance_share = std::move(shares);
       s->init();
       s->run(300);
       return s;
@@ -922,21 +923,23 @@ TEST(GranularThreads, BitwiseForAnyBlockCut) {
     // reactions from both earlier blocks
     const auto n3 = run(3, Balance::work, {0.45, 0.05, 0.5});
     SCOPED_TRACE(model);
-    ASSERT_EQ(lo->team.blocks.size(), 3u);
-    ASSERT_EQ(hi->team.blocks.size(), 3u);
-    ASSERT_EQ(n3->team.blocks.size(), 4u);
-    EXPECT_GT(n3->team.blocks[2], n3->team.blocks[1]);
-    EXPECT_LE(n3->team.blocks[2] - n3->team.blocks[1], 128u);
-    EXPECT_LT(lo->team.blocks[1] + ref->p.size() / 4, hi->team.blocks[1]);  // (the cuts differ)
-    EXPECT_EQ(t3->threads, 3);
-    ASSERT_EQ(tm->team.balance_share.size(), 2u);  // (the measured shares were taken)
-    EXPECT_NEAR(tm->team.balance_share[0] + tm->team.balance_share[1], 1.0, 1e-12);
-    EXPECT_GT(ref->rebuilds, 0);
-    EXPECT_GT(ref->dissipated.sliding, 0.0);
-    EXPECT_GT(ref->dissipated.cohesion + ref->dissipated.normal_damping, 0.0);
+    ASSERT_EQ(lo->engine().team.blocks.size(), 3u);
+    ASSERT_EQ(hi->engine().team.blocks.size(), 3u);
+    ASSERT_EQ(n3->engine().team.blocks.size(), 4u);
+    EXPECT_GT(n3->engine().team.blocks[2], n3->engine().team.blocks[1]);
+    EXPECT_LE(n3->engine().team.blocks[2] - n3->engine().team.blocks[1], 128u);
+    EXPECT_LT(lo->engine().team.blocks[1] + ref->p.size() / 4,
+              hi->engine().team.blocks[1]);  // (the cuts differ)
+    EXPECT_EQ(t3->threads(), 3);
+    ASSERT_EQ(tm->engine().team.balance_share.size(), 2u);  // (the measured shares were taken)
+    EXPECT_NEAR(tm->engine().team.balance_share[0] + tm->engine().team.balance_share[1], 1.0,
+                1e-12);
+    EXPECT_GT(ref->rebuilds(), 0);
+    EXPECT_GT(ref->dissipated().sliding, 0.0);
+    EXPECT_GT(ref->dissipated().cohesion + ref->dissipated().normal_damping, 0.0);
     for (const System* x : {lo.get(), hi.get(), eq.get(), tm.get(), t3.get(), n3.get()}) {
       expect_same_motion(*ref, *x);
-      EXPECT_EQ(std::memcmp(&ref->dissipated, &x->dissipated, sizeof(Dissipation)), 0);
+      EXPECT_EQ(std::memcmp(&ref->dissipated(), &x->dissipated(), sizeof(Dissipation)), 0);
       EXPECT_EQ(ref->n_contacts(), x->n_contacts());
     }
   }
@@ -955,22 +958,25 @@ TEST(GranularThreads, CarriedGroupWeightsEqualAFreshWeighing) {
     s->init();
     s->run(150);
     SCOPED_TRACE(threads);
-    ASSERT_GT(s->rebuilds, 0);
-    const std::vector<std::uint64_t> carried = s->team.group_weight[s->team.weight_buf];
+    ASSERT_GT(s->rebuilds(), 0);
+    const std::vector<std::uint64_t> carried =
+        s->engine().team.group_weight[s->engine().team.weight_buf];
     ASSERT_EQ(carried.size(), (s->p.size() + 63) / 64);
     // the same state weighed afresh: the next evaluation (no step between) finds no weights,
     // weighs every group before its loops into the buffer it cuts by, then swaps the buffers
-    for (auto& gw : s->team.group_weight) gw.clear();
-    const int buf = s->team.weight_buf;
+    for (auto& gw : s->mutable_engine().team.group_weight) gw.clear();
+    const int buf = s->engine().team.weight_buf;
     s->compute_forces();
-    EXPECT_EQ(s->team.weight_buf, buf ^ 1);
-    EXPECT_EQ(s->team.group_weight[buf], carried);
-    EXPECT_EQ(s->team.group_weight[buf ^ 1], carried);  // (what it left: its contacts are the same)
+    EXPECT_EQ(s->engine().team.weight_buf, buf ^ 1);
+    EXPECT_EQ(s->engine().team.group_weight[buf], carried);
+    EXPECT_EQ(s->engine().team.group_weight[buf ^ 1],
+              carried);  // (what it left: its contacts are the same)
     std::uint64_t total = 0;
     for (std::uint64_t w : carried) total += w;
     EXPECT_GT(total, 6u * s->p.size());  // (more than the rows: list entries and contacts)
     s->rebuild();
-    EXPECT_TRUE(s->team.group_weight[0].empty() && s->team.group_weight[1].empty());
+    EXPECT_TRUE(s->engine().team.group_weight[0].empty() &&
+                s->engine().team.group_weight[1].empty());
   }
   omp_set_num_threads(nmax);
 }
@@ -980,18 +986,18 @@ TEST(GranularThreads, CarriedGroupWeightsEqualAFreshWeighing) {
 TEST(GranularThreads, TimeBalanceMovesTheSharesTowardEqualBusyTimes) {
   System s(SystemParams{});
   s.update_balance({1.0, 0.5}, {100, 100});  // thread 1 twice as fast: shares -> 1/3, 2/3
-  ASSERT_EQ(s.team.balance_share.size(), 2u);
-  EXPECT_DOUBLE_EQ(s.team.balance_share[0], 0.5 + 0.1 * (1.0 / 3.0 - 0.5));
-  EXPECT_DOUBLE_EQ(s.team.balance_share[1], 0.5 + 0.1 * (2.0 / 3.0 - 0.5));
+  ASSERT_EQ(s.engine().team.balance_share.size(), 2u);
+  EXPECT_DOUBLE_EQ(s.engine().team.balance_share[0], 0.5 + 0.1 * (1.0 / 3.0 - 0.5));
+  EXPECT_DOUBLE_EQ(s.engine().team.balance_share[1], 0.5 + 0.1 * (2.0 / 3.0 - 0.5));
   for (int k = 0; k < 200; ++k) s.update_balance({1.0, 0.5}, {100, 100});
-  EXPECT_NEAR(s.team.balance_share[0], 1.0 / 3.0, 1e-9);
+  EXPECT_NEAR(s.engine().team.balance_share[0], 1.0 / 3.0, 1e-9);
   // with those shares the blocks hold 50 and 100 weight units in equal times: they stay
   for (int k = 0; k < 50; ++k) s.update_balance({1.0, 1.0}, {50, 100});
-  EXPECT_NEAR(s.team.balance_share[0], 1.0 / 3.0, 1e-9);
-  const std::vector<double> before = s.team.balance_share;
+  EXPECT_NEAR(s.engine().team.balance_share[0], 1.0 / 3.0, 1e-9);
+  const std::vector<double> before = s.engine().team.balance_share;
   s.update_balance({1.0, 0.0}, {100, 100});  // no time measured: nothing learnt
   s.update_balance({1.0, 1.0}, {100, 0});    // an empty block: nothing learnt
-  EXPECT_EQ(s.team.balance_share, before);
+  EXPECT_EQ(s.engine().team.balance_share, before);
 }
 
 TEST(GranularBatched, BitwiseTheScalarKernel) {
@@ -1007,10 +1013,10 @@ TEST(GranularBatched, BitwiseTheScalarKernel) {
       const auto a = run(true), b = run(false);
       SCOPED_TRACE(std::string(model) + " threads " + std::to_string(threads));
       expect_same_motion(*a, *b);
-      ASSERT_EQ(a->nb.hist.size(), b->nb.hist.size());
+      ASSERT_EQ(a->engine().nb.hist.size(), b->engine().nb.hist.size());
       std::size_t differ = 0;  // field by field (the padding after flags is not state)
-      for (std::size_t k = 0; k < a->nb.hist.size(); ++k) {
-        const ContactState &x = a->nb.hist[k], &y = b->nb.hist[k];
+      for (std::size_t k = 0; k < a->engine().nb.hist.size(); ++k) {
+        const ContactState &x = a->engine().nb.hist[k], &y = b->engine().nb.hist[k];
         const double fx[] = {
             x.shear_m.x,        x.shear_m.y,        x.shear_m.z,   x.roll_torque_Nm.x,
             x.roll_torque_Nm.y, x.roll_torque_Nm.z, x.u_coh_J,     x.f_coh_prev_N,
@@ -1024,19 +1030,19 @@ TEST(GranularBatched, BitwiseTheScalarKernel) {
         if (std::memcmp(fx, fy, sizeof(fx)) != 0 || x.flags != y.flags) ++differ;
       }
       EXPECT_EQ(differ, 0u);
-      EXPECT_EQ(std::memcmp(&a->dissipated, &b->dissipated, sizeof(Dissipation)), 0);
+      EXPECT_EQ(std::memcmp(&a->dissipated(), &b->dissipated(), sizeof(Dissipation)), 0);
       // the run exercised what the kernel covers: sliding, damping, stiffness change, rolling
       // limit (epsd2), ended contacts (rebuilds with history), cohesion (sjkr, in e_el)
-      EXPECT_GT(a->dissipated.sliding, 0.0);
-      EXPECT_GT(a->dissipated.normal_damping, 0.0);
-      EXPECT_GT(a->dissipated.tangential_damping, 0.0);
-      EXPECT_NE(a->dissipated.stiffness_change, 0.0);
+      EXPECT_GT(a->dissipated().sliding, 0.0);
+      EXPECT_GT(a->dissipated().normal_damping, 0.0);
+      EXPECT_GT(a->dissipated().tangential_damping, 0.0);
+      EXPECT_NE(a->dissipated().stiffness_change, 0.0);
       if (std::string(model).find("epsd2") != std::string::npos) {
-        EXPECT_GT(a->dissipated.rolling, 0.0);
+        EXPECT_GT(a->dissipated().rolling, 0.0);
       }
-      EXPECT_GT(a->rebuilds, 0);
-      EXPECT_GT(a->batched_lanes, 0);  // (the vectorised kernel did run)
-      EXPECT_EQ(b->batched_lanes, 0);
+      EXPECT_GT(a->rebuilds(), 0);
+      EXPECT_GT(a->engine().batched_lanes, 0);  // (the vectorised kernel did run)
+      EXPECT_EQ(b->engine().batched_lanes, 0);
     }
   }
   omp_set_num_threads(nmax);
@@ -1061,19 +1067,20 @@ TEST(GranularCandidates, BitwiseTheFullListFilter) {
         s->init();
         for (int k = 0; k < 1500; ++k) {
           s->step();
-          if (cand && s->nb.cand_tau_m >= 0 && !s->nb.j.empty())
-            least_fraction = std::min(least_fraction, static_cast<double>(s->nb.cand_k.size()) /
-                                                          static_cast<double>(s->nb.j.size()));
+          if (cand && s->engine().nb.cand_tau_m >= 0 && !s->engine().nb.j.empty())
+            least_fraction =
+                std::min(least_fraction, static_cast<double>(s->engine().nb.cand_k.size()) /
+                                             static_cast<double>(s->engine().nb.j.size()));
         }
         return s;
       };
       const auto a = run(true), b = run(false);
       SCOPED_TRACE(std::string(model) + " threads " + std::to_string(threads));
       expect_same_motion(*a, *b);
-      EXPECT_EQ(std::memcmp(&a->dissipated, &b->dissipated, sizeof(Dissipation)), 0);
-      EXPECT_GT(a->rebuilds, 2);
-      EXPECT_GT(a->nb.cand_builds, a->rebuilds);  // retaken between list builds
-      EXPECT_EQ(b->nb.cand_builds, 0);
+      EXPECT_EQ(std::memcmp(&a->dissipated(), &b->dissipated(), sizeof(Dissipation)), 0);
+      EXPECT_GT(a->rebuilds(), 2);
+      EXPECT_GT(a->engine().nb.cand_builds, a->rebuilds());  // retaken between list builds
+      EXPECT_EQ(b->engine().nb.cand_builds, 0);
       EXPECT_LT(least_fraction, 0.8);  // entries were skipped
       EXPECT_GT(a->n_contacts(), 0u);
     }
@@ -1169,7 +1176,7 @@ TEST(GranularDashpot, NormalBucketIsTheExactDiscreteLossPairAndWall) {
     ASSERT_TRUE(touched);
     ASSERT_EQ(s.n_contacts(), 0u);
     const double loss = L.w_cons - (half_step_kinetic(s, +1) - k0);
-    const Dissipation& D = s.dissipated;
+    const Dissipation& D = s.dissipated();
     std::printf(
         "%s, normal damping at gamma_n dt/m* up to %.3f: loss %.12e J, bucket %.12e J "
         "(rel diff %.2e), old count %.6e J (%.4f x the loss)\n",
@@ -1222,7 +1229,7 @@ TEST(GranularDashpot, BucketsAreTheExactDiscreteLossOnAPlaneNormalAndTangential)
     s.add_wall(std::make_unique<PlaneWall>(Vec3{0, 0, 0}, Vec3{0, 0, 1}));
     s.init();  // (evaluation 0 at rest: no damping force yet)
     ASSERT_EQ(s.n_contacts(), 1u);
-    ASSERT_EQ(s.dissipated.total(), 0.0);
+    ASSERT_EQ(s.dissipated().total(), 0.0);
     if (tangential) s.p.v_m_per_s[0] = {vt0, 0, 0};
     const double dt = prm.dt_s, h = 0.5 * dt, I = s.p.I_kg_m2[0];
     const double k0 = half_step_kinetic(s, +1);
@@ -1257,7 +1264,7 @@ TEST(GranularDashpot, BucketsAreTheExactDiscreteLossOnAPlaneNormalAndTangential)
                         lend * cross(s.p.w_rad_s[0] + (h / I) * s.p.t_Nm[0], n);
     ASSERT_LT(norm(vc_end), 1e-11);
     const double loss = L.w_cons - (half_step_kinetic(s, +1) - k0);
-    const Dissipation& D = s.dissipated;
+    const Dissipation& D = s.dissipated();
     const double buckets = D.normal_damping + D.tangential_damping;
     std::printf(
         "plane, %s: gamma dt/m_eff up to %.3f: loss %.12e J, buckets %.12e J (n %.6e t %.6e, rel "
@@ -1296,30 +1303,30 @@ TEST(GranularEnergyTracking, OffGivesBitwiseTheSameTrajectoriesAndSprings) {
       const auto a = run(true), b = run(false);
       SCOPED_TRACE(std::string(model) + " threads " + std::to_string(threads));
       expect_same_motion(*a, *b);
-      ASSERT_EQ(a->nb.hist.size(), b->nb.hist.size());
+      ASSERT_EQ(a->engine().nb.hist.size(), b->engine().nb.hist.size());
       std::size_t differ = 0, active = 0;
-      for (std::size_t k = 0; k < a->nb.hist.size(); ++k) {
-        const ContactState &x = a->nb.hist[k], &y = b->nb.hist[k];
+      for (std::size_t k = 0; k < a->engine().nb.hist.size(); ++k) {
+        const ContactState &x = a->engine().nb.hist[k], &y = b->engine().nb.hist[k];
         const bool on_x = x.flags & ContactState::kActive, on_y = y.flags & ContactState::kActive;
         active += on_x ? 1 : 0;
-        if (on_x != on_y || a->nb.on[k] != b->nb.on[k] ||
+        if (on_x != on_y || a->engine().nb.on[k] != b->engine().nb.on[k] ||
             std::memcmp(&x.shear_m, &y.shear_m, sizeof(Vec3)) != 0 ||
             std::memcmp(&x.roll_torque_Nm, &y.roll_torque_Nm, sizeof(Vec3)) != 0)
           ++differ;
       }
       EXPECT_EQ(differ, 0u);
       EXPECT_GT(active, 20u);  // (the scene has contacts: 46-48 of 125 grains at 1 thread)
-      ASSERT_EQ(a->wall_hist.size(), b->wall_hist.size());
-      for (std::size_t i = 0; i < a->wall_hist.size(); ++i) {
-        ASSERT_EQ(a->wall_hist[i].n, b->wall_hist[i].n);
-        for (int q = 0; q < a->wall_hist[i].n; ++q)
-          EXPECT_EQ(std::memcmp(&a->wall_hist[i].c[q].s.shear_m, &b->wall_hist[i].c[q].s.shear_m,
-                                sizeof(Vec3)),
+      ASSERT_EQ(a->engine().wall_hist.size(), b->engine().wall_hist.size());
+      for (std::size_t i = 0; i < a->engine().wall_hist.size(); ++i) {
+        ASSERT_EQ(a->engine().wall_hist[i].n, b->engine().wall_hist[i].n);
+        for (int q = 0; q < a->engine().wall_hist[i].n; ++q)
+          EXPECT_EQ(std::memcmp(&a->engine().wall_hist[i].c[q].s.shear_m,
+                                &b->engine().wall_hist[i].c[q].s.shear_m, sizeof(Vec3)),
                     0);
       }
-      EXPECT_EQ(a->batched_lanes, b->batched_lanes);
+      EXPECT_EQ(a->engine().batched_lanes, b->engine().batched_lanes);
       if (std::string(model).find("jkr") == std::string::npos) {
-        EXPECT_GT(b->batched_lanes, 0);  // (the untracked vectorised kernel did run)
+        EXPECT_GT(b->engine().batched_lanes, 0);  // (the untracked vectorised kernel did run)
       }
       const Energies ea = a->energies(), eb = b->energies();
       EXPECT_TRUE(ea.exact);
@@ -1356,16 +1363,16 @@ TEST(GranularEnergyTracking, RestartsUntrackedBitwiseRefuseTrackingAndReadFormat
   a->run(300);
   auto b = make(false);
   b->p = Particles{};
-  b->wall_hist.clear();
+  b->mutable_engine().wall_hist.clear();
   b->load(dir / "u.bin");
-  EXPECT_FALSE(b->energy_exact);
+  EXPECT_FALSE(b->energy_exact());
   b->init();
   b->run(300);
   expect_same_motion(*a, *b);
   EXPECT_GT(a->n_contacts(), 10u);  // (18 of 64 grains)
   auto c = make(true);
   c->p = Particles{};
-  c->wall_hist.clear();
+  c->mutable_engine().wall_hist.clear();
   try {
     c->load(dir / "u.bin");
     ADD_FAILURE() << "an untracked restart continued with the bookkeeping";
@@ -1391,9 +1398,9 @@ TEST(GranularEnergyTracking, RestartsUntrackedBitwiseRefuseTrackingAndReadFormat
   auto restore = [&](const char* f) {
     auto s = make(true);
     s->p = Particles{};
-    s->wall_hist.clear();
+    s->mutable_engine().wall_hist.clear();
     s->load(dir / f);
-    EXPECT_TRUE(s->energy_exact);
+    EXPECT_TRUE(s->energy_exact());
     s->init();
     s->run(300);
     return s;
@@ -1402,7 +1409,7 @@ TEST(GranularEnergyTracking, RestartsUntrackedBitwiseRefuseTrackingAndReadFormat
   t->run(300);
   expect_same_motion(*r3, *r4);
   expect_same_motion(*t, *r4);
-  EXPECT_EQ(std::memcmp(&r3->dissipated, &t->dissipated, sizeof(Dissipation)), 0);
+  EXPECT_EQ(std::memcmp(&r3->dissipated(), &t->dissipated(), sizeof(Dissipation)), 0);
 }
 
 // The case key: granular.energy_tracking = false runs without the energy entries in
@@ -1442,4 +1449,34 @@ TEST(GranularEnergyTracking, ProtocolsRefuseTheKeyInsteadOfIgnoringIt) {
     EXPECT_NE(c.err.find("granular.energy_tracking"), std::string::npos) << c.err;
     EXPECT_NE(c.err.find(kind), std::string::npos) << c.err;
   }
+}
+
+// A body-force module (System::BodyForce, the interface of a force beside the contacts, such as
+// a gas phase) reads the grains by slot and adds one force per slot to gravity: gravity g plus a
+// body force m g by slot gives bitwise the trajectories of gravity 2 g (m (2 g) = m g + m g
+// exactly), through contacts, walls and the list builds that re-sort the slots (the masses
+// differ by slot, so a stale slot order would show); a module that resizes its array is refused.
+TEST(GranularBodyForce, GravityAsABodyForceIsBitwiseGravity) {
+  const Material m = glass(630e6, 0.3, 0.5, 0.05);
+  const Vec3 g{0.0, 0.0, -9.81};
+  auto a = box(5, m, 22.5e-6, "hertz/mindlin/epsd2/none", 2.0 * g, 5, 0.3);
+  auto b = box(5, m, 22.5e-6, "hertz/mindlin/epsd2/none", g, 5, 0.3);
+  std::int64_t calls = 0;
+  b->set_body_force([&](const System& s, std::vector<Vec3>& f) {
+    ++calls;
+    for (std::size_t i = 0; i < s.p.size(); ++i) f[i] = s.p.m_kg[i] * g;
+  });
+  a->init();
+  b->init();
+  a->run(1500);
+  b->run(1500);
+  EXPECT_GT(b->rebuilds(), 1);
+  EXPECT_GE(calls, 1500);
+  EXPECT_TRUE(same_bits(a->p.x_m, b->p.x_m));
+  EXPECT_TRUE(same_bits(a->p.v_m_per_s, b->p.v_m_per_s));
+  EXPECT_TRUE(same_bits(a->p.w_rad_s, b->p.w_rad_s));
+  EXPECT_GT(a->n_contacts(), 0u);
+
+  b->set_body_force([](const System&, std::vector<Vec3>& f) { f.pop_back(); });
+  EXPECT_THROW(b->step(), std::logic_error);
 }

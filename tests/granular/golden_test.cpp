@@ -105,7 +105,7 @@ Hashes hash_state(const System& s) {
     mix_in(v->data(), v->size() * sizeof(Vec3));
   Hashes out;
   out.traj = h;
-  mix_in(&s.dissipated, sizeof(s.dissipated));
+  mix_in(&s.dissipated(), sizeof(s.dissipated()));
   out.state = h;
   return out;
 }
@@ -155,24 +155,24 @@ TEST(GranularGolden, BenchSceneHashesAtOneAndTwoThreads) {
       s->init();
       ASSERT_GE(s->p.size(), System::kMinParallel);
       s->run(kSteps);
-      EXPECT_EQ(s->threads, threads);
-      EXPECT_EQ(s->team.n_blocks, threads);
+      EXPECT_EQ(s->threads(), threads);
+      EXPECT_EQ(s->engine().team.n_blocks, threads);
       // the run exercised what the hashes are to guard
-      EXPECT_GT(s->rebuilds, 0);
+      EXPECT_GT(s->rebuilds(), 0);
       EXPECT_GT(s->n_contacts(), s->p.size() / 4);
       std::size_t wall_grains = 0;
-      for (std::uint8_t w : s->wall_on) wall_grains += w;
+      for (std::uint8_t w : s->engine().wall_on) wall_grains += w;
       EXPECT_GT(wall_grains, 10u);
       if (g.opt.batched_pairs && g.opt.model.find("/jkr") == std::string::npos) {
-        EXPECT_GT(s->batched_lanes, 0);
+        EXPECT_GT(s->engine().batched_lanes, 0);
       } else {
-        EXPECT_EQ(s->batched_lanes, 0);
+        EXPECT_EQ(s->engine().batched_lanes, 0);
       }
       const Hashes h = hash_state(*s);
       std::printf(
           "%s, %d threads: N=%zu rebuilds=%ld contacts=%zu traj=0x%016llxull "
           "state=0x%016llxull\n",
-          g.label, threads, s->p.size(), static_cast<long>(s->rebuilds), s->n_contacts(),
+          g.label, threads, s->p.size(), static_cast<long>(s->rebuilds()), s->n_contacts(),
           static_cast<unsigned long long>(h.traj), static_cast<unsigned long long>(h.state));
       EXPECT_EQ(h.traj, g.traj);
       EXPECT_EQ(h.state, g.state);
