@@ -4,7 +4,8 @@ target_link_libraries(focusjet_modules PUBLIC focusjet_common focusjet_granular 
 target_include_directories(focusjet_modules SYSTEM PUBLIC ${EIGEN3_INCLUDE_DIR} ${GSL_INCLUDE_DIRS})
 target_link_libraries(focusjet_modules PUBLIC GSL::gsl SuiteSparse::CHOLMOD)
 # Sub-module libraries, linked when they exist.
-foreach(lib focusjet_cavitation focusjet_jet focusjet_granular_mesh focusjet_granular_protocol)
+foreach(lib focusjet_cavitation focusjet_jet focusjet_granular_mesh focusjet_granular_protocol
+            focusjet_granular_gas)
   if(TARGET ${lib})
     target_link_libraries(focusjet_modules PUBLIC ${lib})
   endif()

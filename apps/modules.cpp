@@ -13,6 +13,10 @@
 #include "granular/protocol/module.hpp"
 #define FJ_HAVE_GRANULAR_JET 1
 #endif
+#if __has_include("granular/gas/module.hpp")
+#include "granular/gas/module.hpp"
+#define FJ_HAVE_GRANULAR_GAS 1
+#endif
 #if __has_include("liquid/jet/module.hpp")
 #include "liquid/jet/module.hpp"
 #define FJ_HAVE_JET 1
@@ -52,6 +56,9 @@ Registry& registry() {
     granular::register_module(r);
 #ifdef FJ_HAVE_GRANULAR_JET
     granular::protocol::register_module(r);
+#endif
+#ifdef FJ_HAVE_GRANULAR_GAS
+    granular::gas::register_module(r);
 #endif
     add_memory_estimates(r);
     return r;

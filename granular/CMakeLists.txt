@@ -5,6 +5,10 @@ target_link_libraries(focusjet_granular PUBLIC focusjet_common OpenMP::OpenMP_CX
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/mesh/CMakeLists.txt)
   add_subdirectory(mesh)
 endif()
+# The pore gas of the bed (granular/gas/) builds on the DEM core.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/gas/CMakeLists.txt)
+  add_subdirectory(gas)
+endif()
 # The granular jet protocol builds on the DEM core (and the mesh walls when present).
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/protocol/CMakeLists.txt)
   add_subdirectory(protocol)

@@ -14,3 +14,12 @@ endif()
 # Golden trajectory hashes of a small bench scene (recorded constants, 1 and 2 threads).
 focusjet_add_gtest(NAME granular_golden_tests SOURCES golden_test.cpp LABELS regression
                    TIMEOUT 120)
+# Pore gas (granular/gas/): kernel, drag law, action and reaction, mass balance, Ergun (unit);
+# Terzaghi consolidation with the grid and step orders, the case through the binary (verification).
+focusjet_add_gtest(NAME granular_gas_exchange_tests SOURCES gas_exchange_test.cpp LABELS unit
+                   TIMEOUT 60)
+focusjet_add_gtest(NAME granular_gas_terzaghi_tests SOURCES gas_terzaghi_test.cpp
+                   LABELS verification TIMEOUT 120)
+if(TARGET focusjet)
+  add_dependencies(granular_gas_terzaghi_tests focusjet)
+endif()
