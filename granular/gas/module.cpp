@@ -37,6 +37,16 @@ void gas_keys(Schema& s) {
   s.real("granular.gas_picard_tol", 1e-9, Range::positive(),
          "gas step: Picard iterations stop when the pressure changes by less than this "
          "fraction of p0 [-]");
+  s.string("granular.gas", "none", {"none", "darcy"},
+           "interstitial gas of the bed: none (dry DEM, the vacuum case) or darcy (isothermal "
+           "ideal gas, Darcy flow in the pores, coupled from the meniscus stage on; docs/gas.md)");
+  s.integer("granular.gas_coupling_steps", 100, Range::closed(1, 1e9),
+            "DEM steps per gas step (the coupling interval) [-]");
+  s.real("granular.gas_grid_height_m", 0.0, Range::nonnegative(),
+         "height of the gas grid above the tube bottom [m]; 0 = twice the tube length (the "
+         "tube and the space above it)");
+  s.real("granular.gas_porosity_floor", 0.2, Range::open(0.0, 1.0),
+         "a deposited porosity below this is raised to it and counted [-]");
   s.real("granular.gas_terzaghi_bed_height_m", 0.05, Range::positive(),
          "granular.gas_terzaghi: height L of the fixed bed [m]");
   s.real("granular.gas_terzaghi_porosity", 0.45, Range::open(0.0, 1.0),
@@ -161,6 +171,42 @@ void run_terzaghi_case(RunContext& ctx) {
 }
 
 }  // namespace
+
+bool gas_enabled(const Case& c) {
+  return c.str("granular.gas") == "darcy";
+}
+
+void validate_coupling(const Case& c, double tube_radius_m, double tube_length_m) {
+  const double h = c.real("granular.gas_grid_height_m");
+  if (h > 0 && h < tube_length_m)
+    throw c.error("granular.gas_grid_height_m",
+                  "the gas grid (" + num(h) + " m) does not cover the tube (length " +
+                      num(tube_length_m) +
+                      " m); allowed: 0 (twice the tube) or >= " + num(tube_length_m) + " m");
+  check_cell_size(c, "granular.gas_cells_radial", tube_radius_m,
+                  c.integer("granular.gas_cells_radial"));
+  check_cell_size(c, "granular.gas_cells_axial", h > 0 ? h : 2 * tube_length_m,
+                  c.integer("granular.gas_cells_axial"));
+}
+
+CouplingParams coupling_params(const Case& c, double tube_radius_m, double tube_length_m) {
+  CouplingParams p;
+  const double h = c.real("granular.gas_grid_height_m");
+  p.grid = AxiGrid(static_cast<int>(c.integer("granular.gas_cells_radial")),
+                   static_cast<int>(c.integer("granular.gas_cells_axial")), tube_radius_m, 0.0,
+                   h > 0 ? h : 2 * tube_length_m);
+  p.exchange.grain_diameter_m = c.real("granular.particle_diameter_m");
+  p.exchange.gas.viscosity_Pa_s = c.real("granular.gas_viscosity_Pa_s");
+  p.exchange.gas.ambient_pressure_Pa = c.real("granular.gas_ambient_pressure_Pa");
+  p.exchange.gas.density_kg_per_m3 = c.real("granular.gas_density_kg_per_m3");
+  p.exchange.min_porosity = c.real("granular.gas_porosity_floor");
+  p.pressure.viscosity_Pa_s = p.exchange.gas.viscosity_Pa_s;
+  p.pressure.top_pressure_Pa = p.exchange.gas.ambient_pressure_Pa;
+  p.pressure.max_picard = static_cast<int>(c.integer("granular.gas_max_picard"));
+  p.pressure.picard_tol = c.real("granular.gas_picard_tol");
+  p.interval_steps = static_cast<int>(c.integer("granular.gas_coupling_steps"));
+  return p;
+}
 
 void register_module(Registry& r) {
   gas_keys(r.schema());

@@ -51,7 +51,8 @@ class PorePressure {
   /// Sets a uniform pressure (the initial state) [Pa].
   void fill(double p_Pa);
   /// The state of the last step: porosity eps (in (0, 1]) and permeability k [m^2] per cell, and
-  /// the solid velocity (u_r, u_z) per cell [m/s] (set before the first step as well).
+  /// the velocity (u_r, u_z) [m/s] the gas is carried at without a pressure gradient, per cell
+  /// (the solid velocity where the grains' drag dominates; chi u_s in exchange.hpp).
   std::vector<double>& porosity() { return eps_; }
   std::vector<double>& permeability_m2() { return k_; }
   std::vector<double>& solid_velocity_r() { return ur_; }

@@ -6,3 +6,7 @@ target_link_libraries(focusjet_granular_protocol PUBLIC focusjet_granular)
 if(TARGET focusjet_granular_mesh)
   target_link_libraries(focusjet_granular_protocol PUBLIC focusjet_granular_mesh)
 endif()
+# The pore gas (granular.gas = "darcy") enters the protocol's steps from the meniscus stage on.
+if(TARGET focusjet_granular_gas)
+  target_link_libraries(focusjet_granular_protocol PUBLIC focusjet_granular_gas)
+endif()

@@ -276,6 +276,9 @@ const System& JetProtocol::system() const {
 JetResults JetProtocol::run() {
   Impl& M = *m_;
   M.on_stage = on_stage;
+  M.step_hook = step_hook;
+  const auto& names = stage_names();
+  M.hook_from = std::find(names.begin(), names.end(), step_hook_from) - names.begin() + 1;
   M.start();
   M.stage("settle", &Impl::settle);
   M.stage("meniscus", &Impl::meniscus);

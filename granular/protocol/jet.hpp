@@ -247,6 +247,10 @@ class JetProtocol {
   ~JetProtocol();
   JetResults run();
   std::function<void(const std::string& stage, const System&)> on_stage;
+  /// `step_hook` (optional) is called after every step of the stages from step_hook_from on (the
+  /// pore gas: granular/gas/coupling.hpp).
+  std::function<void(System&)> step_hook;
+  std::string step_hook_from = "meniscus";
   /// The system as the last stage left it.
   const System& system() const;
   /// The stage names in order.

@@ -285,6 +285,7 @@ StageRecord JetProtocol::Impl::impact() {
     smp.at(k, n_imp);
     if (k == n_imp) break;
     S.step();
+    after_step(S);
     if (prog) prog->update(k + 1, static_cast<double>(k + 1) * S.prm.dt_s);
   }
   if (prog) prog->finish(n_imp, t_meas);

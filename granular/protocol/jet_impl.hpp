@@ -45,6 +45,12 @@ struct JetProtocol::Impl {
   double R_T = 0, r = 0, Rc = 0;
   std::unique_ptr<System> sys;
   std::function<void(const std::string& stage, const System&)> on_stage;
+  std::function<void(System&)> step_hook;     ///< JetProtocol::step_hook
+  std::ptrdiff_t hook_from = 0, running = 0;  ///< its first stage and the running one (1-based)
+  /// After every step of a stage: the step hook, from its first stage on.
+  void after_step(System& s) {
+    if (step_hook && running >= hook_from) step_hook(s);
+  }
   /// the tube wall of the present system (its rim moves when the settle stage ends)
   OpenTubeWall* tube_wall = nullptr;
   /// while a fill settles, the tube extends upward without a rim (a sleeve holding a lattice

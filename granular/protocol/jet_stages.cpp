@@ -66,6 +66,7 @@ void JetProtocol::Impl::stage(const std::string& name, Stage body) {
   const auto& names = stage_names();
   const auto k = std::find(names.begin(), names.end(), name) - names.begin() + 1;
   if (stages_done >= k) return;  // done before the checkpoint this run started from
+  running = k;
   records.push_back((this->*body)());
   ++stages_done;
   checkpoint(*sys, records.back());  // its sidecar holds every record, this stage's too
@@ -447,6 +448,7 @@ StageRecord JetProtocol::Impl::run_steps(System& s, const std::string& name, dou
       break;
     }
     s.step();
+    after_step(s);
     if (prog) prog->update(k + 1, static_cast<double>(k + 1) * s.prm.dt_s);
   }
   if (prog) prog->finish(k, static_cast<double>(k) * s.prm.dt_s);

@@ -14,6 +14,7 @@
 #include <sstream>
 
 #include "common/scene.hpp"
+#include "granular/gas/module.hpp"
 #include "granular/protocol/jet.hpp"
 #include "granular/protocol/repose.hpp"
 #include "granular/protocol/util.hpp"
@@ -95,6 +96,14 @@ void validate(const Case& c) {
                              " m (granular_jet.tube_length_m): raise it to > " + fmt(h) +
                              " m or use fewer grains");
   }
+  if (gas::gas_enabled(c)) {
+    if (c.str("granular_jet.frame") != "tube")
+      throw c.error("granular_jet.frame",
+                    "granular.gas = \"darcy\" needs the tube frame (the gas grid is fixed to the "
+                    "tube); allowed: tube");
+    gas::validate_coupling(c, 0.5 * c.real("granular_jet.tube_diameter_m"),
+                           c.real("granular_jet.tube_length_m"));
+  }
 }
 
 std::vector<PhysicsItem> physics(const Case& c) {
@@ -115,7 +124,9 @@ std::vector<PhysicsItem> physics(const Case& c) {
        flat ? "flat surface: the cap is skipped" : "hemispherical cap of the tube's radius"},
       {"impulsive stop in the " + c.str("granular_jet.frame") + " frame", true,
        "U0 = sqrt(2 g H) + V'; gravity acts after the stop"},
-      {"tube rebound, air, interstitial fluid", false, "rigid tube stopped instantly"},
+      {"interstitial gas (isothermal ideal gas, Darcy, from the meniscus stage on)",
+       gas::gas_enabled(c), "granular.gas = none: the dry DEM (the vacuum case)"},
+      {"tube rebound, interstitial liquid", false, "rigid tube stopped instantly"},
   };
 }
 
@@ -270,8 +281,16 @@ void run(RunContext& ctx) {
       ", U0 = " + std::to_string(cfg.U0_m_per_s) + " m/s, model hertz/mindlin/" + cfg.rolling +
       "/" + cfg.cohesion);
   JetProtocol proto(cfg, ctx.outdir, &ctx.log, &ctx.timers);
+  std::unique_ptr<gas::GasCoupling> pore_gas;
+  if (gas::gas_enabled(c)) {
+    pore_gas = std::make_unique<gas::GasCoupling>(
+        gas::coupling_params(c, 0.5 * cfg.tube_diameter_m, cfg.tube_length_m));
+    proto.step_hook = [&pore_gas](System& s) { pore_gas->after_step(s); };
+    proto.step_hook_from = "meniscus";
+  }
   const JetResults r = proto.run();
   put_summary(ctx, cfg, r);
+  if (pore_gas) pore_gas->summarize(ctx.summary);
   write_curves(ctx, cfg, r);
   const double U0 = cfg.U0_m_per_s;
   ctx.log.info("V_jet/U0 = " + fmt(r.vjet_matched_m_per_s / U0) +

@@ -23,3 +23,9 @@ focusjet_add_gtest(NAME granular_gas_terzaghi_tests SOURCES gas_terzaghi_test.cp
 if(TARGET focusjet)
   add_dependencies(granular_gas_terzaghi_tests focusjet)
 endif()
+# Pore gas coupled to the DEM: a falling grain's terminal velocity; granular.jet with the gas.
+focusjet_add_gtest(NAME granular_gas_coupling_tests SOURCES gas_coupling_test.cpp
+                   LABELS verification TIMEOUT 600)
+if(TARGET focusjet)
+  add_dependencies(granular_gas_coupling_tests focusjet)
+endif()

@@ -190,9 +190,8 @@ TEST(GasDrag, TerminalVelocityOfASingleGrain) {
   }
 }
 
-// The gas force on the grains is minus what the cells receive, cell by cell and in total, to
-// roundoff; in packed cells it is 1 / (1 - eps) of the pressure force (set I: drag + -V grad p),
-// so the grains of a bed get -grad p per unit bed volume.
+// The gas force on the grains is minus what the cells receive, in total, to roundoff (moving
+// grains, a random pressure field).
 TEST(GasExchange, ActionEqualsMinusReaction) {
   const double R = 1e-3, H = 4e-3;
   const AxiGrid g(4, 10, R, 0, H);
@@ -200,16 +199,18 @@ TEST(GasExchange, ActionEqualsMinusReaction) {
   const Cloud c = random_cloud(R, H, 4000, 5);
   ExchangeParams prm;
   PorePressure gas(g, PorePressureParams{});
-  std::vector<double> eps, ur, uz, slip(g.cells(), 0.0), kk, fac;
+  std::vector<double> eps, ur, uz, slip(g.cells(), 0.0), kk;
   deposit_grains(k, c.view(), prm, eps, ur, uz);
   std::mt19937_64 rng(9);
   std::uniform_real_distribution<double> u(-50, 50);
   for (auto& p : gas.pressure_Pa()) p = 101325 + u(rng);
   gas.porosity() = eps;
-  cell_permeability(prm, eps, slip, gas.pressure_Pa(), kk, fac);
+  CellCoefficients cc;
+  cell_coefficients(prm, g, eps, slip, gas.pressure_Pa(), cc, kk);
   gas.permeability_m2() = kk;
+  cell_gas_velocity(gas, ur, uz, cc, slip);
   std::vector<double> f, cfr, cfz;
-  grain_gas_forces(k, c.view(), gas, fac, f, cfr, cfz);
+  grain_gas_forces(k, c.view(), gas, cc, prm, f, cfr, cfz);
   double fr = 0, fz = 0, scale = 0, rr = 0, rz = 0;
   for (std::size_t i = 0; i < c.r.size(); ++i) {
     const double rad = std::hypot(c.x[3 * i], c.x[3 * i + 1]);
@@ -221,23 +222,86 @@ TEST(GasExchange, ActionEqualsMinusReaction) {
     rr += cfr[q];
     rz += cfz[q];
   }
+  EXPECT_GT(scale, 0);
   EXPECT_LT(std::abs(fr + rr), 1e-13 * scale);
   EXPECT_LT(std::abs(fz + rz), 1e-13 * scale);
-  int packed = 0;
-  for (std::size_t q = 0; q < eps.size(); ++q)
-    if (eps[q] < 0.8) {
-      EXPECT_NEAR(fac[q] * (1 - eps[q]), 1, 1e-12) << q;
-      ++packed;
-    }
-  EXPECT_GT(packed, static_cast<int>(eps.size()) / 2);
-  // each cell: its reaction is grad p times its kernel volume (sum of W V_p = (1 - eps) V_k)
-  std::vector<double> gr, gz;
+}
+
+// Grains at rest in a packed bed under a pressure gradient: each feels -V_p grad p / (1 - eps)
+// (set I: the pressure force plus the drag of the Darcy slip), to O(beta_f / beta); a lone grain
+// moving through still gas feels the isolated sphere's drag, to the share chi of the cell's gas
+// it entrains.
+TEST(GasExchange, PackedBedForceAndLoneGrainDrag) {
+  const double R = 1e-3, H = 4e-3;
+  const AxiGrid g(4, 10, R, 0, H);
+  const CicKernel k(g);
+  const double phi = 0.55;
+  const Cloud c = uniform_cloud(R, H, phi, 120, 200);  // (at rest)
+  ExchangeParams prm;
+  prm.gas.density_kg_per_m3 = 1e-9;  // creeping flow: the drag does not depend on the slip
+  PorePressure gas(g, PorePressureParams{});
+  std::vector<double> eps, ur, uz, slip(g.cells(), 0.0), kk;
+  deposit_grains(k, c.view(), prm, eps, ur, uz);
+  for (int j = 0; j < g.nz; ++j)
+    for (int i = 0; i < g.nr; ++i)
+      gas.pressure_Pa()[g.index(i, j)] = 101325 + 2e4 * (H - g.z_centre(j));  // 20 kPa/m
+  gas.porosity() = eps;
+  CellCoefficients cc;
+  cell_coefficients(prm, g, eps, slip, gas.pressure_Pa(), cc, kk);
+  gas.permeability_m2() = kk;
+  cell_gas_velocity(gas, ur, uz, cc, slip);
+  std::vector<double> f, cfr, cfz, gr, gz;
+  grain_gas_forces(k, c.view(), gas, cc, prm, f, cfr, cfz);
   gas.gradient(gr, gz);
-  for (std::size_t q = 0; q < eps.size(); ++q)
-    if (eps[q] < 0.8) {
-      EXPECT_NEAR(cfz[q], gz[q] * k.kernel_volume()[q],
-                  1e-10 * std::abs(gz[q]) * k.kernel_volume()[q]);
-    }
+  const double bf = free_gas_resistance(g, prm.gas.viscosity_Pa_s), mu = prm.gas.viscosity_Pa_s;
+  int packed = 0;
+  for (std::size_t q = 0; q < eps.size(); ++q) {
+    if (eps[q] > 0.8) continue;
+    ++packed;
+    const double factor = 1 + cc.drag[q] * kk[q] / (mu * eps[q]);  // f / (-V_p grad p)
+    EXPECT_NEAR(factor * (1 - eps[q]), 1, bf / cc.beta[q]) << q;
+    EXPECT_LT(bf / cc.beta[q], 0.02);
+  }
+  EXPECT_EQ(packed, static_cast<int>(eps.size()));
+  // each grain: -V_p grad p / (1 - eps) at its place (the porosity is uniform to 2e-4)
+  double worst = 0;
+  for (std::size_t i = 0; i < c.r.size(); ++i) {
+    const Stencil s = k.weights(std::hypot(c.x[3 * i], c.x[3 * i + 1]), c.x[3 * i + 2]);
+    const double ref =
+        -4.0 / 3.0 * kPi * c.r[i] * c.r[i] * c.r[i] * CicKernel::interpolate(s, gz) / phi;
+    worst = std::max(worst, std::abs(f[3 * i + 2] / ref - 1));
+    EXPECT_LT(std::abs(f[3 * i] + f[3 * i + 1]), 1e-12 * std::abs(ref));
+  }
+  EXPECT_LT(worst, bf / cc.beta[0] + 1e-3);
+  // a lone 45 um grain at 0.37 m/s (axially and azimuthally) through still air
+  prm.gas.density_kg_per_m3 = 1.204;
+  const AxiGrid g2(2, 8, 1e-3, 0, 4e-3);
+  const CicKernel k2(g2);
+  PorePressure gas2(g2, PorePressureParams{});
+  const double x[3] = {0.3e-3, 0.2e-3, 1.9e-3}, v[3] = {-0.2 * 0.3 / 0.5, 0.3 * 0.3 / 0.5, -0.3};
+  const double r = 22.5e-6;
+  GrainView one;
+  one.x = x;
+  one.v = v;
+  one.r = &r;
+  one.n = 1;
+  std::vector<double> slip2(g2.cells(), 0.0), k2m;
+  deposit_grains(k2, one, prm, gas2.porosity(), ur, uz);
+  CellCoefficients c2;
+  cell_coefficients(prm, g2, gas2.porosity(), slip2, gas2.pressure_Pa(), c2, k2m);
+  gas2.permeability_m2() = k2m;
+  cell_gas_velocity(gas2, ur, uz, c2, slip2);
+  grain_gas_forces(k2, one, gas2, c2, prm, f, cfr, cfz);
+  const double speed = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+  const double sphere = grain_drag_coefficient(1.0, 45e-6, 1.204, mu, speed) * speed;
+  double chi_max = 0;
+  for (double ch : c2.chi) chi_max = std::max(chi_max, ch);
+  EXPECT_GT(chi_max, 0);
+  // (chi ~ phi 3/2 f (h / d)^2 = 0.026 for one grain alone in a cell, phi = V_p / V_cell)
+  EXPECT_LT(chi_max, 0.03);
+  const double fmag = std::sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]);
+  EXPECT_NEAR(fmag / sphere, 1, chi_max + 1e-6);
+  for (int a = 0; a < 3; ++a) EXPECT_LT(f[a] * v[a], 0);  // opposite to the motion
 }
 
 // With grains moving (and the porosity changing) the gas content changes only by the flux
@@ -250,7 +314,7 @@ TEST(GasPorePressure, MassBalanceWithMovingGrains) {
   for (auto& e : gas.porosity()) e = 0.4 + 0.5 * u(rng);
   for (auto& p : gas.pressure_Pa()) p = 101325 * (1 + 1e-3 * u(rng));
   ExchangeParams prm;
-  std::vector<double> slip(g.cells(), 0.0), kk, fac;
+  std::vector<double> slip(g.cells(), 0.0), kk;
   double worst = 0;
   for (int s = 0; s < 50; ++s) {
     const std::vector<double> eps_old = gas.porosity();
@@ -264,7 +328,8 @@ TEST(GasPorePressure, MassBalanceWithMovingGrains) {
     for (auto& e : gas.porosity()) e = std::clamp(e + 0.02 * (u(rng) - 0.5), 0.35, 0.95);
     for (auto& v : gas.solid_velocity_r()) v = 0.5 * (u(rng) - 0.5);
     for (auto& v : gas.solid_velocity_z()) v = 0.5 * (u(rng) - 0.5);
-    cell_permeability(prm, gas.porosity(), slip, gas.pressure_Pa(), kk, fac);
+    CellCoefficients cc;
+    cell_coefficients(prm, g, gas.porosity(), slip, gas.pressure_Pa(), cc, kk);
     gas.permeability_m2() = kk;
     gas.step(1e-6, eps_old);
     EXPECT_LT(gas.last_cfl(), 1);
@@ -284,19 +349,23 @@ TEST(GasPorePressure, ErgunPressureDropAndMinimumFluidisation) {
   prm.grain_diameter_m = d;
   const double mu = prm.gas.viscosity_Pa_s, rho0 = prm.gas.density_kg_per_m3,
                p0 = prm.gas.ambient_pressure_Pa;
+  double resist = 0;           // beta_f / beta: the free gas's share of the resistance
   auto drop = [&](double u) {  // the solver's steady p_bottom - p_top
-    const AxiGrid g(1, 40, 1e-3, 0, L);
+    const AxiGrid g(1, 10, 5e-3, 0, L);
     PorePressureParams pp;
     pp.bottom_inflow_m_per_s = u;
     PorePressure gas(g, pp);
     std::fill(gas.porosity().begin(), gas.porosity().end(), eps);
-    std::vector<double> slip(g.cells(), 0.0), kk, fac;
+    const std::vector<double> us(g.cells(), 0.0);
+    std::vector<double> slip(g.cells(), 0.0), kk;
+    CellCoefficients cc;
     for (int s = 0; s < 60; ++s) {
-      cell_permeability(prm, gas.porosity(), slip, gas.pressure_Pa(), kk, fac);
+      cell_coefficients(prm, g, gas.porosity(), slip, gas.pressure_Pa(), cc, kk);
       gas.permeability_m2() = kk;
       gas.step(10.0, gas.porosity());
-      cell_slip(gas, slip);
+      cell_gas_velocity(gas, us, us, cc, slip);
     }
+    resist = free_gas_resistance(g, mu) / cc.beta[0];
     const double pb = 1.5 * gas.pressure_Pa()[0] - 0.5 * gas.pressure_Pa()[1];  // at z = 0
     return pb - p0;
   };
@@ -308,7 +377,9 @@ TEST(GasPorePressure, ErgunPressureDropAndMinimumFluidisation) {
   for (double u : {1e-3, 5e-3, 2e-2, 0.3}) {  // (at 0.3 m/s the inertial term is 3 %)
     const double dp = drop(u), ref = ergun(u);
     std::printf("u = %.3g m/s: drop %.6g Pa, Ergun %.6g Pa\n", u, dp, ref);
-    EXPECT_NEAR(dp / ref, 1, 2e-3) << u;
+    // (within the switch's admixture, 4e-4 at eps = 0.42, and the free gas's share)
+    EXPECT_NEAR(dp / ref, 1, 1e-3 + resist) << u;
+    EXPECT_LT(resist, 1e-3);
   }
   const double weight = (1 - eps) * (rho_p - rho0) * gacc * L;  // per unit area [Pa]
   double a = 0, b = 0.1, ea = 0, eb = 0.1;
@@ -318,5 +389,5 @@ TEST(GasPorePressure, ErgunPressureDropAndMinimumFluidisation) {
     (ergun(me) > weight ? eb : ea) = me;
   }
   std::printf("u_mf: solver %.6g m/s, Ergun %.6g m/s\n", 0.5 * (a + b), 0.5 * (ea + eb));
-  EXPECT_NEAR((a + b) / (ea + eb), 1, 2e-3);
+  EXPECT_NEAR((a + b) / (ea + eb), 1, 1e-3 + resist);
 }

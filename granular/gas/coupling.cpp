@@ -1,0 +1,143 @@
+// focusjet granular gas: the pore gas coupled to a DEM system (see coupling.hpp).
+#include "granular/gas/coupling.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "common/error.hpp"
+#include "granular/system.hpp"
+
+namespace fj::granular::gas {
+
+GasCoupling::GasCoupling(CouplingParams prm)
+    : prm_(prm), kernel_(prm.grid), gas_(prm.grid, prm.pressure) {
+  slip_.assign(prm.grid.cells(), 0.0);
+  p_max_ = p_min_ = prm.pressure.top_pressure_Pa;
+}
+
+void GasCoupling::read_grains(const System& s) {
+  const std::size_t n = s.p.size();
+  x_.resize(3 * n);
+  v_.resize(3 * n);
+  r_.resize(n);
+  m_.resize(n);
+  skip_.assign(n, 0);
+  std::int64_t outside = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec3 &x = s.p.x_m[i], &v = s.p.v_m_per_s[i];
+    x_[3 * i] = x.x;
+    x_[3 * i + 1] = x.y;
+    x_[3 * i + 2] = x.z;
+    v_[3 * i] = v.x;
+    v_[3 * i + 1] = v.y;
+    v_[3 * i + 2] = v.z;
+    r_[i] = s.p.r_m[i];
+    m_[i] = s.p.m_kg[i];
+    const double rc = std::hypot(x.x - prm_.axis_x_m, x.y - prm_.axis_y_m);
+    if (s.p.lost[i]) {
+      skip_[i] = 1;
+    } else if (!prm_.grid.covers(rc, x.z)) {
+      skip_[i] = 1;
+      ++outside;
+    }
+  }
+  outside_max_ = std::max(outside_max_, outside);
+  view_.x = x_.data();
+  view_.v = v_.data();
+  view_.r = r_.data();
+  view_.skip = skip_.data();
+  view_.n = n;
+  view_.axis_x_m = prm_.axis_x_m;
+  view_.axis_y_m = prm_.axis_y_m;
+}
+
+void GasCoupling::interpolate_forces() {
+  grain_gas_forces(kernel_, view_, gas_, cc_, prm_.exchange, f_, cell_fr_, cell_fz_);
+}
+
+void GasCoupling::exchange(const System& s, double dt_gas_s) {
+  read_grains(s);
+  eps_old_ = gas_.porosity();
+  const int floored = deposit_grains(kernel_, view_, prm_.exchange, gas_.porosity(), us_r_, us_z_);
+  floored_max_ = std::max<std::int64_t>(floored_max_, floored);
+  if (!started_) eps_old_ = gas_.porosity();  // (the gas starts at rest in the bed it finds)
+  cell_coefficients(prm_.exchange, prm_.grid, gas_.porosity(), slip_, gas_.pressure_Pa(), cc_,
+                    gas_.permeability_m2());
+  for (std::size_t c = 0; c < us_r_.size(); ++c) {  // the gas is carried at chi u_s
+    gas_.solid_velocity_r()[c] = cc_.chi[c] * us_r_[c];
+    gas_.solid_velocity_z()[c] = cc_.chi[c] * us_z_[c];
+  }
+  if (started_ && dt_gas_s > 0) {
+    solves_ += gas_.step(dt_gas_s, eps_old_);
+    cfl_max_ = std::max(cfl_max_, gas_.last_cfl());
+    if (gas_.last_cfl() > 1)
+      throw RunRefused("gas: the grains cross " + std::to_string(gas_.last_cfl()) +
+                       " cells in one gas step (CFL > 1 at t = " + std::to_string(s.t_s) +
+                       " s); lower granular.gas_coupling_steps");
+    for (double p : gas_.pressure_Pa()) {
+      p_max_ = std::max(p_max_, p);
+      p_min_ = std::min(p_min_, p);
+    }
+  }
+  cell_gas_velocity(gas_, us_r_, us_z_, cc_, slip_);
+  interpolate_forces();
+  ++exchanges_;
+  started_ = true;
+}
+
+void GasCoupling::after_step(System& s) {
+  ScopedTimerOpt timer(s.timers, "gas");
+  if (!started_ || s.steps - last_exchange_step_ >= prm_.interval_steps) {
+    const double dt_gas =
+        started_ ? static_cast<double>(s.steps - last_exchange_step_) * s.prm.dt_s : 0.0;
+    exchange(s, dt_gas);
+    last_exchange_step_ = s.steps;
+    forces_rebuild_ = s.rebuilds;
+    sys_ = &s;
+  } else if (&s != sys_ || s.rebuilds != forces_rebuild_ || 3 * s.p.size() != f_.size()) {
+    read_grains(s);  // (the engine re-sorted its slots, or the protocol made a new system)
+    interpolate_forces();
+    forces_rebuild_ = s.rebuilds;
+    sys_ = &s;
+  }
+  // the impulse of this step, and the work it does
+  const double dt = s.prm.dt_s;
+  for (std::size_t i = 0; i < s.p.size(); ++i) {
+    if (skip_[i] || s.p.lost[i]) continue;
+    const Vec3 f{f_[3 * i], f_[3 * i + 1], f_[3 * i + 2]};
+    Vec3& v = s.p.v_m_per_s[i];
+    v += (dt / m_[i]) * f;
+    work_J_ += dt * dot(f, v);
+  }
+}
+
+double GasCoupling::grain_force_z_N() const {
+  double f = 0;
+  for (std::size_t i = 0; i < r_.size(); ++i) f += f_[3 * i + 2];
+  return f;
+}
+
+double GasCoupling::cell_reaction_z_N() const {
+  double f = 0;
+  for (double c : cell_fz_) f += c;
+  return f;
+}
+
+void GasCoupling::summarize(Summary& S) const {
+  S.set("gas_model", "darcy");
+  S.set("gas_cells_radial", prm_.grid.nr);
+  S.set("gas_cells_axial", prm_.grid.nz);
+  S.set("gas_grid_height_m", prm_.grid.z_max_m - prm_.grid.z_min_m);
+  S.set("gas_coupling_steps", prm_.interval_steps);
+  S.set("gas_exchanges", exchanges_);
+  S.set("gas_solves", solves_);
+  S.set("gas_cfl_max", cfl_max_);
+  S.set("gas_work_J", work_J_);
+  S.set("gas_pressure_max_Pa", p_max_);
+  S.set("gas_pressure_min_Pa", p_min_);
+  S.set("gas_cells_at_porosity_floor_max", floored_max_);
+  S.set("gas_grains_outside_grid_max", outside_max_);
+}
+
+}  // namespace fj::granular::gas

@@ -1,0 +1,79 @@
+// focusjet granular gas: the pore gas coupled to a DEM system (granular.gas = "darcy").
+//
+// Every coupling interval (n DEM steps, granular.gas_coupling_steps) the grains are deposited on
+// the r-z grid (porosity and solid velocity, exchange.hpp), the permeability of each cell follows
+// from the drag law at the last slip (drag.hpp), and the pore pressure takes one backward-Euler
+// step of n dt (pore_pressure.hpp); the gas force on each grain (set I: -V_p grad p plus the drag,
+// exchange.hpp) is then held over the next interval and added to the grains' velocities after
+// every DEM step as the impulse f dt (re-interpolated at the grains' positions when the engine
+// re-sorts them). This is a first-order operator splitting of the DEM's velocity Verlet: the gas
+// force changes on the drag relaxation time (~0.3 ms for 45 um beads) and the pressure's
+// diffusion time over a cell, both far above the interval (the interval's gas CFL number
+// |u_s| n dt / h is reported and refused above 1). The work the gas does on the grains is summed
+// (gas_work_J): the DEM's energy balance does not contain it.
+//
+// The grid is fixed to the tube (the protocol's tube frame): r in [0, R_T], z in [0, H_gas]; the
+// grains outside it (a jet above H_gas) feel no gas and are counted.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "common/output.hpp"
+#include "granular/gas/exchange.hpp"
+#include "granular/gas/grid.hpp"
+#include "granular/gas/pore_pressure.hpp"
+
+namespace fj::granular {
+class System;
+}
+
+namespace fj::granular::gas {
+
+struct CouplingParams {
+  AxiGrid grid;
+  ExchangeParams exchange;
+  PorePressureParams pressure;
+  int interval_steps = 100;  ///< DEM steps per gas step
+  double axis_x_m = 0, axis_y_m = 0;
+};
+
+class GasCoupling {
+ public:
+  explicit GasCoupling(CouplingParams prm);
+  /// After each DEM step: the gas impulse on the grains, and at the coupling interval the gas
+  /// step (the first call deposits the grains and starts the gas at rest at p_top).
+  void after_step(System& s);
+  const PorePressure& gas() const { return gas_; }
+  const CellCoefficients& coefficients() const { return cc_; }
+  const CouplingParams& params() const { return prm_; }
+  /// The gas's summary entries (gas_*).
+  void summarize(Summary& S) const;
+  /// The total gas force on the grains held over the present interval (z component) [N], and
+  /// what the cells received in the same exchange (sums to minus it).
+  double grain_force_z_N() const;
+  double cell_reaction_z_N() const;
+
+ private:
+  /// The one reader of System state: copies the grains' positions, velocities and radii into
+  /// view_ (grains outside the grid or lost are skipped).
+  void read_grains(const System& s);
+  void exchange(const System& s, double dt_gas_s);
+  void interpolate_forces();
+
+  CouplingParams prm_;
+  CicKernel kernel_;
+  PorePressure gas_;
+  std::vector<double> x_, v_, r_, m_, f_, cell_fr_, cell_fz_, slip_, eps_old_, us_r_, us_z_;
+  CellCoefficients cc_;
+  std::vector<unsigned char> skip_;
+  GrainView view_;
+  const System* sys_ = nullptr;  ///< the system the forces' slots belong to
+  bool started_ = false;
+  std::int64_t last_exchange_step_ = 0, forces_rebuild_ = -1;
+  std::int64_t exchanges_ = 0, solves_ = 0, floored_max_ = 0, outside_max_ = 0;
+  double cfl_max_ = 0, work_J_ = 0, p_max_ = 0, p_min_ = 0;
+};
+
+}  // namespace fj::granular::gas
