@@ -72,6 +72,44 @@ TEST(GasCoupling, FallingGrainReachesTheSpheresTerminalVelocity) {
   EXPECT_LT(std::hypot(s.p.v_m_per_s[0].x, s.p.v_m_per_s[0].y), 1e-3 * v);
 }
 
+// The coupling interval: the speed of a grain accelerating through the gas at t = tau (the
+// Stokes relaxation time) converges to that of the gas exchanged every DEM step at first order
+// in the interval n dt (the force is held over the interval), below n dt / (2 tau).
+TEST(GasCoupling, CouplingIntervalIsFirstOrder) {
+  const double d = 45e-6, tau = 2500.0 * d * d / (18 * 1.81e-5), dt = tau / 1500;
+  auto speed_at_tau = [&](int n) {
+    SystemParams prm;
+    prm.dt_s = dt;
+    prm.model = "hertz/mindlin/none/none";
+    prm.skin_m = 10e-3;  // (no list rebuild, which would re-interpolate the held force)
+    System s(prm);
+    s.add_material(Material{});
+    s.add_particle(0, {0.2e-3, 0.1e-3, 25e-3}, {}, {}, 0.5 * d, 0);
+    s.init();
+    gas::GasCoupling gc(column(n));
+    for (int k = 0; k < 1500; ++k) {
+      s.step();
+      gc.after_step(s);
+    }
+    return -s.p.v_m_per_s[0].z;
+  };
+  const double ref = speed_at_tau(1);
+  std::vector<double> h, err;
+  for (int n : {100, 50, 25}) {
+    const double v = speed_at_tau(n);
+    h.push_back(n * dt / tau);
+    err.push_back(std::abs(v / ref - 1));
+    std::printf("interval %d steps (%.4g tau): v(tau) = %.8g m/s, rel. diff %.3e\n", n,
+                n * dt / tau, v, err.back());
+  }
+  const double order = std::log(err[0] / err[2]) / std::log(h[0] / h[2]);
+  std::printf("order in the interval %.3f\n", order);
+  EXPECT_GT(order, 0.85);
+  EXPECT_LT(order, 1.15);
+  // a force held over the interval lags by half of it: the relative error is below n dt / (2 tau)
+  for (std::size_t k = 0; k < h.size(); ++k) EXPECT_LT(err[k], 0.5 * h[k]);
+}
+
 // A granular.jet run with the pore gas (tiny bed, through the binary): it runs, the summary has
 // the gas entries, and a grid that does not cover the tube or cells smaller than a grain are
 // refused with exit 2.
