@@ -130,6 +130,8 @@ void GasCoupling::summarize(Summary& S) const {
   S.set("gas_cells_axial", prm_.grid.nz);
   S.set("gas_grid_height_m", prm_.grid.z_max_m - prm_.grid.z_min_m);
   S.set("gas_coupling_steps", prm_.interval_steps);
+  S.set("gas_viscosity_factor", prm_.viscosity_factor);
+  S.set("gas_viscosity_effective_Pa_s", prm_.exchange.gas.viscosity_Pa_s);
   S.set("gas_exchanges", exchanges_);
   S.set("gas_solves", solves_);
   S.set("gas_cfl_max", cfl_max_);

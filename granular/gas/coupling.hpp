@@ -36,6 +36,9 @@ struct CouplingParams {
   ExchangeParams exchange;
   PorePressureParams pressure;
   int interval_steps = 100;  ///< DEM steps per gas step
+  /// the factor the gas viscosity of exchange.gas / pressure was multiplied by (the scaled tube,
+  /// granular.gas_viscosity_scale) [-]
+  double viscosity_factor = 1;
   double axis_x_m = 0, axis_y_m = 0;
 };
 

@@ -45,6 +45,14 @@ void gas_keys(Schema& s) {
   s.real("granular.gas_grid_height_m", 0.0, Range::nonnegative(),
          "height of the gas grid above the tube bottom [m]; 0 = twice the tube length (the "
          "tube and the space above it)");
+  s.string("granular.gas_viscosity_scale", "none", {"none", "tube_ratio"},
+           "coupled gas: tube_ratio multiplies the viscosity by the real tube's diameter over the "
+           "DEM tube's (granular.gas_real_tube_diameter_m / granular_jet.tube_diameter_m), which "
+           "keeps the drainage number R U0 / D and the drag number tau U0 / R of the real tube "
+           "(docs/gas.md); none: the viscosity as given");
+  s.real("granular.gas_real_tube_diameter_m", 0.0, Range::nonnegative(),
+         "the real tube's inner diameter the tube_ratio scale derives from [m]; 0 = "
+         "scene.tube_inner_diameter_m");
   s.real("granular.gas_porosity_floor", 0.2, Range::open(0.0, 1.0),
          "a deposited porosity below this is raised to it and counted [-]");
   s.real("granular.gas_terzaghi_bed_height_m", 0.05, Range::positive(),
@@ -196,7 +204,14 @@ CouplingParams coupling_params(const Case& c, double tube_radius_m, double tube_
                    static_cast<int>(c.integer("granular.gas_cells_axial")), tube_radius_m, 0.0,
                    h > 0 ? h : 2 * tube_length_m);
   p.exchange.grain_diameter_m = c.real("granular.particle_diameter_m");
-  p.exchange.gas.viscosity_Pa_s = c.real("granular.gas_viscosity_Pa_s");
+  p.viscosity_factor = 1;
+  if (c.str("granular.gas_viscosity_scale") == "tube_ratio") {
+    const double real = c.real("granular.gas_real_tube_diameter_m") > 0
+                            ? c.real("granular.gas_real_tube_diameter_m")
+                            : c.real("scene.tube_inner_diameter_m");
+    p.viscosity_factor = real / (2 * tube_radius_m);
+  }
+  p.exchange.gas.viscosity_Pa_s = c.real("granular.gas_viscosity_Pa_s") * p.viscosity_factor;
   p.exchange.gas.ambient_pressure_Pa = c.real("granular.gas_ambient_pressure_Pa");
   p.exchange.gas.density_kg_per_m3 = c.real("granular.gas_density_kg_per_m3");
   p.exchange.min_porosity = c.real("granular.gas_porosity_floor");

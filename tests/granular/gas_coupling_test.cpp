@@ -126,7 +126,9 @@ TEST(GasCoupling, JetCaseWithGasRunsAndBadGridsAreRefused) {
   const auto dir = scratch_dir("jetgas");
   const auto r = run_focusjet("-q --threads 1 run " + file + " -o " + dir.string() +
                               " --set granular.gas=darcy --set granular.gas_cells_radial=3"
-                              " --set granular.gas_cells_axial=40");
+                              " --set granular.gas_cells_axial=40"
+                              " --set granular.gas_viscosity_scale=tube_ratio"
+                              " --set granular.gas_real_tube_diameter_m=14.2e-3");
   ASSERT_EQ(r.code, 0) << r.err;
   std::ifstream in(dir / "summary.json");
   const auto j = nlohmann::json::parse(in);
@@ -134,5 +136,9 @@ TEST(GasCoupling, JetCaseWithGasRunsAndBadGridsAreRefused) {
   EXPECT_GT(j.at("gas_exchanges").get<std::int64_t>(), 0);
   EXPECT_GT(j.at("gas_pressure_max_Pa").get<double>(), 101325.0);
   EXPECT_LT(j.at("gas_cfl_max").get<double>(), 1.0);
+  // the scaled tube: the viscosity times the real tube's diameter over the DEM tube's
+  EXPECT_NEAR(j.at("gas_viscosity_factor").get<double>(), 14.2e-3 / 0.45e-3, 1e-12);
+  EXPECT_NEAR(j.at("gas_viscosity_effective_Pa_s").get<double>(), 1.81e-5 * 14.2e-3 / 0.45e-3,
+              1e-15);
   std::filesystem::remove_all(dir);
 }
