@@ -67,6 +67,8 @@ TEST(GasCoupling, FallingGrainReachesTheSpheresTerminalVelocity) {
   const double tail = 1 / (0.5 + std::atan(262.5 * 0.2) / kPI) - 1;
   std::printf("terminal velocity %.6g m/s, sphere %.6g m/s, chi_max %.3g, tail %.3g\n", v, v_t,
               chi_max, tail);
+  // (a lone grain entrains chi ~ phi 3/2 f (h / d)^2 ~ 0.03 of its cells' gas at most)
+  EXPECT_LT(chi_max, 0.03);
   EXPECT_GT(v / v_t, 1 - 1e-3);  // (e^-7 of the approach is left: 1e-3)
   EXPECT_LT(v / v_t, 1 + tail + chi_max + 1e-3);
   EXPECT_LT(std::hypot(s.p.v_m_per_s[0].x, s.p.v_m_per_s[0].y), 1e-3 * v);
