@@ -1,0 +1,109 @@
+// Cost of the pore gas (granular/gas/coupling.hpp) against the DEM step, on a bed of N grains
+// (default 20000) of 45 um in a tube 20 grains across (a touching simple-cubic lattice with 1 %
+// jitter, moving onto the bottom at 0.77 m/s: the impact): wall seconds per DEM step without the
+// gas, and with it at the coupling interval n (default 100), and the part of it that is the
+// per-step impulse alone (the same coupling with no gas step after the first); the grid nr x nz
+// (default 5 x one cell per 2 grains of twice the bed height). The three runs alternate in
+// blocks, so their ratios are what counts on a shared machine.
+//   bench_gas [N] [n] [nr] [nz]   (OMP_NUM_THREADS sets the DEM threads)
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <random>
+
+#include "granular/gas/coupling.hpp"
+#include "granular/system.hpp"
+#include "granular/walls.hpp"
+
+using namespace fj::granular;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+double since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+std::unique_ptr<System> make_bed(int n, double d, double R) {
+  Material glass;
+  SystemParams prm;
+  prm.dt_s = 0.1 * rayleigh_time_s(glass, 0.5 * d);
+  prm.model = "hertz/mindlin/epsd2/none";
+  auto s = std::make_unique<System>(prm);
+  s->add_material(glass);
+  s->add_wall(std::make_unique<CylinderWall>(Vec3{0, 0, 0}, Vec3{0, 0, 1}, R));
+  s->add_wall(std::make_unique<PlaneWall>(Vec3{0, 0, 0}, Vec3{0, 0, 1}));
+  std::mt19937_64 rng(1);
+  std::uniform_real_distribution<double> j(-0.005 * d, 0.005 * d);
+  const double a = 0.999 * d;
+  int placed = 0;
+  for (int k = 0; placed < n; ++k)
+    for (int iy = -30; iy <= 30 && placed < n; ++iy)
+      for (int ix = -30; ix <= 30 && placed < n; ++ix) {
+        const double x = ix * a, y = iy * a;
+        if (std::hypot(x, y) > R - 0.51 * d) continue;
+        s->add_particle(static_cast<std::uint64_t>(placed),
+                        {x + j(rng), y + j(rng), 0.5 * d + k * a}, {0, 0, -0.77}, {}, 0.5 * d, 0);
+        ++placed;
+      }
+  s->init();
+  return s;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const int n = argc > 1 ? std::atoi(argv[1]) : 20000;
+  const int every = argc > 2 ? std::atoi(argv[2]) : 100;
+  const int nr = argc > 3 ? std::atoi(argv[3]) : 5, nz_arg = argc > 4 ? std::atoi(argv[4]) : 0;
+  if (n < 1 || every < 1 || nr < 1 || nz_arg < 0) {
+    std::fprintf(stderr, "usage: bench_gas [N] [interval] [nr] [nz]\n");
+    return 2;
+  }
+  const double d = 45e-6, R = 10 * d;
+  auto dry = make_bed(n, d, R), wet = make_bed(n, d, R), imp = make_bed(n, d, R);
+  double top = 0;
+  for (const Vec3& x : wet->p.x_m) top = std::max(top, x.z);
+  gas::CouplingParams cp;
+  const double H = 2 * top;
+  const int nz = nz_arg > 0 ? nz_arg : static_cast<int>(H / (2 * d));
+  cp.grid = gas::AxiGrid(nr, nz, R, 0.0, H);
+  cp.exchange.grain_diameter_m = d;
+  cp.interval_steps = every;
+  gas::GasCoupling gc(cp);
+  cp.interval_steps = 1 << 30;  // (the impulse alone)
+  gas::GasCoupling gi(cp);
+  double dem_s = 0, wet_s = 0, gas_s = 0, imp_s = 0;
+  int steps = 0;
+  for (int block = 0; block < 4; ++block) {
+    auto t0 = Clock::now();
+    dry->run(every);
+    dem_s += since(t0);
+    t0 = Clock::now();
+    for (int k = 0; k < every; ++k) {
+      wet->step();
+      const auto t1 = Clock::now();
+      gc.after_step(*wet);
+      gas_s += since(t1);
+    }
+    wet_s += since(t0);
+    for (int k = 0; k < every; ++k) {
+      imp->step();
+      const auto t1 = Clock::now();
+      gi.after_step(*imp);
+      imp_s += since(t1);
+    }
+    steps += every;
+  }
+  dem_s /= steps;
+  wet_s /= steps;
+  gas_s /= steps;
+  imp_s /= steps;
+  std::printf(
+      "N %zu, grid %d x %d, interval %d steps, %zu contacts: DEM step %.3f ms (dry), "
+      "%.3f ms (with gas); gas %.3f ms per DEM step = %.1f %% of the dry step (of it the "
+      "per-step impulse %.3f ms), one gas step %.3f ms\n",
+      wet->p.size(), nr, nz, every, wet->n_contacts(), 1e3 * dem_s, 1e3 * wet_s, 1e3 * gas_s,
+      100 * gas_s / dem_s, 1e3 * imp_s, 1e3 * (gas_s - imp_s) * every);
+}
