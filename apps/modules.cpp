@@ -54,11 +54,11 @@ Registry& registry() {
     liquid::jet::register_module(r);
 #endif
     granular::register_module(r);
+#ifdef FJ_HAVE_GRANULAR_GAS  // (its granular.gas* keys next to the other granular.* keys)
+    granular::gas::register_module(r);
+#endif
 #ifdef FJ_HAVE_GRANULAR_JET
     granular::protocol::register_module(r);
-#endif
-#ifdef FJ_HAVE_GRANULAR_GAS
-    granular::gas::register_module(r);
 #endif
     add_memory_estimates(r);
     return r;
