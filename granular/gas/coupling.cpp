@@ -82,6 +82,14 @@ void GasCoupling::exchange(const System& s, double dt_gas_s) {
   }
   cell_gas_velocity(gas_, us_r_, us_z_, cc_, slip_);
   interpolate_forces();
+  // action and reaction: the grains' total axial force against the cells'
+  double fz = 0, rz = 0, scale = 0;
+  for (std::size_t i = 0; i < r_.size(); ++i) {
+    fz += f_[3 * i + 2];
+    scale += std::abs(f_[3 * i + 2]);
+  }
+  for (double c : cell_fz_) rz += c;
+  if (scale > 0) action_reaction_max_ = std::max(action_reaction_max_, std::abs(fz + rz) / scale);
   ++exchanges_;
   started_ = true;
 }
@@ -136,6 +144,7 @@ void GasCoupling::summarize(Summary& S) const {
   S.set("gas_solves", solves_);
   S.set("gas_cfl_max", cfl_max_);
   S.set("gas_work_J", work_J_);
+  S.set("gas_action_reaction_max_rel", action_reaction_max_);
   S.set("gas_pressure_max_Pa", p_max_);
   S.set("gas_pressure_min_Pa", p_min_);
   S.set("gas_cells_at_porosity_floor_max", floored_max_);

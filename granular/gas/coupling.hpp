@@ -76,7 +76,7 @@ class GasCoupling {
   bool started_ = false;
   std::int64_t last_exchange_step_ = 0, forces_rebuild_ = -1;
   std::int64_t exchanges_ = 0, solves_ = 0, floored_max_ = 0, outside_max_ = 0;
-  double cfl_max_ = 0, work_J_ = 0, p_max_ = 0, p_min_ = 0;
+  double cfl_max_ = 0, work_J_ = 0, p_max_ = 0, p_min_ = 0, action_reaction_max_ = 0;
 };
 
 }  // namespace fj::granular::gas

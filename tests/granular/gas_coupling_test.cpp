@@ -138,6 +138,8 @@ TEST(GasCoupling, JetCaseWithGasRunsAndBadGridsAreRefused) {
   EXPECT_GT(j.at("gas_exchanges").get<std::int64_t>(), 0);
   EXPECT_GT(j.at("gas_pressure_max_Pa").get<double>(), 101325.0);
   EXPECT_LT(j.at("gas_cfl_max").get<double>(), 1.0);
+  // the grains' axial gas force against the cells', every exchange of the run
+  EXPECT_LT(j.at("gas_action_reaction_max_rel").get<double>(), 1e-12);
   // the scaled tube: the viscosity times the real tube's diameter over the DEM tube's
   EXPECT_NEAR(j.at("gas_viscosity_factor").get<double>(), 14.2e-3 / 0.45e-3, 1e-12);
   EXPECT_NEAR(j.at("gas_viscosity_effective_Pa_s").get<double>(), 1.81e-5 * 14.2e-3 / 0.45e-3,
