@@ -1,9 +1,9 @@
 // Cost of the pore gas (granular/gas/coupling.hpp) against the DEM step, on a bed of N grains
 // (default 20000) of 45 um in a tube 20 grains across (a touching simple-cubic lattice with 1 %
 // jitter, moving onto the bottom at 0.77 m/s: the impact): wall seconds per DEM step without the
-// gas, and with it at the coupling interval n (default 100), and the part of it that is the
-// per-step impulse alone (the same coupling with no gas step after the first); the grid nr x nz
-// (default 5 x one cell per 2 grains of twice the bed height). The three runs alternate in
+// gas, and with it at the coupling interval n (default 100): the gas's time per DEM step, split
+// into its gas steps (deposit, drag law, CHOLMOD solve, forces) and the per-step impulse; the grid
+// nr x nz (default 5 x one cell per 2 grains of twice the bed height). The two runs alternate in
 // blocks, so their ratios are what counts on a shared machine.
 //   bench_gas [N] [n] [nr] [nz]   (OMP_NUM_THREADS sets the DEM threads)
 #include <chrono>
@@ -62,7 +62,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   const double d = 45e-6, R = 10 * d;
-  auto dry = make_bed(n, d, R), wet = make_bed(n, d, R), imp = make_bed(n, d, R);
+  auto dry = make_bed(n, d, R), wet = make_bed(n, d, R);
   double top = 0;
   for (const Vec3& x : wet->p.x_m) top = std::max(top, x.z);
   gas::CouplingParams cp;
@@ -72,9 +72,8 @@ int main(int argc, char** argv) {
   cp.exchange.grain_diameter_m = d;
   cp.interval_steps = every;
   gas::GasCoupling gc(cp);
-  cp.interval_steps = 1 << 30;  // (the impulse alone)
-  gas::GasCoupling gi(cp);
-  double dem_s = 0, wet_s = 0, gas_s = 0, imp_s = 0;
+  double dem_s = 0, wet_s = 0, gas_s = 0, exch_s = 0;
+  std::int64_t exch = 0;
   int steps = 0;
   for (int block = 0; block < 4; ++block) {
     auto t0 = Clock::now();
@@ -84,26 +83,26 @@ int main(int argc, char** argv) {
     for (int k = 0; k < every; ++k) {
       wet->step();
       const auto t1 = Clock::now();
+      const std::int64_t e0 = gc.exchanges();
       gc.after_step(*wet);
-      gas_s += since(t1);
+      const double t = since(t1);
+      gas_s += t;
+      if (gc.exchanges() > e0 && e0 > 0) {  // (the first exchange only deposits)
+        exch_s += t;
+        ++exch;
+      }
     }
     wet_s += since(t0);
-    for (int k = 0; k < every; ++k) {
-      imp->step();
-      const auto t1 = Clock::now();
-      gi.after_step(*imp);
-      imp_s += since(t1);
-    }
     steps += every;
   }
   dem_s /= steps;
   wet_s /= steps;
   gas_s /= steps;
-  imp_s /= steps;
+  const double imp_s = gas_s - exch_s / steps;
   std::printf(
       "N %zu, grid %d x %d, interval %d steps, %zu contacts: DEM step %.3f ms (dry), "
       "%.3f ms (with gas); gas %.3f ms per DEM step = %.1f %% of the dry step (of it the "
       "per-step impulse %.3f ms), one gas step %.3f ms\n",
       wet->p.size(), nr, nz, every, wet->n_contacts(), 1e3 * dem_s, 1e3 * wet_s, 1e3 * gas_s,
-      100 * gas_s / dem_s, 1e3 * imp_s, 1e3 * (gas_s - imp_s) * every);
+      100 * gas_s / dem_s, 1e3 * imp_s, exch > 0 ? 1e3 * exch_s / static_cast<double>(exch) : 0.0);
 }

@@ -50,6 +50,8 @@ class GasCoupling {
   void after_step(System& s);
   const PorePressure& gas() const { return gas_; }
   const CellCoefficients& coefficients() const { return cc_; }
+  /// The gas steps (exchanges with the grains) taken so far.
+  std::int64_t exchanges() const { return exchanges_; }
   const CouplingParams& params() const { return prm_; }
   /// The gas's summary entries (gas_*).
   void summarize(Summary& S) const;
