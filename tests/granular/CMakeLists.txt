@@ -32,3 +32,6 @@ endif()
 # Pore gas: a DEM bed fluidised by gas blown in from below, against Ergun (~1-2 CPU-minutes)
 focusjet_add_gtest(NAME granular_gas_fluidisation_tests SOURCES gas_fluidisation_test.cpp
                    LABELS verification TIMEOUT 900)
+# Pore gas: hindered settling of a suspension (Richardson-Zaki) through the coupled gas
+focusjet_add_gtest(NAME granular_gas_settling_tests SOURCES gas_settling_test.cpp
+                   LABELS verification TIMEOUT 900)
