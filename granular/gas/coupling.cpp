@@ -16,6 +16,24 @@ GasCoupling::GasCoupling(CouplingParams prm)
   p_max_ = p_min_ = prm.pressure.top_pressure_Pa;
 }
 
+// ---- the System adapter: the only code of the gas that touches System's state (read_grains,
+// engine_clock, apply_impulse)
+
+GasCoupling::EngineClock GasCoupling::engine_clock(const System& s) {
+  return {s.steps, s.rebuilds, s.prm.dt_s, s.t_s, s.p.size(), s.timers, &s};
+}
+
+void GasCoupling::apply_impulse(System& s) {
+  const double dt = s.prm.dt_s;
+  for (std::size_t i = 0; i < s.p.size(); ++i) {
+    if (skip_[i] || s.p.lost[i]) continue;
+    const Vec3 f{f_[3 * i], f_[3 * i + 1], f_[3 * i + 2]};
+    Vec3& v = s.p.v_m_per_s[i];
+    v += (dt / m_[i]) * f;
+    work_J_ += dt * dot(f, v);
+  }
+}
+
 void GasCoupling::read_grains(const System& s) {
   const std::size_t n = s.p.size();
   x_.resize(3 * n);
@@ -56,7 +74,9 @@ void GasCoupling::interpolate_forces() {
   grain_gas_forces(kernel_, view_, gas_, cc_, prm_.exchange, f_, cell_fr_, cell_fz_);
 }
 
-void GasCoupling::exchange(const System& s, double dt_gas_s) {
+// ---- the gas's own state
+
+void GasCoupling::exchange(const System& s, double t_s, double dt_gas_s) {
   read_grains(s);
   eps_old_ = gas_.porosity();
   const int floored = deposit_grains(kernel_, view_, prm_.exchange, gas_.porosity(), us_r_, us_z_);
@@ -73,7 +93,7 @@ void GasCoupling::exchange(const System& s, double dt_gas_s) {
     cfl_max_ = std::max(cfl_max_, gas_.last_cfl());
     if (gas_.last_cfl() > 1)
       throw RunRefused("gas: the grains cross " + std::to_string(gas_.last_cfl()) +
-                       " cells in one gas step (CFL > 1 at t = " + std::to_string(s.t_s) +
+                       " cells in one gas step (CFL > 1 at t = " + std::to_string(t_s) +
                        " s); lower granular.gas_coupling_steps");
     for (double p : gas_.pressure_Pa()) {
       p_max_ = std::max(p_max_, p);
@@ -95,29 +115,22 @@ void GasCoupling::exchange(const System& s, double dt_gas_s) {
 }
 
 void GasCoupling::after_step(System& s) {
-  ScopedTimerOpt timer(s.timers, "gas");
-  if (!started_ || s.steps - last_exchange_step_ >= prm_.interval_steps) {
+  const EngineClock c = engine_clock(s);
+  ScopedTimerOpt timer(c.timers, "gas");
+  if (!started_ || c.steps - last_exchange_step_ >= prm_.interval_steps) {
     const double dt_gas =
-        started_ ? static_cast<double>(s.steps - last_exchange_step_) * s.prm.dt_s : 0.0;
-    exchange(s, dt_gas);
-    last_exchange_step_ = s.steps;
-    forces_rebuild_ = s.rebuilds;
-    sys_ = &s;
-  } else if (&s != sys_ || s.rebuilds != forces_rebuild_ || 3 * s.p.size() != f_.size()) {
+        started_ ? static_cast<double>(c.steps - last_exchange_step_) * c.dt_s : 0.0;
+    exchange(s, c.t_s, dt_gas);
+    last_exchange_step_ = c.steps;
+    forces_rebuild_ = c.rebuilds;
+    sys_ = c.system;
+  } else if (c.system != sys_ || c.rebuilds != forces_rebuild_ || 3 * c.grains != f_.size()) {
     read_grains(s);  // (the engine re-sorted its slots, or the protocol made a new system)
     interpolate_forces();
-    forces_rebuild_ = s.rebuilds;
-    sys_ = &s;
+    forces_rebuild_ = c.rebuilds;
+    sys_ = c.system;
   }
-  // the impulse of this step, and the work it does
-  const double dt = s.prm.dt_s;
-  for (std::size_t i = 0; i < s.p.size(); ++i) {
-    if (skip_[i] || s.p.lost[i]) continue;
-    const Vec3 f{f_[3 * i], f_[3 * i + 1], f_[3 * i + 2]};
-    Vec3& v = s.p.v_m_per_s[i];
-    v += (dt / m_[i]) * f;
-    work_J_ += dt * dot(f, v);
-  }
+  apply_impulse(s);  // the impulse of this step, and the work it does
 }
 
 double GasCoupling::grain_force_z_N() const {

@@ -61,10 +61,23 @@ class GasCoupling {
   double cell_reaction_z_N() const;
 
  private:
-  /// The one reader of System state: copies the grains' positions, velocities and radii into
-  /// view_ (grains outside the grid or lost are skipped).
+  // The System adapter: the only members that touch System's state.
+  /// The engine's clock and counters as the coupling reads them.
+  struct EngineClock {
+    std::int64_t steps = 0, rebuilds = 0;
+    double dt_s = 0, t_s = 0;
+    std::size_t grains = 0;
+    Timers* timers = nullptr;
+    const System* system = nullptr;
+  };
+  static EngineClock engine_clock(const System& s);
+  /// Copies the grains' positions, velocities, radii and masses into view_ (grains outside the
+  /// grid or lost are skipped).
   void read_grains(const System& s);
-  void exchange(const System& s, double dt_gas_s);
+  /// Adds the held gas force's impulse f dt to the grains' velocities (and its work).
+  void apply_impulse(System& s);
+
+  void exchange(const System& s, double t_s, double dt_gas_s);
   void interpolate_forces();
 
   CouplingParams prm_;
