@@ -1,19 +1,18 @@
 // Hindered settling of a homogeneous suspension through the coupled gas (granular/gas/): 2000
-// grains of 20 um at solid fraction phi in a closed tube of 6 d radius. The gas the grains
-// displace flows back up through them (eps u_g = -(1 - eps) u_s: no net volume flux), and set I
-// gives each grain V_p C w / eps (+ the free gas's resistance) with w = -u_s / eps: in the Stokes
-// limit u_s = u_t eps^(2.65 + 2) = u_t eps^4.65, Richardson & Zaki's exponent (Trans. Inst. Chem.
-// Eng. 32, 35, 1954) -- which is what Wen & Yu fitted. The test checks the settling speed in the
-// middle of the suspension against that steady state of the model (its Reynolds-number and
-// beta_f corrections included) and prints it against u_t eps^4.65. (At phi = 0.2, eps = 0.8, on
-// the drag law's switch, the suspension settles 5 % faster than the model's uniform steady state:
-// not a test, see docs/gas.md.)
+// grains of 20 um at solid fraction phi in a closed tube of 6 d radius (8000 in 12 d at phi 0.2).
+// The gas the grains displace flows back up through them (eps u_g = -(1 - eps) u_s: no net volume
+// flux), and set I gives each grain V_p C w / eps (+ the free gas's resistance) with w = -u_s /
+// eps: in the Stokes limit u_s = u_t eps^(2.65 + 2) = u_t eps^4.65, Richardson & Zaki's exponent
+// (Trans. Inst. Chem. Eng. 32, 35, 1954) -- which is what Wen & Yu fitted. The test checks the
+// settling speed in the middle of the suspension against that steady state of the model (its
+// Reynolds-number and beta_f corrections included) and prints it against u_t eps^4.65.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstdio>
 #include <numbers>
 #include <random>
+#include <tuple>
 
 #include "granular/gas/coupling.hpp"
 #include "granular/gas/drag.hpp"
@@ -24,13 +23,13 @@ using namespace fj::granular;
 
 namespace {
 
-constexpr double kD = 20e-6, kR = 6 * kD, kMu = 1.81e-5, kRhoG = 1.204, kRhoP = 2500, kG = 9.81;
+constexpr double kD = 20e-6, kMu = 1.81e-5, kRhoG = 1.204, kRhoP = 2500, kG = 9.81;
 
 struct Settling {
   double u_s = 0, height_m = 0;
 };
 
-Settling settle(double phi, int n) {
+Settling settle(double phi, int n, double R) {
   Material glass;
   glass.youngs_modulus_Pa = 1e6;  // (soft: a long dt; the suspension has few contacts)
   glass.restitution = 0.5;
@@ -40,16 +39,16 @@ Settling settle(double phi, int n) {
   prm.model = "hertz/mindlin/none/none";
   System s(prm);
   s.add_material(glass);
-  s.add_wall(std::make_unique<CylinderWall>(Vec3{0, 0, 0}, Vec3{0, 0, 1}, kR));
+  s.add_wall(std::make_unique<CylinderWall>(Vec3{0, 0, 0}, Vec3{0, 0, 1}, R));
   s.add_wall(std::make_unique<PlaneWall>(Vec3{0, 0, 0}, Vec3{0, 0, 1}));
   const double vp = std::numbers::pi / 6 * kD * kD * kD;
-  const double H = n * vp / (phi * std::numbers::pi * kR * kR);
+  const double H = n * vp / (phi * std::numbers::pi * R * R);
   // random sequential insertion (no overlaps) in r < R - d/2, z in [d/2, H]
   std::mt19937_64 rng(3);
   std::uniform_real_distribution<double> u(0, 1);
   std::vector<Vec3> xs;
   while (static_cast<int>(xs.size()) < n) {
-    const double r = (kR - 0.5 * kD) * std::sqrt(u(rng)), th = 2 * std::numbers::pi * u(rng);
+    const double r = (R - 0.5 * kD) * std::sqrt(u(rng)), th = 2 * std::numbers::pi * u(rng);
     const Vec3 x{r * std::cos(th), r * std::sin(th), 0.5 * kD + (H - 0.5 * kD) * u(rng)};
     bool free = true;
     for (const Vec3& y : xs)
@@ -62,7 +61,7 @@ Settling settle(double phi, int n) {
   for (std::size_t i = 0; i < xs.size(); ++i) s.add_particle(i, xs[i], {}, {}, 0.5 * kD, 0);
   s.init();
   gas::CouplingParams cp;
-  cp.grid = gas::AxiGrid(2, static_cast<int>(2 * H / (3 * kD)), kR, 0.0, 2 * H);  // 3 d cells
+  cp.grid = gas::AxiGrid(2, static_cast<int>(2 * H / (3 * kD)), R, 0.0, 2 * H);  // 3 d cells
   cp.exchange.grain_diameter_m = kD;
   cp.interval_steps = 10;
   gas::GasCoupling gc(cp);
@@ -100,13 +99,15 @@ double model_speed(double eps, double h) {
 
 TEST(GasSettling, HomogeneousSuspensionSettlesAtTheHinderedSpeed) {
   const double u_t = model_speed(1.0 - 1e-12, 1e9);  // the lone grain in the drag law
-  for (double phi : {0.05, 0.1}) {
-    const Settling r = settle(phi, 2000);
+  // (phi = 0.2 in a tube twice as wide: in the narrow one it settles 5 % faster, a wall effect)
+  for (const auto& [phi, n, R] :
+       {std::tuple{0.05, 2000, 6 * kD}, {0.1, 2000, 6 * kD}, {0.2, 8000, 12 * kD}}) {
+    const Settling r = settle(phi, n, R);
     const double eps = 1 - phi, ref = model_speed(eps, 3 * kD);
     std::printf(
-        "phi %.2f: settling %.5g m/s, the model's steady %.5g m/s, u_t eps^4.65 %.5g m/s "
+        "phi %.2f, R %.0f d: settling %.5g m/s, the model's steady %.5g m/s, u_t eps^4.65 %.5g m/s "
         "(u_t %.5g m/s)\n",
-        phi, r.u_s, ref, u_t * std::pow(eps, 4.65), u_t);
+        phi, R / kD, r.u_s, ref, u_t * std::pow(eps, 4.65), u_t);
     // (2 %: the deposit's noise and the finite column; measured 0.05 % at phi = 0.1)
     EXPECT_NEAR(r.u_s / ref, 1, 0.02) << phi;
   }
