@@ -145,6 +145,22 @@ double GasCoupling::cell_reaction_z_N() const {
   return f;
 }
 
+void GasCoupling::write_field(const std::filesystem::path& file) const {
+  const AxiGrid& g = prm_.grid;
+  atomic_write(file, [&](std::ostream& os) {
+    os << "r_m,z_m,p_Pa,porosity,permeability_m2,gas_velocity_r_m_per_s,gas_velocity_z_m_per_s\n";
+    os.precision(12);
+    for (int j = 0; j < g.nz; ++j)
+      for (int i = 0; i < g.nr; ++i) {
+        const std::size_t c = g.index(i, j);
+        os << g.r_centre(i) << ',' << g.z_centre(j) << ',' << gas_.pressure_Pa()[c] << ','
+           << gas_.porosity()[c] << ',' << gas_.permeability_m2()[c] << ','
+           << (c < cc_.ug_r.size() ? cc_.ug_r[c] : 0.0) << ','
+           << (c < cc_.ug_z.size() ? cc_.ug_z[c] : 0.0) << '\n';
+      }
+  });
+}
+
 void GasCoupling::summarize(Summary& S) const {
   S.set("gas_model", "darcy");
   S.set("gas_cells_radial", prm_.grid.nr);

@@ -17,6 +17,7 @@
 #pragma once
 
 #include <cstdint>
+#include <filesystem>
 #include <memory>
 #include <vector>
 
@@ -55,6 +56,9 @@ class GasCoupling {
   const CouplingParams& params() const { return prm_; }
   /// The gas's summary entries (gas_*).
   void summarize(Summary& S) const;
+  /// The cells' state as CSV (r_m, z_m cell centres, p_Pa, porosity, permeability_m2,
+  /// gas_velocity_r_m_per_s, gas_velocity_z_m_per_s), written atomically.
+  void write_field(const std::filesystem::path& file) const;
   /// The total gas force on the grains held over the present interval (z component) [N], and
   /// what the cells received in the same exchange (sums to minus it).
   double grain_force_z_N() const;

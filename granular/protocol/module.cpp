@@ -290,7 +290,11 @@ void run(RunContext& ctx) {
   }
   const JetResults r = proto.run();
   put_summary(ctx, cfg, r);
-  if (pore_gas) pore_gas->summarize(ctx.summary);
+  if (pore_gas) {
+    pore_gas->summarize(ctx.summary);
+    pore_gas->write_field(ctx.path("gas_field.csv"));
+    ctx.summary.set("gas_field_table", "gas_field.csv");
+  }
   write_curves(ctx, cfg, r);
   const double U0 = cfg.U0_m_per_s;
   ctx.log.info("V_jet/U0 = " + fmt(r.vjet_matched_m_per_s / U0) +

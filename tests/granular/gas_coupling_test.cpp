@@ -9,6 +9,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <numbers>
+#include <sstream>
 
 #include "granular/gas/coupling.hpp"
 #include "granular/system.hpp"
@@ -140,6 +141,24 @@ TEST(GasCoupling, JetCaseWithGasRunsAndBadGridsAreRefused) {
   EXPECT_LT(j.at("gas_cfl_max").get<double>(), 1.0);
   // the grains' axial gas force against the cells', every exchange of the run
   EXPECT_LT(j.at("gas_action_reaction_max_rel").get<double>(), 1e-12);
+  // the cells' state at the end: 3 x 40 rows, the pressures within the summary's range
+  std::ifstream field(dir / "gas_field.csv");
+  std::string line;
+  std::getline(field, line);
+  EXPECT_EQ(line.rfind("r_m,z_m,p_Pa,porosity", 0), 0u) << line;
+  int rows = 0;
+  while (std::getline(field, line)) {
+    std::istringstream ls(line);
+    double rc = 0, z = 0, p = 0;
+    char comma = 0;
+    ls >> rc >> comma >> z >> comma >> p;
+    EXPECT_GT(rc, 0);
+    EXPECT_GT(z, 0);
+    EXPECT_GE(p, j.at("gas_pressure_min_Pa").get<double>() - 1e-6);
+    EXPECT_LE(p, j.at("gas_pressure_max_Pa").get<double>() + 1e-6);
+    ++rows;
+  }
+  EXPECT_EQ(rows, 3 * 40);
   // the scaled tube: the viscosity times the real tube's diameter over the DEM tube's
   EXPECT_NEAR(j.at("gas_viscosity_factor").get<double>(), 14.2e-3 / 0.45e-3, 1e-12);
   EXPECT_NEAR(j.at("gas_viscosity_effective_Pa_s").get<double>(), 1.81e-5 * 14.2e-3 / 0.45e-3,
