@@ -238,6 +238,15 @@ void register_module(Registry& r) {
   };
   run.run = run_terzaghi_case;
   r.add(std::move(run));
+  // the granular run kinds without the coupled gas refuse it rather than leave it out
+  for (const char* kind :
+       {"granular.particles", "granular.angle_of_repose", "granular.gas_terzaghi"})
+    r.add_preflight(kind, [kind](const Case& c) {
+      if (gas_enabled(c))
+        throw c.error("granular.gas", std::string("run kind ") + kind +
+                                          " has no coupled gas; allowed here: none (the gas "
+                                          "couples to granular.jet)");
+    });
 }
 
 }  // namespace fj::granular::gas

@@ -153,6 +153,7 @@ TEST(GasTerzaghi, BadInputRefused) {
       {"granular.gas_cells_axial=5000", "granular.gas_cells_axial"},
       {"granular.gas_cells_radial=1000", "granular.gas_cells_radial"},
       {"granular.gas_terzaghi_time_factors=[0.05,0.1234567]", "granular.gas_terzaghi_time_factors"},
+      {"granular.gas=darcy", "granular.gas"},  // (a fixed bed: no grains to couple)
   };
   for (const auto& [set, key] : bad) {
     const auto r = run_focusjet("-q check " + file + " --set '" + set + "'");
