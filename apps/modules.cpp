@@ -13,6 +13,10 @@
 #include "granular/protocol/module.hpp"
 #define FJ_HAVE_GRANULAR_JET 1
 #endif
+#if __has_include("granular/gas/module.hpp")
+#include "granular/gas/module.hpp"
+#define FJ_HAVE_GRANULAR_GAS 1
+#endif
 #if __has_include("liquid/jet/module.hpp")
 #include "liquid/jet/module.hpp"
 #define FJ_HAVE_JET 1
@@ -50,6 +54,9 @@ Registry& registry() {
     liquid::jet::register_module(r);
 #endif
     granular::register_module(r);
+#ifdef FJ_HAVE_GRANULAR_GAS  // (its granular.gas* keys next to the other granular.* keys)
+    granular::gas::register_module(r);
+#endif
 #ifdef FJ_HAVE_GRANULAR_JET
     granular::protocol::register_module(r);
 #endif
