@@ -20,7 +20,7 @@ GasCoupling::GasCoupling(CouplingParams prm)
 // engine_clock, apply_impulse)
 
 GasCoupling::EngineClock GasCoupling::engine_clock(const System& s) {
-  return {s.steps, s.rebuilds, s.prm.dt_s, s.t_s, s.p.size(), s.timers, &s};
+  return {s.steps(), s.rebuilds(), s.prm.dt_s, s.t_s, s.p.size(), s.timers, &s};
 }
 
 void GasCoupling::apply_impulse(System& s) {
