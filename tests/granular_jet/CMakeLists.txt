@@ -21,3 +21,10 @@ endif()
 # Golden trajectory hashes of the protocol at 1 and 2 threads (~10 s)
 focusjet_add_gtest(NAME granular_jet_golden_test SOURCES golden_test.cpp LABELS verification
                    TIMEOUT 300)
+# The trend of V_jet/U0 with the grains across the tube that the study of cases/granular/gap/
+# measured (14 against 20 d, three packings each, through the focusjet binary): ~8 CPU-minutes
+focusjet_add_gtest(NAME granular_jet_gap_trend_test SOURCES gap_trend_test.cpp
+                   LABELS validation slow TIMEOUT 3600)
+if(TARGET focusjet)
+  add_dependencies(granular_jet_gap_trend_test focusjet)
+endif()
