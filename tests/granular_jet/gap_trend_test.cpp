@@ -69,10 +69,11 @@ std::vector<double> vjet_of_tube(int grains_across, const fs::path& dir) {
 }  // namespace
 
 // The study's numbers (docs/granular_jet.md): mean V_jet/U0 over seeds 1-3 at 14 and 20 grains
-// across, and the standard error of their difference.
-constexpr double kMeasuredMean14 = 0;
-constexpr double kMeasuredMean20 = 0;
-constexpr double kMeasuredDiffSe = 0;
+// across (0.8254 and 1.0132: the jet is faster in the wider tube by 0.188 U0), and the standard
+// error of their difference over the seeds (0.028).
+constexpr double kMeasuredMean14 = 0.8254;
+constexpr double kMeasuredMean20 = 1.0132;
+constexpr double kMeasuredDiffSe = 0.0276;
 
 TEST(GapTrend, VjetAgainstGrainsAcrossTheTubeAsTheStudyMeasured) {
   const fs::path dir = scratch_dir("gap_trend");
