@@ -3,7 +3,8 @@
 
 Reads the run directories of the study's sweeps (one directory per factor under ROOT, as the
 commands of cases/granular/gap/*.toml write them: ROOT/restitution, ROOT/rolling_friction,
-ROOT/friction, ROOT/youngs_modulus, ROOT/cohesion, ROOT/cohesion_jkr, ROOT/grains_across) and
+ROOT/friction, ROOT/youngs_modulus, ROOT/cohesion, ROOT/cohesion_jkr, ROOT/grains_across,
+ROOT/relax_state) and
 prints, for every factor, one row per value over its packings (seeds): V_jet/U0 over the matched
 window (`vjet_over_U0_matched`, Eq. 2 of Kobayashi, Pradipto & Tagawa, "Granular focused jet",
 tube frame) as mean, sample standard deviation, standard error and n; its difference from the
@@ -14,7 +15,8 @@ state of the bed at the stop (core packing fraction, rms grain speed / U0, how r
 
 Every granular.jet run found below a factor's directory (summary.json with status ok) is one
 packing of the value its resolved case gives (case.resolved.toml); a run whose relax stage ended on
-its time limit rather than on its criterion is listed but left out of the statistics.
+its time limit rather than on its criterion is listed but left out of the statistics (except in
+ROOT/relax_state, where that cut is the factor).
 
 Draws OUT (default fig_gap.png): V_jet/U0 at the matched window for each factor against the liquid
 solver's 1.98 (docs/jet.md, L_G = 25 mm) and the paper's ~2.
@@ -80,7 +82,12 @@ FACTORS = {
                  cohesion_label, "sjkr 0.001", "cohesion"),
     "grains_across": ("grains across the tube D_T/d (L_G/D_T = 1.76)", ["grains_across"],
                       grains_across, 20.0, "D_T/d"),
+    "relax_state": ("the bed at the stop: relax to 0.005 U0 (limit 0.05 s) or cut at 2e-4 s",
+                    ["relax_state"], lambda c: key(c, "granular_jet.relax_max_time_s"), 0.05,
+                    "relax limit [s]"),
 }
+# Factors whose rows keep the runs whose relax stage ended on its time limit (the factor itself).
+RELAX_ON_TIME_IS_THE_FACTOR = {"relax_state"}
 
 
 def find_runs(top):
@@ -143,15 +150,15 @@ def collect(root, factor):
     return by_value
 
 
-def summarise(by_value, ref):
+def summarise(by_value, ref, keep_relax_on_time=False):
     """One summary per value; the difference from the reference value's mean."""
     out = {}
     for v in sorted(by_value, key=sort_key):
-        used = [r for r in by_value[v] if r["relax"] == "criterion"]
+        used = [r for r in by_value[v] if keep_relax_on_time or r["relax"] == "criterion"]
         n, mean, std, se = stats([r["vjet"] for r in used])
         out[v] = {"n": n, "mean": mean, "std": std, "se": se,
                   "seeds": [r["seed"] for r in used],
-                  "left_out": [r["seed"] for r in by_value[v] if r["relax"] != "criterion"]}
+                  "left_out": [r["seed"] for r in by_value[v] if r not in used]}
         for k in ["dissipated", "phi", "prestop", "grains", "window_s", "wall_s", "steps"] + MECHANISMS:
             out[v][k] = stats([r[k] for r in used])[1]
     if ref in out:
@@ -159,7 +166,8 @@ def summarise(by_value, ref):
         for v, o in out.items():
             o["diff"] = o["mean"] - r["mean"]
             o["diff_se"] = math.sqrt(o["se"] ** 2 + r["se"] ** 2)
-            o["significant"] = v != ref and abs(o["diff"]) > 2 * o["diff_se"]
+            o["significant"] = (None if v == ref or math.isnan(o["diff_se"])
+                                else abs(o["diff"]) > 2 * o["diff_se"])
     return out
 
 
@@ -179,7 +187,7 @@ def print_table(factor, summ, by_value):
         if o["left_out"]:
             seeds += " (relax on time: " + ",".join(str(s) for s in o["left_out"]) + ")"
         diff = "" if "diff" not in o or v == ref else f"{o['diff']:+.3f} ({fmt(o['diff_se'])})"
-        sig = "" if v == ref or "significant" not in o else ("yes" if o["significant"] else "no")
+        sig = {True: "yes", False: "no"}.get(o.get("significant"), "")
         vs = f"{v:g}" if isinstance(v, float) else str(v)
         print(f"| {vs} | {o['n']} ({seeds}) | {fmt(o['mean'])} | {fmt(o['std'])} | "
               f"{fmt(o['se'])} | {diff} | {sig} | {fmt(o['dissipated'])} | "
@@ -264,7 +272,7 @@ def main():
         by_value = collect(a.root, f)
         if not by_value:
             continue
-        summ = summarise(by_value, FACTORS[f][3])
+        summ = summarise(by_value, FACTORS[f][3], f in RELAX_ON_TIME_IS_THE_FACTOR)
         results[f] = summ
         print_table(f, summ, by_value)
         dump[f] = {str(v): o for v, o in summ.items()}
