@@ -232,9 +232,13 @@ def draw(results, out):
     factors = [f for f in FACTORS if results.get(f)]
     if not factors:
         return False
-    fig, axes = plt.subplots(1, len(factors), figsize=(2.6 * len(factors) + 1, 3.6), sharey=True,
+    ncol = min(4, len(factors))
+    nrow = (len(factors) + ncol - 1) // ncol
+    fig, axes = plt.subplots(nrow, ncol, figsize=(3.0 * ncol + 0.6, 3.2 * nrow), sharey=True,
                              squeeze=False)
-    for ax, f in zip(axes[0], factors):
+    for ax in axes.flat[len(factors):]:
+        ax.set_visible(False)
+    for ax, f in zip(axes.flat, factors):
         _, _, _, ref, label = FACTORS[f]
         summ = results[f]
         vals = list(summ)
@@ -247,10 +251,11 @@ def draw(results, out):
         ax.set_xticks(x)
         ax.set_xticklabels([(f"{v:g}" if isinstance(v, float) else str(v))
                             + (" *" if v == ref else "") for v in vals], rotation=30, fontsize=8)
-        ax.set_xlabel(label + " (* paper)")
+        ax.set_xlabel(label + " (* base case)")
         ax.set_ylim(0, 2.3)
         ax.grid(alpha=0.3)
-    axes[0][0].set_ylabel("V_jet/U0, matched window, tube frame")
+    for row in axes:
+        row[0].set_ylabel("V_jet/U0 (matched window)")
     axes[0][0].legend(fontsize=7, loc="lower left")
     fig.suptitle("Granular V_jet/U0 by factor (20 d, L_G/D_T = 1.76, H = 30 mm unless varied)",
                  fontsize=9)
