@@ -180,8 +180,8 @@ def print_table(factor, summ, by_value):
     print(f"\n## {title}  (paper's value: {ref})\n")
     print(f"| {label} | n (seeds) | V_jet/U0 mean | std | s.e. | - paper's value (s.e.) | "
           "> 2 s.e. | dissipated | normal damp. | tang. damp. | sliding | rolling | cohesion | "
-          "stiffness | core phi | rms/U0 at stop | grains | wall [s] |")
-    print("|" + "---|" * 18)
+          "stiffness | core phi | rms/U0 at stop | grains at the stop |")
+    print("|" + "---|" * 17)
     for v, o in summ.items():
         seeds = ",".join(str(s) for s in o["seeds"])
         if o["left_out"]:
@@ -192,14 +192,14 @@ def print_table(factor, summ, by_value):
         print(f"| {vs} | {o['n']} ({seeds}) | {fmt(o['mean'])} | {fmt(o['std'])} | "
               f"{fmt(o['se'])} | {diff} | {sig} | {fmt(o['dissipated'])} | "
               + " | ".join(fmt(o[m]) for m in MECHANISMS)
-              + f" | {fmt(o['phi'])} | {fmt(o['prestop'], 4)} | {fmt(o['grains'], 0)} | "
-              f"{fmt(o['wall_s'], 0)} |")
-    print("\nper run: value, seed, V_jet/U0, late slope, dissipated, relax ended by, run dir")
+              + f" | {fmt(o['phi'])} | {fmt(o['prestop'], 4)} | {fmt(o['grains'], 0)} |")
+    print("\nper run: value, seed, V_jet/U0, late slope, dissipated, relax ended by, wall [s], "
+          "run dir")
     for v in sorted(by_value, key=sort_key):
         for r in by_value[v]:
             vs = f"{v:g}" if isinstance(v, float) else str(v)
             print(f"  {vs:>10} seed {r['seed']}: {fmt(r['vjet'], 4)}  {fmt(r['late_slope'])}  "
-                  f"{fmt(r['dissipated'])}  {r['relax']}  {r['dir']}")
+                  f"{fmt(r['dissipated'])}  {r['relax']}  {fmt(r['wall_s'], 0)}  {r['dir']}")
 
 
 def fit_grains_across(summ):
