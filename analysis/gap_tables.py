@@ -18,7 +18,7 @@ packing of the value its resolved case gives (case.resolved.toml); a run whose r
 its time limit rather than on its criterion is listed but left out of the statistics (except in
 ROOT/relax_state, where that cut is the factor).
 
-Draws OUT (default fig_gap.png): V_jet/U0 at the matched window for each factor against the liquid
+Draws OUT (default ROOT/fig_gap.png): V_jet/U0 at the matched window for each factor against the liquid
 solver's 1.98 (docs/jet.md, L_G = 25 mm) and the paper's ~2.
 
 Usage: python3 analysis/gap_tables.py [ROOT] [--figure OUT] [--json OUT.json]
@@ -267,7 +267,7 @@ def draw(results, out):
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("root", nargs="?", default="runs/gap", help="the study's output (runs/gap)")
-    ap.add_argument("--figure", default="fig_gap.png", help="figure file (default fig_gap.png)")
+    ap.add_argument("--figure", default="", help="figure file (default ROOT/fig_gap.png)")
     ap.add_argument("--json", default="", help="also write the summaries as JSON here")
     a = ap.parse_args()
     if not os.path.isdir(a.root):
@@ -291,8 +291,9 @@ def main():
                 dump[f]["fit"] = fit
     if not results:
         sys.exit(f"gap_tables.py: no finished granular.jet runs under {a.root}")
-    if draw(results, a.figure):
-        print(f"\nfigure: {a.figure}")
+    figure = a.figure or os.path.join(a.root, "fig_gap.png")
+    if draw(results, figure):
+        print(f"\nfigure: {figure}")
     if a.json:
         with open(a.json, "w", encoding="utf-8") as f:
             json.dump(dump, f, indent=1, default=str)
