@@ -8,8 +8,8 @@ ROOT/relax_state) and
 prints, for every factor, one row per value over its packings (seeds): V_jet/U0 over the matched
 window (`vjet_over_U0_matched`, Eq. 2 of Kobayashi, Pradipto & Tagawa, "Granular focused jet",
 tube frame) as mean, sample standard deviation, standard error and n; its difference from the
-paper's value of that factor (the reference row) with the standard error of the difference, counted
-only above twice that error; the dissipated fraction of the impact kinetic energy in total and by
+base value of that factor (the paper's, the reference row) with the standard error of the
+difference, counted only above twice that error; the dissipated fraction of the impact kinetic energy in total and by
 mechanism (the engine's buckets, `dissipated_total_*_J` / `impact_kinetic_energy_J`); and the
 state of the bed at the stop (core packing fraction, rms grain speed / U0, how relax ended).
 
@@ -68,7 +68,7 @@ def grains_across(case):
                  key(case, "granular.particle_diameter_m"), 3)
 
 
-# factor: (title, [sweep directories], the value of a run, the paper's value, axis label)
+# factor: (title, [sweep directories], the value of a run, the base value (the paper's where it has one), axis label)
 FACTORS = {
     "restitution": ("normal restitution e", ["restitution"],
                     lambda c: key(c, "granular.restitution"), 0.2, "e"),
@@ -177,8 +177,8 @@ def fmt(x, p=3):
 
 def print_table(factor, summ, by_value):
     title, _, _, ref, label = FACTORS[factor]
-    print(f"\n## {title}  (paper's value: {ref})\n")
-    print(f"| {label} | n (seeds) | V_jet/U0 mean | std | s.e. | - paper's value (s.e.) | "
+    print(f"\n## {title}  (base value: {ref})\n")
+    print(f"| {label} | n (seeds) | V_jet/U0 mean | std | s.e. | - base (s.e.) | "
           "> 2 s.e. | dissipated | normal damp. | tang. damp. | sliding | rolling | cohesion | "
           "stiffness | core phi | rms/U0 at stop | grains at the stop |")
     print("|" + "---|" * 17)
@@ -206,7 +206,7 @@ def fit_grains_across(summ):
     """Least-squares line V = a + b (d / D_T) through the means (weights 1/s.e.^2 where every
     value has one); its value at the experiment's 315 (45 um) and 203 (70 um) grains across."""
     pts = [(1.0 / v, o["mean"], o["se"]) for v, o in summ.items() if o["n"] > 0]
-    if len(pts) < 2:
+    if len(pts) < 3:
         return None
     w = [1.0 / se ** 2 if se and not math.isnan(se) and se > 0 else 1.0 for _, _, se in pts]
     if any(not (se and se > 0) for _, _, se in pts):
