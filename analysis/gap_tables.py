@@ -9,8 +9,9 @@ prints, for every factor, one row per value over its packings (seeds): V_jet/U0 
 window (`vjet_over_U0_matched`, Eq. 2 of Kobayashi, Pradipto & Tagawa, "Granular focused jet",
 tube frame) as mean, sample standard deviation, standard error and n; its difference from the
 base value of that factor (the paper's, the reference row) with the standard error of the
-difference, counted only above twice that error; the dissipated fraction of the impact kinetic energy in total and by
-mechanism (the engine's buckets, `dissipated_total_*_J` / `impact_kinetic_energy_J`); and the
+difference, counted only above twice that error; the dissipated fraction of the impact kinetic
+energy in total and by mechanism (the engine's buckets, `dissipated_total_*_J` /
+`impact_kinetic_energy_J`); and the
 state of the bed at the stop (core packing fraction, rms grain speed / U0, how relax ended).
 
 Every granular.jet run found below a factor's directory (summary.json with status ok) is one
@@ -18,7 +19,8 @@ packing of the value its resolved case gives (case.resolved.toml); a run whose r
 its time limit rather than on its criterion is listed but left out of the statistics (except in
 ROOT/relax_state, where that cut is the factor).
 
-Draws OUT (default ROOT/fig_gap.png): V_jet/U0 at the matched window for each factor against the liquid
+Draws OUT (default ROOT/fig_gap.png): V_jet/U0 at the matched window for each factor against the
+liquid
 solver's 1.98 (docs/jet.md, L_G = 25 mm) and the paper's ~2.
 
 Usage: python3 analysis/gap_tables.py [ROOT] [--figure OUT] [--json OUT.json]
@@ -68,7 +70,8 @@ def grains_across(case):
                  key(case, "granular.particle_diameter_m"), 3)
 
 
-# factor: (title, [sweep directories], the value of a run, the base value (the paper's where it has one), axis label)
+# factor: (title, [sweep directories], the value of a run, the base value (the paper's where it
+# has one), axis label)
 FACTORS = {
     "restitution": ("normal restitution e", ["restitution"],
                     lambda c: key(c, "granular.restitution"), 0.2, "e"),
@@ -159,7 +162,8 @@ def summarise(by_value, ref, keep_relax_on_time=False):
         out[v] = {"n": n, "mean": mean, "std": std, "se": se,
                   "seeds": [r["seed"] for r in used],
                   "left_out": [r["seed"] for r in by_value[v] if r not in used]}
-        for k in ["dissipated", "phi", "prestop", "grains", "window_s", "wall_s", "steps"] + MECHANISMS:
+        for k in ["dissipated", "phi", "prestop", "grains", "window_s", "wall_s",
+                  "steps"] + MECHANISMS:
             out[v][k] = stats([r[k] for r in used])[1]
     if ref in out:
         r = out[ref]
