@@ -77,6 +77,28 @@ std::vector<double> normal_strain_rate(const Curve& c, const Geometry& g,
   return v;
 }
 
+/// The angle in the liquid at the contact line between the wall below it and the contact-line
+/// element [rad] (90 deg: the surface meets the wall at right angles; 0: it runs up along the
+/// wall, the zero-angle wetting meniscus), and that element's length h [m].
+double contact_line_angle(const Curve& c, double* h = nullptr) {
+  const std::size_t n = c.size();
+  const double dr = c.r[n - 2] - c.r[n - 1], dz = c.z[n - 2] - c.z[n - 1];
+  const double len = std::hypot(dr, dz);
+  if (h) *h = len;
+  return std::acos(std::clamp(-dz / len, -1.0, 1.0));
+}
+
+/// The Cox-Voinov speed of the advancing contact line of c (jet.contact_line = "cox_voinov").
+double advancing_speed(const JetParams& p, const Curve& c) {
+  double h = 0;
+  const double theta = contact_line_angle(c, &h);
+  // L = h / 2, no shorter than a quarter of the smallest spacing (a sliver element left by a
+  // merge before the redistribution; run_jet asserts lambda < 0.05 h_min, so L > 5 lambda).
+  const double L = std::max(0.5 * h, 0.25 * p.h_min_over_R * p.R_m);
+  return cox_voinov_speed_m_per_s(theta, p.theta_rad, p.sigma_N_per_m, p.dynamic_viscosity_Pa_s, L,
+                                  p.slip_length_m);
+}
+
 Rates rates(const JetParams& p, const Curve& c, const std::vector<double>& phi, double t) {
   const double w = bottom_w(p, t);
   const std::vector<double> phr = reduced_phi(c, phi, w);
@@ -117,6 +139,9 @@ Rates rates(const JetParams& p, const Curve& c, const std::vector<double>& phi, 
     if (i + 1 == n) {
       vr = 0;
       vz = p.contact_line == "pinned" ? 0.0 : uz;
+      // Cox-Voinov: the line advances at the speed of its angle; where the liquid at the wall
+      // recedes it carries the line down (the wetting film left above is cut by merge_wall).
+      if (p.contact_line == "cox_voinov") vz = advancing_speed(p, c) + std::min(uz, 0.0);
     }
     const double u2 = ur * ur + uz * uz;
     k.dr[i] = vr;
@@ -226,9 +251,7 @@ std::string describe_contact_line(const JetParams& p, const Curve& c, const Rate
                                   const JetResult& res) {
   const std::size_t n = c.size();
   if (n < 3 || k.uz.size() != n) return "";
-  const double dr = c.r[n - 2] - c.r[n - 1], dz = c.z[n - 2] - c.z[n - 1];
-  const double alpha =
-      std::acos(std::clamp(-dz / std::hypot(dr, dz), -1.0, 1.0)) * 180 / std::numbers::pi;
+  const double alpha = contact_line_angle(c) * 180 / std::numbers::pi;
   double sum = 0;
   int m = 0;
   for (std::size_t i = 0; i < n; ++i)
@@ -397,6 +420,16 @@ std::string rk4_step(const JetParams& p, const Redistribution& red, const Curve&
 
 }  // namespace
 
+double cox_voinov_speed_m_per_s(double theta_rad, double theta_e_rad, double sigma_N_per_m,
+                                double mu_Pa_s, double L_m, double lambda_m) {
+  if (!(mu_Pa_s > 0) || !(L_m > lambda_m) || !(lambda_m > 0))
+    throw std::invalid_argument(
+        "cox_voinov_speed_m_per_s: needs mu > 0 and a contact-line element longer than 2 lambda");
+  const double d3 = theta_rad * theta_rad * theta_rad - theta_e_rad * theta_e_rad * theta_e_rad;
+  if (d3 <= 0) return 0.0;
+  return sigma_N_per_m * d3 / (9 * mu_Pa_s * std::log(L_m / lambda_m));
+}
+
 Curve initial_meniscus(const JetParams& p, int n) {
   if (p.meniscus == "flat") {
     Curve c = flat_meniscus(p.R_m, p.fill_height_m, n);
@@ -483,6 +516,10 @@ JetResult run_jet(const JetParams& p, double snapshot_dt_s, const Snapshot& snap
   JetResult res;
   Curve c = initial_meniscus(p, p.surface_elements);
   if (c.z[0] <= 0) throw std::invalid_argument("meniscus apex below the tube bottom");
+  if (p.contact_line == "cox_voinov" && !(p.dynamic_viscosity_Pa_s > 0 && p.slip_length_m > 0 &&
+                                          p.slip_length_m < 0.05 * p.h_min_over_R * p.R_m))
+    throw std::invalid_argument(
+        "cox_voinov contact line: needs mu > 0 and 0 < slip length < 0.05 h_min");
   const Redistribution red{p.R_m * 1.5 / p.surface_elements, p.h_min_over_R * p.R_m,
                            p.points_per_radian};
   res.z_apex0_m = c.z[0];

@@ -36,11 +36,18 @@ struct JetParams {
   double theta_rad = 0;  ///< contact angle (spherical cap / Young-Laplace meniscus)
   std::string meniscus = "spherical_cap";  ///< spherical_cap | flat | young_laplace
   double meniscus_gravity_m_per_s2 = 0;    ///< effective gravity of a young_laplace meniscus
-  std::string contact_line = "free_slip";  ///< pinned | free_slip
-  int surface_elements = 60;               ///< initial elements on the meniscus
-  double points_per_radian = 8;            ///< redistribution: spacing <= 1/(ppr |kappa|)
-  double h_min_over_R = 0.004;             ///< smallest marker spacing / R
-  double wall_h_over_R = 0.25;             ///< largest wall element / R
+  /// pinned | free_slip | cox_voinov. cox_voinov: receding as free_slip (the perfectly wetting
+  /// liquid leaves its film on the wall), advancing no faster than the Cox-Voinov speed of the
+  /// contact-line element's angle (cox_voinov_speed_m_per_s).
+  std::string contact_line = "free_slip";
+  /// Dynamic viscosity mu of the liquid for the Cox-Voinov contact line [Pa s].
+  double dynamic_viscosity_Pa_s = 0;
+  /// Microscopic (slip) length lambda of the Cox-Voinov law [m].
+  double slip_length_m = 1e-9;
+  int surface_elements = 60;     ///< initial elements on the meniscus
+  double points_per_radian = 8;  ///< redistribution: spacing <= 1/(ppr |kappa|)
+  double h_min_over_R = 0.004;   ///< smallest marker spacing / R
+  double wall_h_over_R = 0.25;   ///< largest wall element / R
   /// Largest wall element / R deeper than wall_far_depth_over_R R below the contact line
   /// (wall_nodes_z; <= wall_h_over_R: uniform cap, the former discretisation).
   double wall_far_h_over_R = 0;
@@ -106,6 +113,15 @@ struct JetResult {
   long step_retries = 0;           ///< steps repeated with dt / 2 (a marker left the tube)
   std::vector<JetSample> history;
 };
+
+/// Speed of an advancing contact line by the Cox-Voinov law (Voinov 1976, Fluid Dyn. 11; Cox
+/// 1986, JFM 168), theta^3 - theta_e^3 = 9 Ca ln(L / lambda), Ca = mu U / sigma, solved for U:
+/// U = sigma (theta^3 - theta_e^3) / (9 mu ln(L / lambda)) [m/s], 0 for theta <= theta_e. theta
+/// is the apparent angle in the liquid at the distance L from the line; with the angle of the
+/// contact-line element of length h, L = h / 2 (the mesh-dependent form of Afkhami, Zaleski &
+/// Bussmann 2009, J. Comput. Phys. 228). Angles in radians.
+double cox_voinov_speed_m_per_s(double theta_rad, double theta_e_rad, double sigma_N_per_m,
+                                double mu_Pa_s, double L_m, double lambda_m);
 
 /// Snapshot callback: time, markers, potential, velocity (ur, uz), curvature.
 using Snapshot = std::function<void(double t, const Curve& c, const std::vector<double>& phi,

@@ -38,6 +38,9 @@ JetParams params_from(const Case& c) {
   p.meniscus = c.str("jet.meniscus");
   p.meniscus_gravity_m_per_s2 = c.real("jet.meniscus_gravity_m_per_s2");
   p.contact_line = c.str("jet.contact_line");
+  p.dynamic_viscosity_Pa_s =
+      c.real("liquid.kinematic_viscosity_m2_per_s") * c.real("liquid.density_kg_per_m3");
+  p.slip_length_m = c.real("jet.slip_length_m");
   p.surface_elements = static_cast<int>(c.integer("jet.surface_elements"));
   p.points_per_radian = c.real("jet.points_per_radian");
   p.h_min_over_R = c.real("jet.min_spacing_over_R");
@@ -505,8 +508,14 @@ void register_module(Registry& r) {
       "boundary condition (viscous potential flow; liquid.kinematic_viscosity_m2_per_s): "
       "damps capillary waves at nu k^2; lowers the impulsive V_jet/U0 at H = 30 mm by 1.45 %, "
       "converged, docs/jet.md)");
-  s.string("jet.contact_line", "free_slip", {"pinned", "free_slip"},
-           "contact line: pinned, or free_slip (moves with the liquid along the wall, free angle)");
+  s.string("jet.contact_line", "free_slip", {"pinned", "free_slip", "cox_voinov"},
+           "contact line: pinned, free_slip (moves with the liquid along the wall, free angle), "
+           "or cox_voinov (recedes as free_slip, leaving the wetting film; advances no faster "
+           "than the Cox-Voinov speed of its angle with liquid.kinematic_viscosity_m2_per_s and "
+           "jet.slip_length_m, docs/jet.md)");
+  s.real("jet.slip_length_m", 1e-9, Range::positive(),
+         "microscopic (slip) length lambda of the Cox-Voinov contact line, "
+         "theta^3 - theta_e^3 = 9 Ca ln(L/lambda) [m] (molecular scale, de Gennes 1985)");
   s.string("jet.marker_motion", "normal", {"normal", "lagrangian"},
            "surface markers move with the normal fluid velocity (ALE, default) or the full "
            "fluid velocity (Lagrangian); both use D phi/Dt along the marker path");
@@ -571,6 +580,17 @@ void register_module(Registry& r) {
   run_kind.validate = [](const Case& c) {
     const Scene sc = scene_from(c);
     liquid::cavitation::validate_bubble_keys(c);
+    if (c.str("jet.contact_line") == "cox_voinov") {
+      if (!(c.real("liquid.kinematic_viscosity_m2_per_s") > 0))
+        throw c.error("liquid.kinematic_viscosity_m2_per_s",
+                      "jet.contact_line = \"cox_voinov\" needs a viscous liquid; allowed > 0");
+      const double h_min = c.real("jet.min_spacing_over_R") * sc.tube_radius_m();
+      if (!(c.real("jet.slip_length_m") < 0.05 * h_min))
+        throw c.error("jet.slip_length_m",
+                      "the Cox-Voinov slip length must be far below the smallest marker "
+                      "spacing (jet.min_spacing_over_R R = " +
+                          fmt(h_min) + " m); allowed < " + fmt(0.05 * h_min) + " m");
+    }
     if (c.str("jet.meniscus") == "young_laplace" && !(c.real("liquid.surface_tension_N_per_m") > 0))
       throw c.error("jet.meniscus", "young_laplace needs liquid.surface_tension_N_per_m > 0");
     const double theta = c.real("liquid.contact_angle_deg") * std::numbers::pi / 180;
