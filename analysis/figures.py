@@ -36,6 +36,8 @@ except ImportError as missing:
     sys.exit(f"figures.py: cannot import {missing.name} ({missing}): install Debian's "
              f"{DEBIAN_PACKAGE.get(top, 'package of ' + top)} (bash scripts/install-deps.sh)")
 
+from fig_cavitation_grid import fig_cavitation_grid  # noqa: E402 (beside this file)
+
 ALPHA_PAPER = 1.95
 
 
@@ -993,6 +995,7 @@ def main():
     fig7(a.study, rows, a.out, captions)
     fig8(a.study, rows, a.out, captions)
     fig_liquid_ca(rows, a.out, captions)
+    fig_cavitation_grid(rows, a.out, captions, plt)
     fig_error_runtime(a.converge, a.out, captions)
     fig_contact_angle(a.theta, a.out, captions)
     fig2_liquid_sequence(a.study, rows, a.out, captions)
