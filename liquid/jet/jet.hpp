@@ -36,9 +36,10 @@ struct JetParams {
   double theta_rad = 0;  ///< contact angle (spherical cap / Young-Laplace meniscus)
   std::string meniscus = "spherical_cap";  ///< spherical_cap | flat | young_laplace
   double meniscus_gravity_m_per_s2 = 0;    ///< effective gravity of a young_laplace meniscus
-  /// pinned | free_slip | cox_voinov. cox_voinov: receding as free_slip (the perfectly wetting
-  /// liquid leaves its film on the wall), advancing no faster than the Cox-Voinov speed of the
-  /// contact-line element's angle (cox_voinov_speed_m_per_s).
+  /// pinned | free_slip | cox_voinov. cox_voinov: the line moves along the wall at the
+  /// Cox-Voinov speed of the contact-line element's angle (cox_voinov_speed_m_per_s) plus the
+  /// liquid's wall velocity where that is downward (receding, the perfectly wetting liquid leaves
+  /// its film on the wall, cut by the wall merge as for free_slip).
   std::string contact_line = "free_slip";
   /// Dynamic viscosity mu of the liquid for the Cox-Voinov contact line [Pa s].
   double dynamic_viscosity_Pa_s = 0;

@@ -510,9 +510,9 @@ void register_module(Registry& r) {
       "converged, docs/jet.md)");
   s.string("jet.contact_line", "free_slip", {"pinned", "free_slip", "cox_voinov"},
            "contact line: pinned, free_slip (moves with the liquid along the wall, free angle), "
-           "or cox_voinov (recedes as free_slip, leaving the wetting film; advances no faster "
-           "than the Cox-Voinov speed of its angle with liquid.kinematic_viscosity_m2_per_s and "
-           "jet.slip_length_m, docs/jet.md)");
+           "or cox_voinov (advances at the Cox-Voinov speed of its angle with "
+           "liquid.kinematic_viscosity_m2_per_s and jet.slip_length_m; the receding liquid "
+           "carries it down as free_slip, leaving the wetting film; docs/jet.md)");
   s.real("jet.slip_length_m", 1e-9, Range::positive(),
          "microscopic (slip) length lambda of the Cox-Voinov contact line, "
          "theta^3 - theta_e^3 = 9 Ca ln(L/lambda) [m] (molecular scale, de Gennes 1985)");
