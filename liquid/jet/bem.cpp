@@ -318,4 +318,12 @@ std::vector<double> interior_phi(const BemProblem& p, const BemSolution& s,
   return v;
 }
 
+double wall_derivative_at_contact_line(const BemSolution& s) {
+  const std::size_t k = s.n_surface - 1;  // the contact line; k + 1, k + 2 on the wall below
+  if (s.n_surface == 0 || s.nodes.size() < k + 3) return 0.0;
+  const double d1 = s.nodes[k].z - s.nodes[k + 1].z, d2 = s.nodes[k].z - s.nodes[k + 2].z;
+  const double f1 = s.phi[k] - s.phi[k + 1], f2 = s.phi[k] - s.phi[k + 2];
+  return (d2 * d2 * f1 - d1 * d1 * f2) / (d1 * d2 * (d2 - d1));
+}
+
 }  // namespace fj::liquid::jet

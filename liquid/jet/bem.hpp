@@ -65,6 +65,13 @@ struct BemSolution {
 
 BemSolution solve(const BemProblem& p);
 
+/// dphi/dz along the wall at the contact line (the last surface node) from the wall side: the
+/// one-sided second-order difference of the solved potential at the contact line and the two
+/// wall nodes below it [m/s]; it uses the solved wall potential instead of the surface-side flux
+/// q_s of the corner node (both converge at first order at the corner, tests/jet). 0 with fewer
+/// than two wall nodes.
+double wall_derivative_at_contact_line(const BemSolution& s);
+
 /// Potential at an interior point from the boundary solution (Green's representation formula).
 double interior_phi(const BemProblem& p, const BemSolution& s, double r, double z);
 

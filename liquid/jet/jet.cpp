@@ -128,6 +128,8 @@ Rates rates(const JetParams& p, const Curve& c, const std::vector<double>& phi, 
     // Experimental (default off): at the contact line the wall is impermeable, so the fluid
     // velocity there is along the wall; the one-sided corner estimate of u_r is dropped.
     if (i + 1 == n && p.wall_tangential_contact_line) ur = 0;
+    if (i + 1 == n && p.wall_side_contact_line_velocity)
+      uz = wall_derivative_at_contact_line(sol) + w;
     k.ur[i] = ur;
     k.uz[i] = uz;
     double vr = ur, vz = uz;  // marker velocity

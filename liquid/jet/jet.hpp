@@ -86,6 +86,11 @@ struct JetParams {
   /// Experimental, default off (docs/jet.md): u_r = 0 at the contact-line marker (the wall is
   /// impermeable) instead of the one-sided corner estimate, in its velocity and Bernoulli update.
   bool wall_tangential_contact_line = false;
+  /// With wall_tangential_contact_line: u_z at the contact-line marker from the wall side, the
+  /// one-sided difference of the solved wall potential along the wall at the contact line
+  /// (wall_derivative_at_contact_line, bem.hpp), instead of the surface-side flux of the corner
+  /// node (jet.contact_line_velocity = "wall_side").
+  bool wall_side_contact_line_velocity = false;
   /// Experimental (0 = off): the wetting film next to the wall thinner than this fraction of R is
   /// taken as stuck to the wall and cut off, the contact line moving to the film's foot
   /// (docs/cavitation.md, "Runs that stop early"). A viscous film of thickness below sqrt(nu t)

@@ -55,7 +55,8 @@ JetParams params_from(const Case& c) {
   p.max_steps = c.integer("jet.max_steps");
   p.image_bottom = c.str("jet.bottom") == "image";
   p.lagrangian = c.str("jet.marker_motion") == "lagrangian";
-  p.wall_tangential_contact_line = c.str("jet.contact_line_velocity") == "wall_tangential";
+  p.wall_tangential_contact_line = c.str("jet.contact_line_velocity") != "corner_estimate";
+  p.wall_side_contact_line_velocity = c.str("jet.contact_line_velocity") == "wall_side";
   p.wall_film_cutoff_over_R = c.real("jet.wall_film_cutoff_over_R");
   return p;
 }
@@ -536,9 +537,12 @@ void register_module(Registry& r) {
          "depth below the contact line / R from which wall elements may grow to "
          "jet.wall_far_spacing_over_R [-]");
   s.real("jet.cfl", 0.25, Range::left_open(0.0, 2.0), "dt <= cfl * h_min / |u|_max [-]");
-  s.string("jet.contact_line_velocity", "corner_estimate", {"corner_estimate", "wall_tangential"},
-           "fluid velocity at the contact-line marker: the one-sided corner estimate (default) or "
-           "its wall-tangential part only (u_r = 0, the wall is impermeable; experimental)");
+  s.string("jet.contact_line_velocity", "corner_estimate",
+           {"corner_estimate", "wall_tangential", "wall_side"},
+           "fluid velocity at the contact-line marker: the one-sided corner estimate (default), "
+           "its wall-tangential part only (u_r = 0, the wall is impermeable), or wall_side (u_r "
+           "= 0 and u_z from the solved wall potential along the wall below the line; "
+           "experimental)");
   s.real("jet.wall_film_cutoff_over_R", 0.0, Range::closed(0.0, 0.2),
          "experimental (0 = off): the wetting film next to the wall thinner than this / R is "
          "taken as stuck to the wall (viscous: thinner than sqrt(nu t)) and cut off; the contact "

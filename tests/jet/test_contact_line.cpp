@@ -9,8 +9,10 @@
 #include <stdexcept>
 #include <vector>
 
+#include <gsl/gsl_sf_bessel.h>
 #include <gtest/gtest.h>
 
+#include "liquid/jet/bem.hpp"
 #include "liquid/jet/jet.hpp"
 
 using namespace fj::liquid::jet;
@@ -108,4 +110,33 @@ TEST(JetContactLine, PushedMeniscusSettlesAtTheCoxVoinovAngle) {
       std::cbrt(std::pow(kPi / 6, 3) + 9 * Ca * std::log(0.5 * tr.h[n - 1] / 1e-9));
   EXPECT_NEAR(tr.theta.back(), theta_d, 0.5 * kPi / 180)
       << "theta = " << tr.theta.back() * 180 / kPi << " deg, Cox-Voinov " << theta_d * 180 / kPi;
+}
+
+TEST(JetContactLine, WallSideVelocityConverges) {
+  // phi = J0(k r) cosh(k z), J1(k R) = 0 (no wall flux), flat surface at z = L: dphi/dz at the
+  // contact line (R, L) = k J0(k R) sinh(k L), from the wall side against the corner node's flux.
+  const double R = 7.1e-3, L = 20e-3, k = gsl_sf_bessel_zero_J1(2) / R;
+  const double exact = k * gsl_sf_bessel_J0(k * R) * std::sinh(k * L);
+  double e_wall[3], e_corner[3];
+  const int ns[3] = {16, 32, 64};
+  for (int m = 0; m < 3; ++m) {
+    const Curve c = flat_meniscus(R, L, ns[m]);
+    BemProblem p;
+    p.R = R;
+    for (std::size_t i = 0; i < c.size(); ++i) {
+      p.surface.push_back({c.r[i], c.z[i]});
+      p.phi_s.push_back(gsl_sf_bessel_J0(k * c.r[i]) * std::cosh(k * c.z[i]));
+    }
+    p.wall_nodes = static_cast<int>(std::lround(ns[m] * L / R));  // spacing ~ the surface's
+    const BemSolution s = solve(p);
+    e_wall[m] = std::abs(wall_derivative_at_contact_line(s) / exact - 1);
+    e_corner[m] = std::abs(s.q_s[s.n_surface - 1] / exact - 1);
+  }
+  // Both converge at first order or better over 16 -> 64 elements (relative errors 2.2e-2,
+  // 4.9e-4, 3.9e-3 from the wall side, 3.0e-2, 1.3e-2, 6.0e-3 for the corner flux); the wall
+  // side is the smaller at n = 64.
+  for (const double* e : {e_wall, e_corner})
+    EXPECT_LT(e[2], 0.25 * e[0]) << e[0] << " " << e[1] << " " << e[2];
+  EXPECT_LT(e_wall[2], 5e-3);
+  EXPECT_LT(e_wall[2], e_corner[2]);
 }
