@@ -36,11 +36,19 @@ struct JetParams {
   double theta_rad = 0;  ///< contact angle (spherical cap / Young-Laplace meniscus)
   std::string meniscus = "spherical_cap";  ///< spherical_cap | flat | young_laplace
   double meniscus_gravity_m_per_s2 = 0;    ///< effective gravity of a young_laplace meniscus
-  std::string contact_line = "free_slip";  ///< pinned | free_slip
-  int surface_elements = 60;               ///< initial elements on the meniscus
-  double points_per_radian = 8;            ///< redistribution: spacing <= 1/(ppr |kappa|)
-  double h_min_over_R = 0.004;             ///< smallest marker spacing / R
-  double wall_h_over_R = 0.25;             ///< largest wall element / R
+  /// pinned | free_slip | cox_voinov. cox_voinov: the line moves along the wall at the
+  /// Cox-Voinov speed of the contact-line element's angle (cox_voinov_speed_m_per_s) plus the
+  /// liquid's wall velocity where that is downward (receding, the perfectly wetting liquid leaves
+  /// its film on the wall, cut by the wall merge as for free_slip).
+  std::string contact_line = "free_slip";
+  /// Dynamic viscosity mu of the liquid for the Cox-Voinov contact line [Pa s].
+  double dynamic_viscosity_Pa_s = 0;
+  /// Microscopic (slip) length lambda of the Cox-Voinov law [m].
+  double slip_length_m = 1e-9;
+  int surface_elements = 60;     ///< initial elements on the meniscus
+  double points_per_radian = 8;  ///< redistribution: spacing <= 1/(ppr |kappa|)
+  double h_min_over_R = 0.004;   ///< smallest marker spacing / R
+  double wall_h_over_R = 0.25;   ///< largest wall element / R
   /// Largest wall element / R deeper than wall_far_depth_over_R R below the contact line
   /// (wall_nodes_z; <= wall_h_over_R: uniform cap, the former discretisation).
   double wall_far_h_over_R = 0;
@@ -78,6 +86,11 @@ struct JetParams {
   /// Experimental, default off (docs/jet.md): u_r = 0 at the contact-line marker (the wall is
   /// impermeable) instead of the one-sided corner estimate, in its velocity and Bernoulli update.
   bool wall_tangential_contact_line = false;
+  /// With wall_tangential_contact_line: u_z at the contact-line marker from the wall side, the
+  /// one-sided difference of the solved wall potential along the wall at the contact line
+  /// (wall_derivative_at_contact_line, bem.hpp), instead of the surface-side flux of the corner
+  /// node (jet.contact_line_velocity = "wall_side").
+  bool wall_side_contact_line_velocity = false;
   /// Experimental (0 = off): the wetting film next to the wall thinner than this fraction of R is
   /// taken as stuck to the wall and cut off, the contact line moving to the film's foot
   /// (docs/cavitation.md, "Runs that stop early"). A viscous film of thickness below sqrt(nu t)
@@ -106,6 +119,15 @@ struct JetResult {
   long step_retries = 0;           ///< steps repeated with dt / 2 (a marker left the tube)
   std::vector<JetSample> history;
 };
+
+/// Speed of an advancing contact line by the Cox-Voinov law (Voinov 1976, Fluid Dyn. 11; Cox
+/// 1986, JFM 168), theta^3 - theta_e^3 = 9 Ca ln(L / lambda), Ca = mu U / sigma, solved for U:
+/// U = sigma (theta^3 - theta_e^3) / (9 mu ln(L / lambda)) [m/s], 0 for theta <= theta_e. theta
+/// is the apparent angle in the liquid at the distance L from the line; with the angle of the
+/// contact-line element of length h, L = h / 2 (the mesh-dependent form of Afkhami, Zaleski &
+/// Bussmann 2009, J. Comput. Phys. 228). Angles in radians.
+double cox_voinov_speed_m_per_s(double theta_rad, double theta_e_rad, double sigma_N_per_m,
+                                double mu_Pa_s, double L_m, double lambda_m);
 
 /// Snapshot callback: time, markers, potential, velocity (ur, uz), curvature.
 using Snapshot = std::function<void(double t, const Curve& c, const std::vector<double>& phi,
