@@ -594,7 +594,8 @@ void register_module(Registry& r) {
         throw c.error("jet.slip_length_m",
                       "the Cox-Voinov slip length must be far below the smallest marker "
                       "spacing (jet.min_spacing_over_R R = " +
-                          fmt(h_min) + " m); allowed < " + fmt(0.05 * h_min) + " m");
+                          format_number(h_min, 6) + " m); allowed < " +
+                          format_number(0.05 * h_min, 6) + " m");
     }
     if (c.str("jet.meniscus") == "young_laplace" && !(c.real("liquid.surface_tension_N_per_m") > 0))
       throw c.error("jet.meniscus", "young_laplace needs liquid.surface_tension_N_per_m > 0");
