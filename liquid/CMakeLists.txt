@@ -12,5 +12,5 @@ foreach(sub cavitation jet)
     add_subdirectory(${sub})
   endif()
 endforeach()
-# Every liquid run kind reports the cavitation check (Ca, St) of its case (issue 5, part 2).
+# Every liquid run kind reports the cavitation check (Ca, St) of its case.
 target_link_libraries(focusjet_liquid PUBLIC focusjet_cavitation)

@@ -66,7 +66,7 @@ struct ImpulseCase {
 /// Builds the column from a case; throws CaseError (bad keys) or RunRefused (impossible column).
 ImpulseCase impulse_case(const Case& c);
 
-/// Mesh-convergence study (item 6 of issue 3): refines P1 and P2 meshes of the case's column,
+/// Mesh-convergence study: refines P1 and P2 meshes of the case's column,
 /// writes converge.csv into outdir and prints the table. Returns 0 on success.
 /// Hook for `focusjet converge CASE` (which draws converge.png with analysis/plot_converge.py).
 int converge(const Case& c, const std::filesystem::path& outdir, Log& log);

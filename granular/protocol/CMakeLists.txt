@@ -1,4 +1,4 @@
-# The impact-induced granular jet protocol and its observables (issue 7).
+# The impact-induced granular jet protocol and its observables.
 add_library(focusjet_granular_protocol STATIC observables.cpp schedule_wall.cpp lattice_fill.cpp jet.cpp
             jet_stages.cpp jet_impact.cpp repose.cpp
             module.cpp)

@@ -315,7 +315,7 @@ void run(RunContext& ctx) {
 }
 
 // ---------------------------------------------------------------- focusjet converge
-// dt sweep of the impact (issue 6, item 11): the preparation (settle, meniscus, relax, withdraw)
+// dt sweep of the impact: the preparation (settle, meniscus, relax, withdraw)
 // runs once at the case's dt, or is the case's from_checkpoint; the impact stage then runs from
 // that state at each granular_jet.converge_dt_fractions (as fractions of the Rayleigh time), and
 // V_jet/U0 and I_m/I_b are compared with the finest level (no closed form), with the run time of

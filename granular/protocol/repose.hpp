@@ -1,4 +1,4 @@
-// focusjet granular/protocol: the angle-of-repose calibration case (issue 7 part 6), the test the
+// focusjet granular/protocol: the angle-of-repose calibration case, the test the
 // paper's DEM parameters were calibrated against (Kobayashi, Pradipto & Tagawa, "Granular focused
 // jet", Sec. II: sliding and rolling friction and cohesion chosen so that the simulated heap
 // matches the beads' angle of repose). Here the "cylinder lifting" test (e.g. Zhou et al., Powder

@@ -66,7 +66,7 @@ struct JetParams {
   /// Verification: adds eta = a J0(k r) (k R = first root of J1) to the initial meniscus and
   /// starts from rest instead of the impulse when U0_m_per_s = 0 [m].
   double initial_mode_amplitude_m = 0;
-  /// Time-dependent forcing (issue 5, part 5). If `tube_acceleration` is set the run starts at
+  /// Time-dependent forcing. If `tube_acceleration` is set the run starts at
   /// contact (t = 0) from the liquid at rest in the tube frame (phi = 0) instead of the impulsive
   /// phi = -U0 z: the tube's upward acceleration a(t) [m/s^2] (its integral is U0) enters the
   /// tube-frame Bernoulli equation as the effective gravity a(t) + g. `bottom_velocity` w_b(t)

@@ -110,7 +110,7 @@ void report_matched_window(RunContext& ctx, const JetParams& p, const JetResult&
   }
 }
 
-/// The bottom forcing of jet.bottom_forcing (issue 5, part 5): impulse (phi = -U0 z at 0+),
+/// The bottom forcing of jet.bottom_forcing: impulse (phi = -U0 z at 0+),
 /// impact (the tube's deceleration a(t) of impact.model, rigid incompressible column) or
 /// cavitation (a(t) plus the bottom piston w_b = (dV_cavity/dt) / A of the 1-D column with
 /// separation and the nuclei cloud, liquid/cavitation/simulate.hpp; after
@@ -145,7 +145,7 @@ std::string apply_forcing(RunContext& ctx, JetParams& p) {
     for (double w : *ww) wmax = std::max(wmax, std::abs(w));
     ctx.summary.set("bottom_piston_max_m_per_s", wmax);
     ctx.summary.set("cavity_volume_end_m3", b.cavity_volume_at(t_cav));
-    // Issue 5, part 8: the column's pressure extremes and the largest bubble in the jet run too.
+    // The column's pressure extremes and the largest bubble in the jet run too.
     ctx.summary.set("peak_pressure_Pa", run.column.peak_pressure_Pa);
     ctx.summary.set("min_pressure_Pa", run.column.min_pressure_Pa);
     if (run.bubbles_included) {
@@ -398,7 +398,7 @@ void run(RunContext& ctx) {
         "; V_jet/U0 = " + format_number(vjet / U0, 6) + " is over the window reached, t_end_s");
 }
 
-/// `focusjet converge` on a liquid.jet case (issue 4, item 5): the impulsive-stop jet at the
+/// `focusjet converge` on a liquid.jet case: the impulsive-stop jet at the
 /// resolution factors f of jet.converge_factors, refined together in space and time (surface
 /// elements and points per radian x f; smallest marker spacing, wall spacing and CFL / f), each
 /// level's V_jet/U0 against the finest one, with its run time.

@@ -1,4 +1,4 @@
-// focusjet liquid jet module: free-surface potential-flow jet in the stopped tube (issue 4).
+// focusjet liquid jet module: free-surface potential-flow jet in the stopped tube.
 #pragma once
 #include "common/registry.hpp"
 
