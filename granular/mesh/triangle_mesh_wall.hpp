@@ -132,7 +132,7 @@ class TriangleMeshWall final : public Wall {
   // Compact per-triangle record for the query loop (one or two cache lines, no indirection).
   struct TriRec {
     Vec3 a, ab, ac;  // corner 0 and the edges to corners 1, 2
-    // derived once (closest() used to form them per query; the same operations, the same bits):
+    // derived once per triangle, not per query (the same operations as closest(), the same bits):
     // corners 1, 2 as a + ab, a + ac; the normal ab x ac and its squared length
     Vec3 b, c, n;
     double nn;
