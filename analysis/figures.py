@@ -37,6 +37,7 @@ except ImportError as missing:
              f"{DEBIAN_PACKAGE.get(top, 'package of ' + top)} (bash scripts/install-deps.sh)")
 
 from fig_cavitation_grid import fig_cavitation_grid  # noqa: E402 (beside this file)
+from fig_gas import fig_gas_pore_pressure, gas_table  # noqa: E402 (beside this file)
 
 ALPHA_PAPER = 1.95
 
@@ -904,13 +905,21 @@ def claims(study, rows, converge_dirs):
             gate = (f"time-step error {err * 100:.1f} % at dt = {f:g} T_R ({src}), above "
                     f"{DT_ERROR_MAX * 100:.0f} %")
     groups = granular_groups(gra)
+    gas = [r for r in rows if r["medium"] == "granular_gas" and r["status"] == "ok"
+           and paper_size(r) and vjet_matched(r) is not None]
+    with_gas = []
+    if gas:  # the same claims on the same packings with the pore gas (the same time-step gate)
+        ggroups = granular_groups(gas)
+        for c, v, verdict in (claim_granular_two(ggroups, gate),
+                              claim_granular_falls(ggroups, gate), claim_grain_size(gas, gate)):
+            with_gas.append((c + ", with the pore gas", v, verdict))
     return [claim_liquid_alpha(rows),
             claim_granular_two(groups, gate),
             claim_granular_falls(groups, gate),
             claim_grain_size(gra, gate),
             claim_liquid_rise(rows),
             claim_impulse_ratio(granular_groups(gra, "impulse_ratio_meniscus_over_bottom"), gate),
-            claim_flat(rows, gra, gate)]
+            claim_flat(rows, gra, gate)] + with_gas
 
 
 def matched_table(rows):
@@ -920,12 +929,13 @@ def matched_table(rows):
         col = ("liquid, cavitating" if m == "liquid_cavitation" else "liquid") + \
             f" H = {H * 1e3:.0f} mm"
         cells.setdefault(col, {})[L] = f"{v:.3f}{note}"
-    for (H, d), by in sorted(granular_groups(
-            [r for r in rows if r["medium"] in ("granular",) and r["status"] == "ok"]).items()):
-        col = f"granular H = {H * 1e3:.0f} mm, d = {d * 1e6:.0f} um"
-        for L, st in by.items():
-            if st[0] is not None:
-                cells.setdefault(col, {})[L] = f"{st[0]:.3f} +- {st[1]:.3f} (n = {st[2]})"
+    for medium, name in (("granular", "granular"), ("granular_gas", "granular with the gas")):
+        for (H, d), by in sorted(granular_groups(
+                [r for r in rows if r["medium"] == medium and r["status"] == "ok"]).items()):
+            col = f"{name} H = {H * 1e3:.0f} mm, d = {d * 1e6:.0f} um"
+            for L, st in by.items():
+                if st[0] is not None:
+                    cells.setdefault(col, {})[L] = f"{st[0]:.3f} +- {st[1]:.3f} (n = {st[2]})"
     for r in rows:
         if r["medium"] == "granular_flat" and r["status"] == "ok" and vjet_matched(r) is not None:
             col = f"granular flat H = {fnum(r['drop_height_m']) * 1e3:.0f} mm"
@@ -996,6 +1006,7 @@ def main():
     fig8(a.study, rows, a.out, captions)
     fig_liquid_ca(rows, a.out, captions)
     fig_cavitation_grid(rows, a.out, captions, plt)
+    fig_gas_pore_pressure(a.study, rows, a.out, captions, plt, save)
     fig_error_runtime(a.converge, a.out, captions)
     fig_contact_angle(a.theta, a.out, captions)
     fig2_liquid_sequence(a.study, rows, a.out, captions)
@@ -1029,6 +1040,7 @@ def main():
         f.write(matched_table(rows))
         f.write(dem_time_step_line(a.study, rows, a.converge))
         f.write(dem_prestop_line(rows))
+        f.write(gas_table(rows))
         f.write("## The paper's claims\n\n| claim | focusjet | verdict |\n|---|---|---|\n")
         for c, v, verdict in claims(a.study, rows, a.converge):
             f.write(f"| {c} | {v} | {verdict} |\n")

@@ -29,6 +29,8 @@ const char* medium_name(Medium m) {
       return "granular";
     case Medium::granular_flat:
       return "granular_flat";
+    case Medium::granular_gas:
+      return "granular_gas";
     case Medium::liquid_sequence:
       return "liquid_sequence";
     case Medium::granular_sequence:
@@ -38,7 +40,8 @@ const char* medium_name(Medium m) {
 }
 
 bool is_granular(Medium m) {
-  return m == Medium::granular || m == Medium::granular_flat || m == Medium::granular_sequence;
+  return m == Medium::granular || m == Medium::granular_flat || m == Medium::granular_gas ||
+         m == Medium::granular_sequence;
 }
 
 const char* base_case_key(Medium m) {
@@ -168,6 +171,7 @@ class StudyPlanner {
 
   std::vector<StudyJob> plan() {
     for (double L : c_.reals("comparison.fill_heights_m")) plan_fill_height(L);
+    if (c_.boolean("comparison.gas_reference")) plan_gas_reference();
     if (c_.boolean("comparison.flat_reference")) plan_flat_reference();
     for (double L : c_.reals("comparison.sequence_fill_heights_m"))
       for (double H : c_.reals("comparison.sequence_drop_heights_m")) plan_sequences(L, H);
@@ -281,6 +285,37 @@ class StudyPlanner {
     jobs_.push_back(j);
   }
 
+  /// The same beds with the pore gas (granular.gas = "darcy", the scaled tube's viscosity,
+  /// docs/gas.md): every curved granular run again, from the prepared packing of its curved twin,
+  /// so that the gas is the only difference. The bed is at rest before the stop, so the gas
+  /// starts there in equilibrium at p0; [[comparison.set]] medium = "granular_gas" adds to it.
+  void plan_gas_reference() {
+    const std::size_t n = jobs_.size();
+    std::ostringstream fractions;
+    for (double f : c_.reals("comparison.gas_field_window_fractions"))
+      fractions << (fractions.tellp() > 0 ? "," : "") << format_number(f, 12);
+    for (std::size_t k = 0; k < n; ++k) {
+      const StudyJob& twin = jobs_[k];
+      if (twin.medium != Medium::granular) continue;
+      StudyJob j = twin;
+      j.medium = Medium::granular_gas;
+      j.name = "granular_gas" + twin.name.substr(std::string("granular").size());
+      std::erase_if(j.overrides, [](const Override& o) {
+        return o.key == "granular_jet.snapshot_interval_s" ||
+               o.key == "granular_jet.from_checkpoint";
+      });
+      put(j.overrides, {"granular.gas", "darcy"});
+      put(j.overrides, {"granular.gas_viscosity_scale", "tube_ratio"});
+      put(j.overrides,
+          {"granular.gas_real_tube_diameter_m", format_number(twin.pt.tube_inner_diameter_m, 12)});
+      put(j.overrides, {"granular_jet.gas_field_window_fractions", "[" + fractions.str() + "]"});
+      append(j.overrides, extra_overrides(c_, Medium::granular_gas));
+      if (reuse_)
+        start_from(j, twin.depends >= 0 ? twin.depends : static_cast<long>(k), prepared_stage());
+      jobs_.push_back(j);
+    }
+  }
+
   /// The flat-surface reference (a flat granular surface gives no jet): every seed of the first
   /// drop height at each fill height of comparison.flat_fill_heights_m (empty: the first L_G),
   /// with granular.meniscus = "flat", from the settled packing of its curved twin.
@@ -373,6 +408,7 @@ const std::vector<std::string> kCols = {"U0_m_per_s",
                                         "apex_velocity_tube_frame_over_U0",
                                         "impulse_ratio_meniscus_over_bottom",
                                         "dissipated_energy_fraction",
+                                        "gas_energy_taken_fraction",
                                         "prestop_rms_speed_over_U0",
                                         "packing_fraction",
                                         "meniscus_contact_angle_deg",

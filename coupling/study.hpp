@@ -35,18 +35,19 @@ enum class Medium {
   field,              ///< pressure-impulse field right after the stop
   granular,           ///< DEM jet, curved surface
   granular_flat,      ///< DEM jet, flat surface, from the settled packing of a curved run
+  granular_gas,       ///< DEM jet with the pore gas, from the prepared packing of a curved run
   liquid_sequence,    ///< liquid jet carried to the frames of the paper's Fig. 2
   granular_sequence   ///< DEM jet carried to the frames of the paper's Fig. 4
 };
 
-inline constexpr std::array kMedia = {
-    Medium::liquid,           Medium::liquid_cavitation, Medium::field,
-    Medium::granular,         Medium::granular_flat,     Medium::liquid_sequence,
-    Medium::granular_sequence};
+inline constexpr std::array kMedia = {Medium::liquid,          Medium::liquid_cavitation,
+                                      Medium::field,           Medium::granular,
+                                      Medium::granular_flat,   Medium::granular_gas,
+                                      Medium::liquid_sequence, Medium::granular_sequence};
 
 /// The medium's name in comparison.csv, run names and [[comparison.set]] (e.g. "granular_flat").
 const char* medium_name(Medium m);
-/// True for the DEM media (granular, granular_flat, granular_sequence).
+/// True for the DEM media (granular, granular_flat, granular_gas, granular_sequence).
 bool is_granular(Medium m);
 /// The comparison.* key naming the base case of the medium's runs.
 const char* base_case_key(Medium m);

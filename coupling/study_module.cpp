@@ -122,6 +122,10 @@ std::vector<PhysicsItem> comparison_physics(const Case& c) {
   items.push_back({"granular jet (" + c.str("comparison.granular_case") + ")",
                    !c.str("comparison.granular_case").empty(),
                    "scaled tube of comparison.dem_tube_diameter_grains grains"});
+  items.push_back(
+      {"granular jet with the pore gas, same packings",
+       !c.str("comparison.granular_case").empty() && c.boolean("comparison.gas_reference"),
+       "comparison.gas_reference: granular.gas = darcy, the scaled tube's viscosity"});
   return items;
 }
 
@@ -176,7 +180,8 @@ void declare_case_keys(Schema& s) {
                 "[[comparison.converge_set]] name = ..., key = ..., value = ...: overrides of a "
                 "convergence study");
   auto set = std::make_shared<Schema>(true);
-  set->string("medium", std::nullopt, {"liquid", "liquid_cavitation", "field", "granular"},
+  set->string("medium", std::nullopt,
+              {"liquid", "liquid_cavitation", "field", "granular", "granular_gas"},
               "which base case");
   set->string("key", std::nullopt, {}, "case key of that base case");
   set->string("value", std::nullopt, {}, "its value, as on the command line of --set");
@@ -222,6 +227,14 @@ void declare_dem_and_field_keys(Schema& s) {
             "DEM: also run a flat surface (granular.meniscus = flat) from the settled packing of "
             "the points of comparison.flat_fill_heights_m (the paper: a flat surface gives no "
             "jet)");
+  s.boolean("comparison.gas_reference", false,
+            "DEM: also run every curved granular point with the pore gas (granular.gas = darcy, "
+            "granular.gas_viscosity_scale = tube_ratio against the real tube), from the "
+            "prepared packing of its dry twin (medium granular_gas; docs/gas.md)");
+  s.reals("comparison.gas_field_window_fractions", std::vector<double>{0.02, 0.25, 1.0},
+          Range::closed(0, 1), 0,
+          "the gas runs' pore-pressure snapshots at these fractions of the matched window "
+          "(granular_jet.gas_field_window_fractions) [-]");
   s.integer("comparison.threads_per_run", 0, Range::closed(0, 4096),
             "OpenMP threads of each run (0 = the study's --threads)");
   s.real("comparison.estimate_particle_steps_per_s", 4.0e6, Range::positive(),

@@ -53,6 +53,8 @@ class GasCoupling {
   const CellCoefficients& coefficients() const { return cc_; }
   /// The gas steps (exchanges with the grains) taken so far.
   std::int64_t exchanges() const { return exchanges_; }
+  /// The work the gas force has done on the grains so far [J].
+  double work_J() const { return work_J_; }
   const CouplingParams& params() const { return prm_; }
   /// The gas's summary entries (gas_*).
   void summarize(Summary& S) const;

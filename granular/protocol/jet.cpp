@@ -274,10 +274,15 @@ const System& JetProtocol::system() const {
   return *m_->sys;
 }
 
+double JetProtocol::stop_time_s() const {
+  return m_->t_stop_s;
+}
+
 JetResults JetProtocol::run() {
   Impl& M = *m_;
   M.on_stage = on_stage;
   M.step_hook = step_hook;
+  M.external_work_J = external_work_J;
   const auto& names = stage_names();
   M.hook_from = std::find(names.begin(), names.end(), step_hook_from) - names.begin() + 1;
   M.start();

@@ -196,6 +196,9 @@ struct JetResults {
   /// the lab frame, whose moving walls do work [-]. docs/granular_jet.md, "Energy balance".
   double energy_balance_residual = std::numeric_limits<double>::quiet_NaN();
   double energy_balance_until_s = 0;  ///< time after the stop of the last sample checked [s]
+  /// work done on the grains from the stop to the end by the forces of JetProtocol::
+  /// external_work_J (the pore gas), a term of the energy balance above [J]
+  double external_work_J = 0;
   /// arrival of the stress front at the meniscus slab (front_arrivals; NaN: missing) [s]
   double t_arrival_s = std::numeric_limits<double>::quiet_NaN();
   /// stress-wave speed from |F|(z,t): least-squares slope of z against the arrival time of the
@@ -251,8 +254,13 @@ class JetProtocol {
   /// pore gas: granular/gas/coupling.hpp).
   std::function<void(System&)> step_hook;
   std::string step_hook_from = "meniscus";
+  /// `external_work_J` (optional): the work done on the grains so far by the forces the step
+  /// hook adds [J]; the impact stage's energy balance books its change since the stop.
+  std::function<double()> external_work_J;
   /// The system as the last stage left it.
   const System& system() const;
+  /// The system's time of the impulsive stop [s]; NaN before the impact stage has begun.
+  double stop_time_s() const;
   /// The stage names in order.
   static const std::vector<std::string>& stage_names();
 

@@ -47,6 +47,7 @@ struct JetProtocol::Impl::ImpactSampler {
   const Dissipation d0;  ///< the buckets at the stop
   const bool check_energy;
   const double e_mech0_J;
+  const double w_ext0_J;  ///< the external work at the stop
   const std::int64_t lost0;
   std::int64_t every = 1, every_early = 1, n_early = 0, snap_every = 0;
   std::vector<std::int64_t> slice_steps;
@@ -65,6 +66,7 @@ struct JetProtocol::Impl::ImpactSampler {
         d0(S.dissipated()),
         check_energy(C.frame == "tube"),
         e_mech0_J(check_energy ? S.energies().mechanical() : 0.0),
+        w_ext0_J(M.external_work_J ? M.external_work_J() : 0.0),
         lost0(S.lost_count()) {
     every = std::max<std::int64_t>(1, std::llround(C.sample_interval_s / S.prm.dt_s));
     every_early = std::max<std::int64_t>(1, std::llround(C.early_sample_interval_s / S.prm.dt_s));
@@ -97,9 +99,15 @@ struct JetProtocol::Impl::ImpactSampler {
   void balance(std::int64_t k) {
     ScopedTimerOpt t(M.timers, "observables");
     const double loss_J = e_mech0_J - S.energies().mechanical();
-    const double r = ((S.dissipated() - d0).total() - loss_J) / res.impact_kinetic_J;
+    const double r =
+        ((S.dissipated() - d0).total() - external_work_J() - loss_J) / res.impact_kinetic_J;
     if (!(std::abs(r) <= std::abs(res.energy_balance_residual))) res.energy_balance_residual = r;
     res.energy_balance_until_s = static_cast<double>(k) * S.prm.dt_s;
+  }
+
+  /// The work of the external forces on the grains since the stop [J].
+  double external_work_J() const {
+    return M.external_work_J ? M.external_work_J() - w_ext0_J : 0.0;
   }
 
   void sample(std::int64_t k) {
@@ -260,6 +268,7 @@ StageRecord JetProtocol::Impl::impact() {
   System& S = *sys;
   const JetConfig& C = cfg;
   const double t_imp = S.t_s;
+  t_stop_s = t_imp;
   measure_pre_impact_geometry();
   apply_stop(t_imp);
   ImpactSampler smp(*this, res);
@@ -290,6 +299,7 @@ StageRecord JetProtocol::Impl::impact() {
     if (prog) prog->update(k + 1, static_cast<double>(k + 1) * S.prm.dt_s);
   }
   if (prog) prog->finish(n_imp, t_meas);
+  res.external_work_J = smp.external_work_J();
   rec.ended_by = "time";
   rec.steps = n_imp;
   rec.time_s = static_cast<double>(n_imp) * S.prm.dt_s;

@@ -12,6 +12,7 @@
 
 #include <filesystem>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -46,6 +47,7 @@ struct JetProtocol::Impl {
   std::unique_ptr<System> sys;
   std::function<void(const std::string& stage, const System&)> on_stage;
   std::function<void(System&)> step_hook;     ///< JetProtocol::step_hook
+  std::function<double()> external_work_J;    ///< JetProtocol::external_work_J
   std::ptrdiff_t hook_from = 0, running = 0;  ///< its first stage and the running one (1-based)
   /// After every step of a stage: the step hook, from its first stage on.
   void after_step(System& s) {
@@ -65,6 +67,7 @@ struct JetProtocol::Impl {
   double cap_centre_z = 0;
   std::vector<StageRecord> records;
   JetResults res;  ///< filled by the impact stage and results()
+  double t_stop_s = std::numeric_limits<double>::quiet_NaN();  ///< system time of the stop [s]
 
   // ---- the driver's steps (jet_stages.cpp)
   /// A fresh start, or the state and protocol of cfg.from_checkpoint.

@@ -98,6 +98,10 @@ void validate(const Case& c) {
                              " m (granular_jet.tube_length_m): raise it to > " + format_number(h) +
                              " m or use fewer grains");
   }
+  if (!gas::gas_enabled(c) && !c.reals("granular_jet.gas_field_window_fractions").empty())
+    throw c.error("granular_jet.gas_field_window_fractions",
+                  "pore-pressure snapshots need the gas: set granular.gas = \"darcy\" or leave "
+                  "the list empty");
   if (gas::gas_enabled(c)) {
     if (c.str("granular_jet.frame") != "tube")
       throw c.error("granular_jet.frame",
@@ -231,6 +235,7 @@ void put_summary(RunContext& ctx, const JetConfig& cfg, const JetResults& r) {
   for (const auto& st : r.stages) {
     S.set("stage_" + st.name + "_steps", st.steps);
     S.set("stage_" + st.name + "_ended_by", st.ended_by);
+    S.set("stage_" + st.name + "_time_s", st.time_s);
   }
 }
 
@@ -273,6 +278,46 @@ void write_curves(RunContext& ctx, const JetConfig& cfg, const JetResults& r) {
   });
 }
 
+/// The pore-pressure field at fractions of the matched window after the stop
+/// (granular_jet.gas_field_window_fractions): gas_field_w<k>.csv, the gas state of the last
+/// exchange at or before each time, listed in the summary with its time after the stop.
+class GasFieldSnapshots {
+ public:
+  GasFieldSnapshots(const std::vector<double>& fractions, double window_s, RunContext& ctx)
+      : ctx_(ctx) {
+    for (double f : fractions) times_s_.push_back(f * window_s);
+    std::sort(times_s_.begin(), times_s_.end());
+  }
+  /// After a DEM step: writes the snapshots whose time after the stop has come.
+  void after_step(const gas::GasCoupling& g, const System& s, double t_stop_s) {
+    if (!std::isfinite(t_stop_s)) return;  // before the stop
+    const double after = s.t_s - t_stop_s;
+    while (next_ < times_s_.size() && after >= times_s_[next_] - 0.5 * s.prm.dt_s) {
+      const std::string file = "gas_field_w" + std::to_string(next_) + ".csv";
+      g.write_field(ctx_.path(file));
+      files_.push_back(file);
+      written_s_.push_back(after);
+      ++next_;
+    }
+  }
+  void summarize(Summary& S) const {
+    if (times_s_.empty()) return;
+    std::vector<std::string> t;
+    for (double x : written_s_) t.push_back(format_number(x, 9));
+    S.set("gas_field_snapshot_files", files_);
+    S.set("gas_field_snapshot_times_after_stop_s", t);
+    if (next_ < times_s_.size())
+      ctx_.log.warn(std::to_string(times_s_.size() - next_) +
+                    " pore-pressure snapshots fall after the end of the run: not written");
+  }
+
+ private:
+  RunContext& ctx_;
+  std::vector<double> times_s_, written_s_;
+  std::vector<std::string> files_;
+  std::size_t next_ = 0;
+};
+
 void run(RunContext& ctx) {
   const Case& c = ctx.cfg;
   JetConfig cfg = jet_config_from(c);
@@ -284,16 +329,25 @@ void run(RunContext& ctx) {
       "/" + cfg.cohesion);
   JetProtocol proto(cfg, ctx.outdir, &ctx.log, &ctx.timers);
   std::unique_ptr<gas::GasCoupling> pore_gas;
+  GasFieldSnapshots snapshots(c.reals("granular_jet.gas_field_window_fractions"),
+                              cfg.matched_window_s(), ctx);
   if (gas::gas_enabled(c)) {
     pore_gas = std::make_unique<gas::GasCoupling>(
         gas::coupling_params(c, 0.5 * cfg.tube_diameter_m, cfg.tube_length_m));
-    proto.step_hook = [&pore_gas](System& s) { pore_gas->after_step(s); };
+    proto.step_hook = [&pore_gas, &snapshots, &proto](System& s) {
+      pore_gas->after_step(s);
+      snapshots.after_step(*pore_gas, s, proto.stop_time_s());
+    };
     proto.step_hook_from = "meniscus";
+    proto.external_work_J = [&pore_gas] { return pore_gas->work_J(); };
   }
   const JetResults r = proto.run();
   put_summary(ctx, cfg, r);
   if (pore_gas) {
     pore_gas->summarize(ctx.summary);
+    snapshots.summarize(ctx.summary);
+    ctx.summary.set("gas_work_since_stop_J", r.external_work_J);
+    ctx.summary.set("gas_energy_taken_fraction", -r.external_work_J / r.impact_kinetic_J);
     pore_gas->write_field(ctx.path("gas_field.csv"));
     ctx.summary.set("gas_field_table", "gas_field.csv");
   }
@@ -607,6 +661,9 @@ void register_jet(Registry& r) {
          "HDF5/XDMF grain snapshots every this [s] (0 = none)");
   s.reals(g + "slice_times_s", std::vector<double>{}, Range::nonnegative(), 0,
           "times after the stop of the axial velocity slices (Fig. 5a) [s]");
+  s.reals(g + "gas_field_window_fractions", std::vector<double>{}, Range::closed(0, 1), 0,
+          "with granular.gas: the pore-pressure field written at these fractions of the matched "
+          "window after the stop (gas_field_w<k>.csv; gas_field.csv is the end of the run) [-]");
   s.integer(g + "check_every_steps", 200, Range::closed(1, 1e9),
             "end criteria checked every this many steps");
 

@@ -610,8 +610,11 @@ void register_module(Registry& r) {
   };
   run_kind.physics = [](const Case& c) {
     std::vector<PhysicsItem> v;
-    v.push_back({"pressure impulse at the stop (incompressible, instantaneous)", true,
-                 "phi = -U0 z on the surface at t = 0+ in the tube frame"});
+    const std::string forcing = c.str("jet.bottom_forcing");
+    v.push_back({"pressure impulse at the stop (incompressible, instantaneous)",
+                 forcing == "impulse", "phi = -U0 z on the surface at t = 0+ in the tube frame"});
+    v.push_back({"the tube's deceleration over the impact (" + c.str("impact.model") + ")",
+                 forcing != "impulse", "jet.bottom_forcing = impact or cavitation"});
     v.push_back({"free-surface potential flow (BEM, Lagrangian markers, RK4)", true, ""});
     v.push_back({"surface tension", c.real("liquid.surface_tension_N_per_m") > 0, ""});
     v.push_back({"gravity after the stop", c.str("jet.gravity_after_stop") == "floor",
@@ -619,8 +622,16 @@ void register_module(Registry& r) {
     v.push_back({"viscous normal stress at the free surface (viscous potential flow)",
                  c.boolean("jet.viscous_normal_stress"),
                  "no vorticity: wall boundary layer and viscous jet deceleration left out"});
-    v.push_back({"contact-line " + c.str("jet.contact_line"), true, ""});
-    liquid::cavitation::append_incompressible_check(c, v);
+    v.push_back({"contact-line " + c.str("jet.contact_line"), true,
+                 "marker velocity " + c.str("jet.contact_line_velocity")});
+    if (forcing == "cavitation") {
+      v.push_back(liquid::cavitation::cavitation_physics(c).front());
+      v.push_back({"compressibility / cavitation below the jet", true,
+                   "the 1-D column's compressible history and bottom cavity (liquid.cavitation) "
+                   "as a piston; the free-surface flow incompressible"});
+    } else {
+      liquid::cavitation::append_incompressible_check(c, v);
+    }
     return v;
   };
   run_kind.run = [](RunContext& ctx) {

@@ -83,6 +83,39 @@ TEST(StudyPlan, EachPreparedBedServesTheOtherDropHeight) {
   }
 }
 
+TEST(StudyPlan, TheGasRunsAreTheDryBedsAgainFromTheirPreparedPackings) {
+  EXPECT_EQ(count(plan({"comparison.gas_reference=false"}), Medium::granular_gas), 0);
+  const auto jobs = plan({"comparison.gas_reference=true"});
+  EXPECT_EQ(count(jobs, Medium::granular_gas), count(jobs, Medium::granular));
+  std::set<std::string> dry_beds;
+  for (const auto& j : jobs) {
+    if (j.medium != Medium::granular_gas) continue;
+    ASSERT_GE(j.depends, 0) << j.name;
+    const StudyJob& p = jobs[j.depends];
+    // the preparing (first-H) run of the same L_G, d and seed: the same packing as its dry twin
+    EXPECT_EQ(p.medium, Medium::granular) << j.name;
+    EXPECT_EQ(p.depends, -1) << j.name;
+    EXPECT_EQ(p.pt.fill_height_m, j.pt.fill_height_m);
+    EXPECT_EQ(p.pt.particle_diameter_m, j.pt.particle_diameter_m);
+    EXPECT_EQ(value_of(p, "granular.seed"), value_of(j, "granular.seed"));
+    EXPECT_EQ(j.start_stage, "withdraw");
+    EXPECT_NE(value_of(j, "granular_jet.from_checkpoint").find(p.name + "/checkpoints/"),
+              std::string::npos);
+    EXPECT_EQ(value_of(j, "granular.gas"), "darcy");
+    EXPECT_EQ(value_of(j, "granular.gas_viscosity_scale"), "tube_ratio");
+    EXPECT_EQ(std::stod(value_of(j, "granular.gas_real_tube_diameter_m")), 14.2e-3);
+    EXPECT_EQ(value_of(j, "granular_jet.gas_field_window_fractions"), "[0.02,0.25,1]");
+    EXPECT_EQ(j.name.rfind("granular_gas_", 0), 0u) << j.name;
+    dry_beds.insert(j.name.substr(std::string("granular_gas").size()));
+  }
+  // one gas run per dry run, at the same point
+  for (const auto& j : jobs) {
+    if (j.medium == Medium::granular) {
+      EXPECT_EQ(dry_beds.count(j.name.substr(std::string("granular").size())), 1u) << j.name;
+    }
+  }
+}
+
 TEST(StudyPlan, ACavitatingRunCarriesItsTwinOnlyWhereNoImpulsiveRunIsPlanned) {
   auto jobs = plan();
   for (const auto& j : jobs) {

@@ -28,3 +28,9 @@ focusjet_add_gtest(NAME granular_jet_gap_trend_test SOURCES gap_trend_test.cpp
 if(TARGET focusjet)
   add_dependencies(granular_jet_gap_trend_test focusjet)
 endif()
+# The granular.jet run kind with the pore gas through the binary (the tiny bed, ~10 s)
+focusjet_add_gtest(NAME granular_jet_gas_test SOURCES gas_jet_test.cpp LABELS verification
+                   TIMEOUT 300)
+if(TARGET focusjet)
+  add_dependencies(granular_jet_gas_test focusjet)
+endif()

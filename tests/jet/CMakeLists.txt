@@ -9,3 +9,4 @@ focusjet_add_gtest(NAME jet_validation SOURCES test_validation.cpp LABELS valida
 focusjet_add_gtest(NAME jet_converge_verification SOURCES test_converge.cpp LABELS verification TIMEOUT 300)
 focusjet_add_gtest(NAME jet_viscous_validation SOURCES test_viscous.cpp LABELS verification slow TIMEOUT 3600)
 focusjet_add_gtest(NAME jet_contact_line_verification SOURCES test_contact_line.cpp LABELS verification TIMEOUT 300)
+focusjet_add_gtest(NAME jet_physics_list_test SOURCES test_physics_list.cpp LABELS unit TIMEOUT 60)
