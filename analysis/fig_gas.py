@@ -11,6 +11,7 @@ grains and the difference is the gas alone. This module gives figures.py:
   fig_gas_pore_pressure  the pore-pressure excess p - p0 in the r-z plane of the DEM tube at the
                          gas runs' snapshots (granular_jet.gas_field_window_fractions; without
                          them, the end of the run), one row per L_G.
+Standalone, `python3 analysis/fig_gas.py STUDY_DIR` prints the table (docs/results/gas_study.md).
 Debian packages only (python3-matplotlib, python3-numpy).
 """
 import csv
@@ -156,3 +157,27 @@ def fig_gas_pore_pressure(study, rows, out, captions, plt, save):
          f"fractions of the matched window of granular_jet.gas_field_window_fractions (the "
          f"study's comparison.gas_field_window_fractions); dotted: the bed's fill height at the "
          f"wall.", sources)
+
+
+def main(argv):
+    """python3 analysis/fig_gas.py STUDY_DIR: prints the gas table of a study's comparison.csv."""
+    import sys
+    if len(argv) != 2:
+        print(main.__doc__, file=sys.stderr)
+        return 2
+    path = os.path.join(argv[1], "comparison.csv")
+    if not os.path.exists(path):
+        print(f"fig_gas.py: {path}: no comparison.csv (did the study run?)", file=sys.stderr)
+        return 2
+    with open(path) as f:
+        text = gas_table(list(csv.DictReader(f)))
+    if not text:
+        print(f"fig_gas.py: {path}: no granular_gas run with an ok dry twin", file=sys.stderr)
+        return 1
+    print(text.split("\n", 2)[2].strip())  # without the section heading
+    return 0
+
+
+if __name__ == "__main__":
+    import sys
+    sys.exit(main(sys.argv))

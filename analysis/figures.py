@@ -769,7 +769,10 @@ def claim_granular_two(groups, gate):
     if not verdicts:
         return (c, "no point with 3 seeds at L_G <= 50 mm", "n/a")
     v = "FAIL" if "FAIL" in verdicts else "pass" if all(x == "pass" for x in verdicts) else "n/a"
-    return (c, "; ".join(parts) + f" (band 2 +- {GRANULAR_BAND})", v)
+    why = ("; the factors measured against the gap (grains across the tube, contact parameters, "
+           "the relax criterion): docs/granular_jet.md, 'What sets the granular V_jet/U0'"
+           if v == "FAIL" else "")
+    return (c, "; ".join(parts) + f" (band 2 +- {GRANULAR_BAND})" + why, v)
 
 
 def claim_granular_falls(groups, gate):
@@ -809,7 +812,43 @@ def claim_grain_size(gra, gate):
             f"{fmt_stat(b)}", verdict_diff(a[0] - b[0], math.hypot(a[3], b[3])))
 
 
-def claim_liquid_rise(rows):
+IMPACT_MODEL_NAME = {"hertz": "the Hertz contact of the tube and contents as one rigid mass",
+                     "tube": "the tube's own impact (Hertz in series with its bottom shell, "
+                             "coupled to the liquid column)",
+                     "pulse": "a prescribed half-sine pulse", "table": "a tabulated a(t)"}
+
+
+def run_impact_model(study, run):
+    """impact.model of a run, from its case.resolved.toml (None if absent)."""
+    try:
+        with open(os.path.join(study, "runs", run, "case.resolved.toml"), "rb") as f:
+            return tomllib.load(f).get("impact", {}).get("model")
+    except (OSError, tomllib.TOMLDecodeError):
+        return None
+
+
+def why_ca_below_one(study, cav, lo):
+    """The cause of Ca < 1 at L_G <= 60 mm in numbers: the pulse each run's impact model gives,
+    the fill at which Ca = 1 falls with it (Ca ~ 1 / (tau L_G) at a given U0), and the pulse that
+    would put Ca = 1 at the longest fill at or below 60 mm; '' if a number is missing."""
+    shortest = min(lo, key=lambda r: fnum(r["fill_height_m"]))
+    longest = max(lo, key=lambda r: fnum(r["fill_height_m"]))
+    tau = fnum(shortest.get("forcing_impact_duration_s"))
+    ca_s, ca_l = fnum(shortest.get("cavitation_number")), fnum(longest.get("cavitation_number"))
+    tau_l = fnum(longest.get("forcing_impact_duration_s"))
+    if not (tau and ca_s and ca_l and tau_l):
+        return ""
+    models = sorted({m for m in (run_impact_model(study, r["run"]) for r in cav) if m})
+    model = " / ".join(IMPACT_MODEL_NAME.get(m, m) for m in models) or "its impact model"
+    return (f"; Ca < 1 already at L_G <= 60 mm ({min(fnum(r['cavitation_number']) for r in lo):.2g}):"
+            f" with {model} the pulse lasts {tau * 1e6:.0f} us at "
+            f"{fnum(shortest['fill_height_m']) * 1e3:.0f} mm, so Ca = 1 falls near L_G = "
+            f"{ca_s * fnum(shortest['fill_height_m']) * 1e3:.0f} mm; Ca = 1 at "
+            f"{fnum(longest['fill_height_m']) * 1e3:.0f} mm would need a pulse of "
+            f"{tau_l / ca_l * 1e3:.2f} ms (docs/cavitation.md, 'The impact from the tube itself')")
+
+
+def claim_liquid_rise(study, rows):
     c = "liquid rise past ~60 mm with Ca < 1"
     cav = [r for r in rows if r["medium"] == "liquid_cavitation" and reported(r)
            and vjet_matched(r) is not None]
@@ -832,12 +871,8 @@ def claim_liquid_rise(rows):
     if not rise:
         return (c, txt, "FAIL")
     if ca_lo and min(ca_lo) < 1.0:
-        dur = sorted({fnum(r.get("forcing_impact_duration_s")) for r in cav
-                      if fnum(r.get("forcing_impact_duration_s"))})
-        why = (f"; Ca < 1 already at L_G <= 60 mm ({min(ca_lo):.2g}): the impact pulse of the "
-               f"Hertz contact lasts {dur[0] * 1e6:.0f} us, not the ~0.7 ms at which Ca = 1 would "
-               f"fall at 50-60 mm (docs/cavitation.md, 'Impact duration')") if dur else ""
-        return (c, txt + why, "explained" if dur else "FAIL")
+        why = why_ca_below_one(study, cav, [r for r in lo if fnum(r["cavitation_number"])])
+        return (c, txt + why, "explained" if why else "FAIL")
     return (c, txt, "pass")
 
 
@@ -917,7 +952,7 @@ def claims(study, rows, converge_dirs):
             claim_granular_two(groups, gate),
             claim_granular_falls(groups, gate),
             claim_grain_size(gra, gate),
-            claim_liquid_rise(rows),
+            claim_liquid_rise(study, rows),
             claim_impulse_ratio(granular_groups(gra, "impulse_ratio_meniscus_over_bottom"), gate),
             claim_flat(rows, gra, gate)] + with_gas
 
