@@ -543,7 +543,7 @@ void register_module(Registry& r) {
            "fluid velocity at the contact-line marker: the one-sided corner estimate (default), "
            "its wall-tangential part only (u_r = 0, the wall is impermeable), or wall_side (u_r "
            "= 0 and u_z from the solved wall potential along the wall below the line; "
-           "experimental)");
+           "docs/cavitation.md)");
   s.real("jet.wall_film_cutoff_over_R", 0.0, Range::closed(0.0, 0.2),
          "experimental (0 = off): the wetting film next to the wall thinner than this / R is "
          "taken as stuck to the wall (viscous: thinner than sqrt(nu t)) and cut off; the contact "
