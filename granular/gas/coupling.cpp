@@ -23,14 +23,15 @@ GasCoupling::EngineClock GasCoupling::engine_clock(const System& s) {
   return {s.steps(), s.rebuilds(), s.prm.dt_s, s.t_s, s.p.size(), s.timers, &s};
 }
 
-// On the engine's force threads: each grain's kick is its own, so the trajectories are the same
-// at any thread count; the work is a reduction (the same bits at a given thread count).
+// Serial, in slot order (the same bits at any thread count): a few flops per grain, while a
+// parallel region of its own costs the force threads a barrier per DEM step, which on a machine
+// with more threads than free cores costs more than the DEM step's own regions (docs/gas.md,
+// "Cost").
 void GasCoupling::apply_impulse(System& s) {
   const double dt = s.prm.dt_s;
-  const auto n = static_cast<std::ptrdiff_t>(s.p.size());
+  const std::size_t n = s.p.size();
   double work_J = 0;
-#pragma omp parallel for num_threads(s.force_threads()) schedule(static) reduction(+ : work_J)
-  for (std::ptrdiff_t i = 0; i < n; ++i) {
+  for (std::size_t i = 0; i < n; ++i) {
     if (skip_[i] || s.p.lost[i]) continue;
     const Vec3 f{f_[3 * i], f_[3 * i + 1], f_[3 * i + 2]};
     Vec3& v = s.p.v_m_per_s[i];
