@@ -30,15 +30,20 @@ GasCoupling::EngineClock GasCoupling::engine_clock(const System& s) {
 void GasCoupling::apply_impulse(System& s) {
   const double dt = s.prm.dt_s;
   const std::size_t n = s.p.size();
-  double work_J = 0;
+  double work_J = 0, fz = 0;
   for (std::size_t i = 0; i < n; ++i) {
     if (skip_[i] || s.p.lost[i]) continue;
     const Vec3 f{f_[3 * i], f_[3 * i + 1], f_[3 * i + 2]};
     Vec3& v = s.p.v_m_per_s[i];
     v += (dt / m_[i]) * f;
     work_J += dt * dot(f, v);
+    fz += f.z;
   }
   work_J_ += work_J;
+  imp_.grains_z_N_s += dt * fz;
+  imp_.bottom_z_N_s += dt * held_.bottom_z_N_s;
+  imp_.top_z_N_s += dt * held_.top_z_N_s;
+  imp_.tube_z_N_s += dt * held_.tube_z_N_s;
 }
 
 void GasCoupling::read_grains(const System& s) {
@@ -83,6 +88,30 @@ void GasCoupling::interpolate_forces() {
 
 // ---- the gas's own state
 
+void GasCoupling::tube_forces() {
+  const AxiGrid& g = prm_.grid;
+  const double p0 = prm_.exchange.gas.ambient_pressure_Pa, pt = gas_.params().top_pressure_Pa;
+  const double bf = free_gas_resistance(g, prm_.exchange.gas.viscosity_Pa_s);
+  std::vector<double> gr, gz;
+  gas_.gradient(gr, gz);
+  double bottom = 0, top = 0, tube = 0, sum_gz = 0, scale = 0;
+  for (int i = 0; i < g.nr; ++i) {
+    bottom += g.axial_face_area(i) * (gas_.bottom_face_pressure_Pa(i) - p0);
+    top -= g.axial_face_area(i) * (pt - p0);
+  }
+  for (int j = 0; j < g.nz; ++j)
+    for (int i = 0; i < g.nr; ++i) {
+      const std::size_t c = g.index(i, j);
+      tube -= bf * g.volume(i) * cc_.ug_z[c];
+      sum_gz += g.volume(i) * gz[c];
+      scale += g.volume(i) * std::abs(gz[c]);
+    }
+  held_.bottom_z_N_s = bottom;
+  held_.top_z_N_s = top;
+  held_.tube_z_N_s = tube;
+  if (scale > 0) identity_max_ = std::max(identity_max_, std::abs(sum_gz + bottom + top) / scale);
+}
+
 void GasCoupling::exchange(const System& s, double t_s, double dt_gas_s) {
   read_grains(s);
   eps_old_ = gas_.porosity();
@@ -109,6 +138,7 @@ void GasCoupling::exchange(const System& s, double t_s, double dt_gas_s) {
   }
   cell_gas_velocity(gas_, us_r_, us_z_, cc_, slip_);
   interpolate_forces();
+  tube_forces();
   // action and reaction: the grains' total axial force against the cells'
   double fz = 0, rz = 0, scale = 0;
   for (std::size_t i = 0; i < r_.size(); ++i) {
@@ -143,6 +173,12 @@ void GasCoupling::after_step(System& s) {
 double GasCoupling::grain_force_z_N() const {
   double f = 0;
   for (std::size_t i = 0; i < r_.size(); ++i) f += f_[3 * i + 2];
+  return f;
+}
+
+GasCoupling::Impulses GasCoupling::held_forces_N() const {
+  Impulses f = held_;
+  f.grains_z_N_s = grain_force_z_N();
   return f;
 }
 
@@ -181,6 +217,11 @@ void GasCoupling::summarize(Summary& S) const {
   S.set("gas_cfl_max", cfl_max_);
   S.set("gas_work_J", work_J_);
   S.set("gas_action_reaction_max_rel", action_reaction_max_);
+  S.set("gas_impulse_on_grains_z_N_s", imp_.grains_z_N_s);
+  S.set("gas_bottom_pressure_impulse_z_N_s", imp_.bottom_z_N_s);
+  S.set("gas_top_pressure_impulse_z_N_s", imp_.top_z_N_s);
+  S.set("gas_tube_resistance_impulse_z_N_s", imp_.tube_z_N_s);
+  S.set("gas_pressure_identity_max_rel", identity_max_);
   S.set("gas_pressure_max_Pa", p_max_);
   S.set("gas_pressure_min_Pa", p_min_);
   S.set("gas_cells_at_porosity_floor_max", floored_max_);

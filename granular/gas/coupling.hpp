@@ -63,6 +63,21 @@ class GasCoupling {
   /// what the cells received in the same exchange (sums to minus it).
   double grain_force_z_N() const;
   double cell_reaction_z_N() const;
+  /// The axial momentum booked since the start, each the sum over the DEM steps of dt x the force
+  /// held over that step [N s] (docs/gas.md, "Momentum"). The gas has no inertia, so what it
+  /// gives the grains it takes from the tube: the pressure (above p0) on the bottom wall and on
+  /// the open top (the discrete gradient telescopes to these), and the free gas's resistance
+  /// beta_f u_g against the tube; what is left is the defect of the grain-level interpolation.
+  struct Impulses {
+    double grains_z_N_s = 0;  ///< the gas force on the grains, as applied (sum dt f_z)
+    double bottom_z_N_s = 0;  ///< int (p_bottom - p0) dA dt on the mixture, +z
+    double top_z_N_s = 0;     ///< -int (p_top - p0) dA dt through the open top
+    double tube_z_N_s = 0;    ///< -sum_c beta_f V_c u_g,z dt, the tube on the free gas
+  };
+  const Impulses& impulses() const { return imp_; }
+  /// The forces of the same entries held over the present interval [N] (grains_z_N_s: the sum of
+  /// the held gas forces on the grains inside the grid).
+  Impulses held_forces_N() const;
 
  private:
   // The System adapter: the only members that touch System's state.
@@ -82,6 +97,9 @@ class GasCoupling {
   void apply_impulse(System& s);
 
   void exchange(const System& s, double t_s, double dt_gas_s);
+  /// The forces the tube holds over the interval (bottom and top pressure, free-gas resistance)
+  /// and the check of the telescoping identity sum_c V_c (dp/dz)_c = -(bottom + top force).
+  void tube_forces();
   void interpolate_forces();
 
   CouplingParams prm_;
@@ -96,6 +114,8 @@ class GasCoupling {
   std::int64_t last_exchange_step_ = 0, forces_rebuild_ = -1;
   std::int64_t exchanges_ = 0, solves_ = 0, floored_max_ = 0, outside_max_ = 0;
   double cfl_max_ = 0, work_J_ = 0, p_max_ = 0, p_min_ = 0, action_reaction_max_ = 0;
+  Impulses held_, imp_;  ///< held_: the forces of the present interval [N] (grains_z unused)
+  double identity_max_ = 0;
 };
 
 }  // namespace fj::granular::gas

@@ -170,6 +170,18 @@ int PorePressure::step(double dt_s, const std::vector<double>& eps_old) {
   return solves;
 }
 
+// (the bottom: closed, or Darcy's gradient of the inflow there)
+double PorePressure::bottom_face_gradient(int i) const {
+  const std::size_t c = g_.index(i, 0);
+  return k_[c] > 0 ? -prm_.bottom_inflow_m_per_s * prm_.top_pressure_Pa / p_[c] *
+                         prm_.viscosity_Pa_s / k_[c]
+                   : 0.0;
+}
+
+double PorePressure::bottom_face_pressure_Pa(int i) const {
+  return p_[g_.index(i, 0)] - 0.5 * g_.dz() * bottom_face_gradient(i);
+}
+
 void PorePressure::gradient(std::vector<double>& gr, std::vector<double>& gz) const {
   const std::size_t n = g_.cells();
   gr.assign(n, 0.0);
@@ -180,11 +192,7 @@ void PorePressure::gradient(std::vector<double>& gr, std::vector<double>& gz) co
       const std::size_t c = g_.index(i, j);
       const double west = i > 0 ? (p_[c] - p_[g_.index(i - 1, j)]) / dr : 0.0;
       const double east = i + 1 < g_.nr ? (p_[g_.index(i + 1, j)] - p_[c]) / dr : 0.0;
-      // (the bottom: closed, or Darcy's gradient of the inflow there)
-      const double south = j > 0       ? (p_[c] - p_[g_.index(i, j - 1)]) / dz
-                           : k_[c] > 0 ? -prm_.bottom_inflow_m_per_s * prm_.top_pressure_Pa /
-                                             p_[c] * prm_.viscosity_Pa_s / k_[c]
-                                       : 0.0;
+      const double south = j > 0 ? (p_[c] - p_[g_.index(i, j - 1)]) / dz : bottom_face_gradient(i);
       const double north = j + 1 < g_.nz ? (p_[g_.index(i, j + 1)] - p_[c]) / dz
                                          : (prm_.top_pressure_Pa - p_[c]) / (0.5 * dz);
       gr[c] = 0.5 * (west + east);

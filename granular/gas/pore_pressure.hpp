@@ -58,6 +58,8 @@ class PorePressure {
   std::vector<double>& solid_velocity_r() { return ur_; }
   std::vector<double>& solid_velocity_z() { return uz_; }
   const std::vector<double>& porosity() const { return eps_; }
+  const std::vector<double>& solid_velocity_r() const { return ur_; }
+  const std::vector<double>& solid_velocity_z() const { return uz_; }
   const std::vector<double>& permeability_m2() const { return k_; }
   const std::vector<double>& pressure_Pa() const { return p_; }
   std::vector<double>& pressure_Pa() { return p_; }
@@ -75,10 +77,16 @@ class PorePressure {
   /// The cell-centred pressure gradient (d p / d r, d p / d z) [Pa/m]: the mean of the two face
   /// gradients of each direction (zero at an impermeable face, (p_top - p) / (dz / 2) at the top).
   void gradient(std::vector<double>& gr, std::vector<double>& gz) const;
+  /// The pressure on the bottom face of ring i [Pa]: the bottom cell's, less half a cell times the
+  /// face's gradient (zero when closed, Darcy's of the inflow). With it the cell-centred gradient
+  /// telescopes over each column: sum_j dz (dp/dz)_ij = p_top - (the bottom face's pressure).
+  double bottom_face_pressure_Pa(int i) const;
 
  private:
   struct Solver;
   void add_transport(double dt_s, std::vector<double>& rhs);
+  /// dp/dz on the bottom face of ring i [Pa/m] (zero when closed; Darcy's of the inflow).
+  double bottom_face_gradient(int i) const;
   AxiGrid g_;
   PorePressureParams prm_;
   std::vector<double> p_, eps_, k_, ur_, uz_;

@@ -29,6 +29,9 @@ focusjet_add_gtest(NAME granular_gas_coupling_tests SOURCES gas_coupling_test.cp
 if(TARGET focusjet)
   add_dependencies(granular_gas_coupling_tests focusjet)
 endif()
+# Pore gas: the axial momentum over an impact (grains, walls, gravity, gas; the gas against the tube)
+focusjet_add_gtest(NAME granular_gas_momentum_tests SOURCES gas_momentum_test.cpp
+                   LABELS verification TIMEOUT 300)
 # Pore gas: a DEM bed fluidised by gas blown in from below, against Ergun (~1-2 CPU-minutes)
 focusjet_add_gtest(NAME granular_gas_fluidisation_tests SOURCES gas_fluidisation_test.cpp
                    LABELS verification TIMEOUT 900)
