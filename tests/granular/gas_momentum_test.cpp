@@ -140,9 +140,11 @@ TEST(GasMomentum, ImpactBalancesWallsGravityAndGas) {
   gc.summarize(S);
   const double identity = S.json().at("gas_pressure_identity_max_rel").get<double>();
   std::printf(
-      "impact over %.4g s: momentum change %.6e N s = walls %.6e + gravity %.6e + gas %.6e "
+      "%zu grains, grid %d x %d, impact over %.4g s: momentum change %.6e N s = walls %.6e + "
+      "gravity %.6e + gas %.6e "
       "(residual %.2e N s, %.2e of the force impulses' sum %.3e)\n",
-      t, dp, walls, gravity, J.grains_z_N_s, residual, residual / scale, scale);
+      s->p.size(), cp.grid.nr, cp.grid.nz, t, dp, walls, gravity, J.grains_z_N_s, residual,
+      residual / scale, scale);
   std::printf(
       "the tube: bottom pressure %.6e + top %.6e + free-gas resistance %.6e = %.6e N s; "
       "gradient identity %.2e, cells' balance %.2e (largest over %lld exchanges); the grains' gas "
