@@ -141,6 +141,10 @@ TEST(GasCoupling, JetCaseWithGasRunsAndBadGridsAreRefused) {
   EXPECT_LT(j.at("gas_cfl_max").get<double>(), 1.0);
   // the grains' axial gas force against the cells', every exchange of the run
   EXPECT_LT(j.at("gas_action_reaction_max_rel").get<double>(), 1e-12);
+  // the pressure gradient against the bottom's and the open top's pressure (docs/gas.md)
+  EXPECT_LT(j.at("gas_pressure_identity_max_rel").get<double>(), 1e-12);
+  EXPECT_EQ(j.at("gas_top_pressure_impulse_z_N_s").get<double>(), 0.0);
+  EXPECT_NE(j.at("gas_impulse_on_grains_z_N_s").get<double>(), 0.0);
   // the cells' state at the end: 3 x 40 rows, the pressures within the summary's range
   std::ifstream field(dir / "gas_field.csv");
   std::string line;
