@@ -94,6 +94,22 @@ std::pair<double, double> cell_force_on_grains_z(const gas::GasCoupling& gc) {
   return {f, scale};
 }
 
+/// The part of the grains' axial gas force that the kernel's volume differing from the ring's
+/// makes (the grains of cell c carry (1 - eps) V_k, the cell's balance (1 - eps) V):
+/// -sum_c (1 - eps) (V_k - V) dp/dz [N].
+double kernel_volume_part_z(const gas::GasCoupling& gc, const gas::CicKernel& k) {
+  const gas::AxiGrid& g = gc.params().grid;
+  std::vector<double> gr, gz;
+  gc.gas().gradient(gr, gz);
+  double f = 0;
+  for (int j = 0; j < g.nz; ++j)
+    for (int i = 0; i < g.nr; ++i) {
+      const std::size_t c = g.index(i, j);
+      f -= (1 - gc.gas().porosity()[c]) * (k.kernel_volume()[c] - g.volume(i)) * gz[c];
+    }
+  return f;
+}
+
 }  // namespace
 
 TEST(GasMomentum, ImpactBalancesWallsGravityAndGas) {
@@ -108,7 +124,8 @@ TEST(GasMomentum, ImpactBalancesWallsGravityAndGas) {
   const double dt = s->prm.dt_s, g_z = s->prm.gravity_m_per_s2.z;
   Sums a = grain_sums(*s);
   const double p_start = a.momentum_z, mass = a.mass;
-  double contact_and_gravity = 0, scale = 0, cells_max_rel = 0;
+  const gas::CicKernel kernel(cp.grid);
+  double contact_and_gravity = 0, scale = 0, cells_max_rel = 0, kernel_part = 0, kernel_z = 0;
   std::int64_t seen = 0;
   const int steps = 4000;
   for (int k = 0; k < steps; ++k) {
@@ -127,7 +144,9 @@ TEST(GasMomentum, ImpactBalancesWallsGravityAndGas) {
       const double tube = h.bottom_z_N_s + h.top_z_N_s + h.tube_z_N_s;
       if (cells_scale > 0)
         cells_max_rel = std::max(cells_max_rel, std::abs(tube - cells) / cells_scale);
+      kernel_z = kernel_volume_part_z(gc, kernel);
     }
+    kernel_part += dt * kernel_z;
   }
   ASSERT_EQ(s->lost_count(), 0);
   const double t = steps * dt, gravity = mass * g_z * t, walls = contact_and_gravity - gravity;
@@ -148,9 +167,10 @@ TEST(GasMomentum, ImpactBalancesWallsGravityAndGas) {
   std::printf(
       "the tube: bottom pressure %.6e + top %.6e + free-gas resistance %.6e = %.6e N s; "
       "gradient identity %.2e, cells' balance %.2e (largest over %lld exchanges); the grains' gas "
-      "impulse against the tube's: %+.3e; gas pressure %.6g to %.6g Pa\n",
+      "impulse against the tube's: %+.3e (the kernel's volume: %+.3e); gas pressure %.6g to %.6g "
+      "Pa\n",
       J.bottom_z_N_s, J.top_z_N_s, J.tube_z_N_s, tube, identity, cells_max_rel,
-      static_cast<long long>(gc.exchanges()), defect,
+      static_cast<long long>(gc.exchanges()), defect, kernel_part / J.grains_z_N_s,
       S.json().at("gas_pressure_min_Pa").get<double>(),
       S.json().at("gas_pressure_max_Pa").get<double>());
   // (a) to roundoff
