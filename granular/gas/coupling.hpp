@@ -64,7 +64,7 @@ class GasCoupling {
   double grain_force_z_N() const;
   double cell_reaction_z_N() const;
   /// The axial momentum booked since the start, each the sum over the DEM steps of dt x the force
-  /// held over that step [N s] (docs/gas.md, "Momentum"). The gas has no inertia, so what it
+  /// held over that step [N s] (docs/gas.md, "Verification"). The gas has no inertia, so what it
   /// gives the grains it takes from the tube: the pressure (above p0) on the bottom wall and on
   /// the open top (the discrete gradient telescopes to these), and the free gas's resistance
   /// beta_f u_g against the tube; what is left is the defect of the grain-level interpolation.
