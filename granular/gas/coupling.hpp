@@ -10,7 +10,8 @@
 // force changes on the drag relaxation time (~0.3 ms for 45 um beads) and the pressure's
 // diffusion time over a cell, both far above the interval (the interval's gas CFL number
 // |u_s| n dt / h is reported and refused above 1). The work the gas does on the grains is summed
-// (gas_work_J): the DEM's energy balance does not contain it.
+// (gas_work_J); the jet protocol books it in the impact's energy balance
+// (JetProtocol::external_work_J).
 //
 // The grid is fixed to the tube (the protocol's tube frame): r in [0, R_T], z in [0, H_gas]; the
 // grains outside it (a jet above H_gas) feel no gas and are counted.
