@@ -797,7 +797,7 @@ def claim_granular_falls(groups, gate):
 
 
 def claim_grain_size(gra, gate):
-    c = "jet faster for 45 um than 70 um at large L_G"
+    c = "jet slower for 45 um than 70 um at large L_G"
     ds = sorted({fnum(r["particle_diameter_m"]) for r in gra})
     if gate:
         return (c, gate, "n/a")
@@ -808,8 +808,9 @@ def claim_grain_size(gra, gate):
     a, b = st[ds[0]], st[ds[-1]]
     if a[0] is None or b[0] is None or min(a[2], b[2]) < 3:
         return (c, "fewer than 3 seeds per grain size above 50 mm", "n/a")
+    # the paper: "the lower velocities observed for 45 um particles compared with 70 um"
     return (c, f"d = {ds[0] * 1e6:.0f} um: {fmt_stat(a)}; d = {ds[-1] * 1e6:.0f} um: "
-            f"{fmt_stat(b)}", verdict_diff(a[0] - b[0], math.hypot(a[3], b[3])))
+            f"{fmt_stat(b)}", verdict_diff(b[0] - a[0], math.hypot(a[3], b[3])))
 
 
 IMPACT_MODEL_NAME = {"hertz": "the Hertz contact of the tube and contents as one rigid mass",
