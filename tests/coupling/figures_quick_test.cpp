@@ -14,7 +14,8 @@ TEST(FiguresQuick, WritesEveryFigureAndTheClaimsTable) {
   ASSERT_EQ(r.code, 0) << r.out << r.err;
   for (const char* f :
        {"fig3", "fig5", "fig6", "fig7", "fig8", "fig_liquid_cavitation", "fig_liquid_contact_angle",
-        "fig2_liquid_sequence", "fig4_granular_sequence", "fig_error_runtime"}) {
+        "fig2_liquid_sequence", "fig4_granular_sequence", "fig_error_runtime",
+        "fig_gas_pore_pressure"}) {
     EXPECT_TRUE(fs::exists(dir / (std::string(f) + ".png"))) << f;
     EXPECT_TRUE(fs::exists(dir / (std::string(f) + ".svg"))) << f;
   }
