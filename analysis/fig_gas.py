@@ -19,12 +19,20 @@ import math
 import os
 
 
-def fnum(x):
-    try:
-        v = float(x)
-    except (TypeError, ValueError):
-        return None
-    return v if v == v else None
+from fig_cavitation_grid import fnum  # noqa: E402 (beside this file)
+
+
+def grid_of_columns(x, y, v):
+    """(unique x, unique y, v on the len(y) x len(x) grid) of scattered rows (x, y, v); the
+    cells no row names are NaN."""
+    import numpy as np
+    xs, ys = np.unique(x), np.unique(y)
+    grid = np.full((len(ys), len(xs)), np.nan)
+    ix = {a: i for i, a in enumerate(xs)}
+    iy = {a: i for i, a in enumerate(ys)}
+    for a, b, c in zip(x, y, v):
+        grid[iy[b], ix[a]] = c
+    return xs, ys, grid
 
 
 def twin_name(gas_run):
@@ -83,20 +91,11 @@ def gas_table(rows):
 
 
 def read_field(path):
-    """(r [m], z [m], p - p0 [Pa] on the nz x nr grid) of a gas_field*.csv; p0 = the top row."""
-    import numpy as np
+    """(r [m], z [m], p [Pa] on the nz x nr grid) of a gas_field*.csv."""
     with open(path) as f:
         rows = list(csv.DictReader(f))
-    r = np.array([float(x["r_m"]) for x in rows])
-    z = np.array([float(x["z_m"]) for x in rows])
-    p = np.array([float(x["p_Pa"]) for x in rows])
-    rs, zs = np.unique(r), np.unique(z)
-    grid = np.full((len(zs), len(rs)), np.nan)
-    ir = {v: i for i, v in enumerate(rs)}
-    iz = {v: i for i, v in enumerate(zs)}
-    for a, b, c in zip(r, z, p):
-        grid[iz[b], ir[a]] = c
-    return rs, zs, grid
+    return grid_of_columns([float(x["r_m"]) for x in rows], [float(x["z_m"]) for x in rows],
+                           [float(x["p_Pa"]) for x in rows])
 
 
 def field_files(run_dir):

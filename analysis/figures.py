@@ -37,7 +37,7 @@ except ImportError as missing:
              f"{DEBIAN_PACKAGE.get(top, 'package of ' + top)} (bash scripts/install-deps.sh)")
 
 from fig_cavitation_grid import fig_cavitation_grid  # noqa: E402 (beside this file)
-from fig_gas import fig_gas_pore_pressure, gas_table  # noqa: E402 (beside this file)
+from fig_gas import fig_gas_pore_pressure, gas_table, grid_of_columns  # noqa: E402
 
 ALPHA_PAPER = 1.95
 
@@ -306,12 +306,7 @@ def fig7(study, rows, out, captions):
     t = np.array([fnum(x["t_s"]) for x in d])
     z = np.array([fnum(x["z_m"]) for x in d])
     f = np.array([fnum(x["mean_force_N"]) for x in d])
-    ts, zs = np.unique(t), np.unique(z)
-    grid = np.full((len(zs), len(ts)), np.nan)
-    it = {v: i for i, v in enumerate(ts)}
-    iz = {v: i for i, v in enumerate(zs)}
-    for a, b, c in zip(t, z, f):
-        grid[iz[b], it[a]] = c
+    ts, zs, grid = grid_of_columns(t, z, f)
     fig, ax = plt.subplots(figsize=(5.5, 3.8))
     ext = [ts[0] * 1e6, ts[-1] * 1e6, zs[0] * 1e3, zs[-1] * 1e3]
     im = ax.imshow(np.log10(np.maximum(grid, 1e-30)), origin="lower", aspect="auto", extent=ext,

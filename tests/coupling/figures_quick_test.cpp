@@ -12,10 +12,9 @@ TEST(FiguresQuick, WritesEveryFigureAndTheClaimsTable) {
   const auto dir = fj::test::scratch_dir("figures_quick");
   const auto r = fj::test::run_focusjet("-q figures --quick -o " + dir.string());
   ASSERT_EQ(r.code, 0) << r.out << r.err;
-  for (const char* f :
-       {"fig3", "fig5", "fig6", "fig7", "fig8", "fig_liquid_cavitation", "fig_liquid_contact_angle",
-        "fig2_liquid_sequence", "fig4_granular_sequence", "fig_error_runtime",
-        "fig_gas_pore_pressure"}) {
+  for (const char* f : {"fig3", "fig5", "fig6", "fig7", "fig8", "fig_liquid_cavitation",
+                        "fig_liquid_contact_angle", "fig2_liquid_sequence",
+                        "fig4_granular_sequence", "fig_error_runtime", "fig_gas_pore_pressure"}) {
     EXPECT_TRUE(fs::exists(dir / (std::string(f) + ".png"))) << f;
     EXPECT_TRUE(fs::exists(dir / (std::string(f) + ".svg"))) << f;
   }
