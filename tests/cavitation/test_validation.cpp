@@ -1,17 +1,17 @@
 // Validation of the cavitating jet against the paper (Kobayashi, Pradipto &
 // Tagawa): the paper's tube (14.2 mm) and oil (KF-96L-10cs at the paper's 0.82 g/cm^3) dropped from
-// H = 110 and 150 mm; V_jet/U0 with the compressible bottom history (Hertz impact, 1-D column with
-// separation, cavity piston; cases/liquid/jet_cavitation.toml) against the incompressible impulsive
-// stop, for L_G up to 100 mm, and the cavitation number Ca = (p_r - p_v)/(rho a L_G) (Pan et al.
-// 2017, PNAS 114) with a = U0/tau.
+// H = 110 and 150 mm; V_jet/U0 with the compressible bottom history (the tube's own impact, 1-D
+// column with separation, cavity piston; cases/liquid/jet_cavitation.toml) against the
+// incompressible impulsive stop, for L_G up to 100 mm, and the cavitation number
+// Ca = (p_r - p_v)/(rho a L_G) (Pan et al. 2017, PNAS 114) with a = U0/tau.
 //
-// Impact duration: tau of the Hertz contact of the hemispherical glass bottom on the steel floor,
-// tube + contents as the mass (Johnson, Contact Mechanics, sec. 11.1;
-// liquid/cavitation/impact.hpp), from material data, not fitted: ~70-86 us. With it Ca < 1 at every
-// fill of the paper grid, so "Ca crosses 1 between 50 and 80 mm" cannot hold; the
-// paper's crossing near 60 mm at H = 110 mm would need tau ~ 0.71 ms. What is asserted
-// (docs/cavitation.md, "V_jet/U0 with cavitation against L_G"):
-// * (test_validation_ca.cpp, default suite) Ca from the Hertz tau is below 1 at every fill;
+// Impact duration: the tube's own impact (the Hertz contact of the hemispherical glass bottom on
+// the steel floor in series with the bottom shell's stiffness, Reissner 1946, driving the tube
+// coupled to the liquid column; liquid/cavitation/tube_impact.hpp), from material data, not
+// fitted: ~110-135 us. With it Ca < 1 at every fill of the paper grid, so "Ca crosses 1 between 50
+// and 80 mm" cannot hold; the paper's crossing near 60 mm at H = 110 mm would need tau ~ 0.71 ms.
+// What is asserted (docs/cavitation.md, "The paper grid"):
+// * (test_validation_ca.cpp, default suite) Ca is below 1 at every fill with either impact model;
 // * the coupled runs reach the measurement time or stop with a documented reason, never a NaN;
 // * V_jet/U0 with cavitation (over the window the run reached; the impulsive run over the same
 //   window) is within 5 % of the incompressible value at L_G = 25 mm, and clearly
@@ -19,7 +19,7 @@
 //   the paper's picture);
 // * the excess grows with L_G (Ca falls);
 // * the same with the standard PDMS density 0.935 g/cm^3 at H = 110 mm (the paper lists 0.82).
-// The measured table is printed (and copied into docs/cavitation.md). Slow (minutes per run).
+// The measured table is printed. Slow (minutes per run).
 #include <gtest/gtest.h>
 
 #include <cmath>
