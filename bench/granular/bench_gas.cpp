@@ -13,6 +13,7 @@
 #include <random>
 
 #include "granular/gas/coupling.hpp"
+#include "granular/lattice_bed.hpp"
 #include "granular/system.hpp"
 #include "granular/walls.hpp"
 
@@ -26,29 +27,7 @@ double since(Clock::time_point t0) {
 }
 
 std::unique_ptr<System> make_bed(int n, double d, double R) {
-  Material glass;
-  SystemParams prm;
-  prm.dt_s = 0.1 * rayleigh_time_s(glass, 0.5 * d);
-  prm.model = "hertz/mindlin/epsd2/none";
-  auto s = std::make_unique<System>(prm);
-  s->add_material(glass);
-  s->add_wall(std::make_unique<CylinderWall>(Vec3{0, 0, 0}, Vec3{0, 0, 1}, R));
-  s->add_wall(std::make_unique<PlaneWall>(Vec3{0, 0, 0}, Vec3{0, 0, 1}));
-  std::mt19937_64 rng(1);
-  std::uniform_real_distribution<double> j(-0.005 * d, 0.005 * d);
-  const double a = 0.999 * d;
-  int placed = 0;
-  for (int k = 0; placed < n; ++k)
-    for (int iy = -30; iy <= 30 && placed < n; ++iy)
-      for (int ix = -30; ix <= 30 && placed < n; ++ix) {
-        const double x = ix * a, y = iy * a;
-        if (std::hypot(x, y) > R - 0.51 * d) continue;
-        s->add_particle(static_cast<std::uint64_t>(placed),
-                        {x + j(rng), y + j(rng), 0.5 * d + k * a}, {0, 0, -0.77}, {}, 0.5 * d, 0);
-        ++placed;
-      }
-  s->init();
-  return s;
+  return falling_lattice_bed(n, d, R, -0.77, 1, 30);
 }
 
 }  // namespace

@@ -19,6 +19,7 @@
 #include <random>
 
 #include "granular/gas/coupling.hpp"
+#include "granular/lattice_bed.hpp"
 #include "granular/system.hpp"
 #include "granular/walls.hpp"
 
@@ -31,28 +32,7 @@ constexpr double kD = 45e-6, kR = 6 * kD;
 /// A touching simple-cubic lattice of n grains (1 % jitter) filling the tube from its bottom up,
 /// every grain moving down at 0.77 m/s (the bed of bench_gas, smaller).
 std::unique_ptr<System> impact_bed(int n) {
-  Material glass;
-  SystemParams prm;
-  prm.dt_s = 0.1 * rayleigh_time_s(glass, 0.5 * kD);
-  prm.model = "hertz/mindlin/epsd2/none";
-  auto s = std::make_unique<System>(prm);
-  s->add_material(glass);
-  s->add_wall(std::make_unique<CylinderWall>(Vec3{0, 0, 0}, Vec3{0, 0, 1}, kR));
-  s->add_wall(std::make_unique<PlaneWall>(Vec3{0, 0, 0}, Vec3{0, 0, 1}));
-  std::mt19937_64 rng(3);
-  std::uniform_real_distribution<double> j(-0.005 * kD, 0.005 * kD);
-  const double a = 0.999 * kD;
-  int placed = 0;
-  for (int k = 0; placed < n; ++k)
-    for (int iy = -8; iy <= 8 && placed < n; ++iy)
-      for (int ix = -8; ix <= 8 && placed < n; ++ix) {
-        const double x = ix * a, y = iy * a;
-        if (std::hypot(x, y) > kR - 0.51 * kD) continue;
-        s->add_particle(static_cast<std::uint64_t>(placed),
-                        {x + j(rng), y + j(rng), 0.5 * kD + k * a}, {0, 0, -0.77}, {}, 0.5 * kD, 0);
-        ++placed;
-      }
-  s->init();
+  auto s = falling_lattice_bed(n, kD, kR, -0.77, 3, 8);
   s->set_threads(1);  // (the same bits at any thread count)
   return s;
 }
