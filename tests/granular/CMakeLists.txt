@@ -2,7 +2,7 @@
 # Ooi verification cases through the focusjet binary, stiff/extreme cases, golden trajectories.
 focusjet_add_gtest(NAME granular_unit_tests SOURCES kernels_test.cpp LABELS unit TIMEOUT 60)
 focusjet_add_gtest(NAME granular_engine_tests SOURCES engine_test.cpp LABELS verification
-                   TIMEOUT 300)
+                   TIMEOUT 300 PROCESSORS 2)
 focusjet_add_gtest(NAME granular_chung_ooi_tests SOURCES chung_ooi_test.cpp LABELS verification
                    TIMEOUT 300)
 focusjet_add_gtest(NAME granular_converge_tests SOURCES converge_test.cpp LABELS verification
@@ -13,7 +13,7 @@ if(TARGET focusjet)
 endif()
 # Golden trajectory hashes of a small bench scene (recorded constants, 1 and 2 threads).
 focusjet_add_gtest(NAME granular_golden_tests SOURCES golden_test.cpp LABELS regression
-                   TIMEOUT 120)
+                   TIMEOUT 120 PROCESSORS 2)
 # Pore gas (granular/gas/): kernel, drag law, action and reaction, mass balance, Ergun (unit);
 # Terzaghi consolidation with the grid and step orders, the case through the binary (verification).
 focusjet_add_gtest(NAME granular_gas_exchange_tests SOURCES gas_exchange_test.cpp LABELS unit
@@ -34,7 +34,7 @@ focusjet_add_gtest(NAME granular_gas_momentum_tests SOURCES gas_momentum_test.cp
                    LABELS verification TIMEOUT 300)
 # Pore gas: a DEM bed fluidised by gas blown in from below, against Ergun (~1-2 CPU-minutes)
 focusjet_add_gtest(NAME granular_gas_fluidisation_tests SOURCES gas_fluidisation_test.cpp
-                   LABELS verification TIMEOUT 900)
+                   LABELS verification TIMEOUT 300)
 # Pore gas: hindered settling of a suspension (Richardson-Zaki) through the coupled gas
 focusjet_add_gtest(NAME granular_gas_settling_tests SOURCES gas_settling_test.cpp
-                   LABELS verification TIMEOUT 900)
+                   LABELS verification TIMEOUT 300)
