@@ -8,6 +8,8 @@
 #include <algorithm>
 #include <csignal>
 #include <fstream>
+#include <regex>
+#include <sstream>
 
 #include "common/parallel.hpp"
 
@@ -55,6 +57,14 @@ int run_child(const BatchJob& j, int threads) {
   return WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
 }
 
+/// The first few of `keys`, comma-separated, and how many more.
+std::string join_keys(const std::vector<std::string>& keys) {
+  std::string s;
+  for (std::size_t k = 0; k < keys.size() && k < 6; ++k) s += (k ? ", " : "") + keys[k];
+  if (keys.size() > 6) s += " and " + std::to_string(keys.size() - 6) + " more";
+  return s;
+}
+
 /// Reads dir/summary.json into `out` (cleared when it is missing or unreadable).
 bool read_summary(const fs::path& dir, nlohmann::json& out) {
   out = nlohmann::json();
@@ -96,9 +106,35 @@ std::string job_case_hash(const BatchJob& j, const Schema& schema) {
   }
 }
 
+std::optional<std::vector<std::string>> keys_added_since_run(const fs::path& dir, const BatchJob& j,
+                                                             const Schema& schema) {
+  std::ifstream in(dir / "case.resolved.toml");
+  if (!in) return std::nullopt;
+  // every key the run's code knew: its defaults are written commented out ("# key = value")
+  static const std::regex default_line(R"(^# [A-Za-z_]\w* = )");
+  std::ostringstream text;
+  for (std::string line; std::getline(in, line);)
+    text << (std::regex_search(line, default_line) ? line.substr(2) : line) << "\n";
+  try {
+    const Case now = load_case(j.case_file, j.sets, schema);
+    const Case then =
+        load_case_string(text.str(), (dir / "case.resolved.toml").string(), {}, schema);
+    if (then.canonical_text() != now.canonical_text()) return std::nullopt;
+    std::vector<std::string> added;
+    for (const auto& [key, v] : then.values()) {
+      const auto* entries = std::get_if<std::vector<Record>>(&v);
+      if (!then.user_set(key) && !(entries && entries->empty())) added.push_back(key);
+    }  // (a table array without entries is not written: it was not missing)
+    return added;
+  } catch (const CaseError&) {
+    return std::nullopt;  // a key this code no longer has, or a value it no longer accepts
+  }
+}
+
 bool finished_ok(const BatchJob& j, const Schema& schema, nlohmann::json& out) {
   return finished_ok(j.dir, out) &&
-         out.value("case_hash", std::string()) == job_case_hash(j, schema);
+         (out.value("case_hash", std::string()) == job_case_hash(j, schema) ||
+          keys_added_since_run(j.dir, j, schema));
 }
 
 std::vector<BatchResult> run_batch(const std::vector<BatchJob>& jobs, int threads, RunContext& ctx,
@@ -114,15 +150,25 @@ std::vector<BatchResult> run_batch(const std::vector<BatchJob>& jobs, int thread
     }
     const std::string had = res[i].summary.value("case_hash", std::string("none")),
                       now = job_case_hash(jobs[i], *ctx.cfg.schema);
-    if (had == now) {
+    const auto added = had == now
+                           ? std::optional<std::vector<std::string>>(std::vector<std::string>{})
+                           : keys_added_since_run(jobs[i].dir, jobs[i], *ctx.cfg.schema);
+    if (added) {
       res[i].reused = true;
       res[i].status = res[i].summary.value("status", "") == "ok" ? "reused" : "incomplete";
+      if (rank == 0 && !added->empty())
+        ctx.log.info("run " + jobs[i].name + ": reused " + jobs[i].dir.string() +
+                     ", a run of this case made before " + std::to_string(added->size()) +
+                     " of its keys existed (each at its default here): " + join_keys(*added));
       continue;
     }
     if (rank == 0)
       ctx.log.info("run " + jobs[i].name + ": " + jobs[i].dir.string() +
                    " holds the results of a different case (case hash " + had + ", now " + now +
                    "): running it again");
+    // a stop during the new run must not leave the old summary beside the new case
+    std::error_code ec;
+    if (rank == 0) fs::remove(jobs[i].dir / "summary.json", ec);
     res[i].summary = nlohmann::json();
     todo.push_back(i);
   }

@@ -13,6 +13,7 @@
 // a write that failed (output_failed) is failed and runs again on resume.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -57,7 +58,15 @@ bool finished_ok(const fs::path& dir, nlohmann::json& out);
 /// The hash (Case::hash) of the case `j` runs, loaded against `schema` (the registry's); "" when
 /// the job's case cannot be loaded.
 std::string job_case_hash(const BatchJob& j, const Schema& schema);
-/// finished_ok, and the run was of the job's case (summary.json's case_hash matches).
+/// Whether dir holds a run of the job's case made by an older focusjet: its case.resolved.toml,
+/// read with every default it wrote (commented out) as given, is the job's case key by key once
+/// the keys it lacks take their defaults. Those keys are returned (empty: none lacking); nullopt:
+/// another case (a value differs, a default changed, a key is unknown now, or no file). A key
+/// added at a default reproduces what the code did before it, which is how keys are added.
+std::optional<std::vector<std::string>> keys_added_since_run(const fs::path& dir, const BatchJob& j,
+                                                             const Schema& schema);
+/// finished_ok, and the run was of the job's case (summary.json's case_hash matches, or
+/// keys_added_since_run finds it an older run of it).
 bool finished_ok(const BatchJob& j, const Schema& schema, nlohmann::json& out);
 
 /// Runs every job not finished yet (`threads` OpenMP threads each), on this rank's share when

@@ -116,6 +116,47 @@ TEST(Sweep, AChangedCaseIsRunAgainNotReused) {
   EXPECT_NE(csv.find("p0000_r00,0.02,0,ok,0.626418"), std::string::npos) << csv;
 }
 
+// A finished run written by an older focusjet (a case hash of its own, a key missing from its
+// case.resolved.toml) is reused when the key it lacks is at its default; one whose written
+// default differs from today's is run again.
+TEST(Sweep, ARunMadeBeforeAKeyExistedIsReusedAChangedDefaultIsNot) {
+  const auto dir = fj::test::scratch_dir("sweep_older_runs");
+  {
+    std::ofstream out(dir / "s.toml");
+    out << "[run]\nkind = \"sweep\"\n[sweep]\ncase = \"" << source_path("cases/demo.toml")
+        << "\"\n[[sweep.axis]]\nkey = \"scene.drop_height_m\"\nvalues = [0.01, 0.03]\n";
+  }
+  const std::string cmd = "sweep " + (dir / "s.toml").string() + " -o " + (dir / "out").string();
+  ASSERT_EQ(run_focusjet("-q " + cmd).code, 0);
+  // as an older focusjet would have left them: another hash, and for p0000 no rebound key, for
+  // p0001 another default of it
+  auto age = [&](const std::string& point, const std::string& rebound_line) {
+    const fs::path p = dir / "out" / "points" / point;
+    std::string resolved = read_file(p / "case.resolved.toml");
+    const auto at = resolved.find("# rebound_velocity_m_per_s = 0.0");
+    ASSERT_NE(at, std::string::npos) << resolved;
+    resolved.replace(at, resolved.find('\n', at) - at, rebound_line);
+    std::ofstream(p / "case.resolved.toml") << resolved;
+    std::string summary = read_file(p / "summary.json");
+    const auto h = summary.find("\"case_hash\": \"");
+    ASSERT_NE(h, std::string::npos);
+    summary.replace(h + 14, 16, "0123456789abcdef");
+    std::ofstream(p / "summary.json") << summary;
+  };
+  age("p0000_r00", "");
+  age("p0001_r00", "# rebound_velocity_m_per_s = 0.1  # [default]");
+  const auto r = run_focusjet(cmd);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("p0000_r00: reused"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("made before 1 of its keys existed (each at its default here): "
+                       "scene.rebound_velocity_m_per_s"),
+            std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("p0001_r00 holds the results of a different case"), std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("(1 reused, 1 run, 0 failed)"), std::string::npos) << r.out;
+}
+
 }  // namespace
 
 namespace {
