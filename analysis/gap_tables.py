@@ -4,8 +4,7 @@
 Reads the run directories of the study's sweeps (one directory per factor under ROOT, as the
 commands of cases/granular/gap/*.toml write them: ROOT/restitution, ROOT/rolling_friction,
 ROOT/friction, ROOT/youngs_modulus, ROOT/cohesion, ROOT/cohesion_jkr, ROOT/grains_across,
-ROOT/relax_state) and
-prints, for every factor, one row per value over its packings (seeds): V_jet/U0 over the matched
+ROOT/settle_friction, ROOT/crater, ROOT/relax_state) and prints, for every factor, one row per value over its packings (seeds): V_jet/U0 over the matched
 window (`vjet_over_U0_matched`, Eq. 2 of Kobayashi, Pradipto & Tagawa, "Granular focused jet",
 tube frame) as mean, sample standard deviation, standard error and n; its difference from the
 base value of that factor (the paper's, the reference row) with the standard error of the
@@ -20,8 +19,7 @@ its time limit rather than on its criterion is listed but left out of the statis
 ROOT/relax_state, where that cut is the factor).
 
 Draws OUT (default ROOT/fig_gap.png): V_jet/U0 at the matched window for each factor against the
-liquid
-solver's 1.98 (docs/jet.md, L_G = 25 mm) and the paper's ~2.
+liquid solver's 1.98 (docs/jet.md, L_G = 25 mm) and the paper's ~2.
 
 Usage: python3 analysis/gap_tables.py [ROOT] [--figure OUT] [--json OUT.json]
 Debian's python3 with python3-matplotlib (the figure) only.
@@ -65,6 +63,13 @@ def cohesion_label(case):
     return f"{model} {value:g}"
 
 
+def settle_friction(case):
+    """The sliding friction the bed settled with (granular_jet.settle_friction; -1 or a run
+    written before the key: the case's granular.friction)."""
+    v = case["granular_jet"].get("settle_friction", -1.0)
+    return v if v >= 0 else key(case, "granular.friction")
+
+
 def grains_across(case):
     return round(key(case, "granular_jet.tube_diameter_m") /
                  key(case, "granular.particle_diameter_m"), 3)
@@ -85,6 +90,11 @@ FACTORS = {
                  cohesion_label, "sjkr 0.001", "cohesion"),
     "grains_across": ("grains across the tube D_T/d (L_G/D_T = 1.76)", ["grains_across"],
                       grains_across, 20.0, "D_T/d"),
+    "settle_friction": ("packing by the fill: the sliding friction while settling",
+                        ["settle_friction"], settle_friction, 0.5, "settle mu"),
+    "crater": ("the crater: the hemisphere (0) or a sphere meeting the wall at theta [deg]",
+               ["crater"], lambda c: key(c, "granular_jet.crater_contact_angle_deg"), 0.0,
+               "crater theta [deg]"),
     "relax_state": ("the bed at the stop: relax to 0.005 U0 (limit 0.05 s) or cut at 2e-4 s",
                     ["relax_state"], lambda c: key(c, "granular_jet.relax_max_time_s"), 0.05,
                     "relax limit [s]"),

@@ -67,6 +67,9 @@ struct JetConfig {
   double packing_scale = 1;
   double lattice_spacing_d = 1.05, lattice_jitter_d = 0.04;
   double settle_youngs_modulus_Pa = 0;  ///< 0 = the material's own
+  /// sliding friction of grains and walls while settling (< 0 = the material's own): the fill
+  /// protocol's packing fraction, frictionless settling packs denser, rough settling looser [-]
+  double settle_friction = -1;
   double settle_rms_speed_m_per_s = 2e-3, settle_min_time_s = 1e-3, settle_max_time_s = 0.05;
   // meniscus
   std::string meniscus = "hemisphere";         ///< hemisphere | flat

@@ -99,8 +99,9 @@ struct JetProtocol::Impl {
     if (log) log->info(s);
   }
   std::string model() const { return "hertz/mindlin/" + cfg.rolling + "/" + cfg.cohesion; }
-  Material grain_material(double E) const;
-  std::unique_ptr<System> make_system(double E);
+  /// the grains' material at Young's modulus E and sliding friction (<= 0 / < 0: the case's own)
+  Material grain_material(double E, double friction = -1) const;
+  std::unique_ptr<System> make_system(double E, double friction = -1);
   void sync_wall_time(System& s) const;
   /// A new system (material of Young's modulus E) with the grains of `old` whose keep[i] is set;
   /// time and step counters carried over, contact history dropped.

@@ -185,7 +185,7 @@ StageRecord JetProtocol::Impl::fill_and_settle() {
   check_fits_below_rim(C);
   fill_top_m = fill.top_centre_m;
   sleeve = true;  // the lattice may stand above the rim until it has settled
-  sys = make_system(C.settle_youngs_modulus_Pa);
+  sys = make_system(C.settle_youngs_modulus_Pa, C.settle_friction);
   for (std::size_t n = 0; n < fill.x_m.size(); ++n)
     sys->add_particle(static_cast<std::uint64_t>(n + 1), fill.x_m[n], {}, {}, r, 0);
   sys->init();
@@ -194,14 +194,18 @@ StageRecord JetProtocol::Impl::fill_and_settle() {
        " m tall), dt = " + format_number(sys->prm.dt_s) + " s" +
        (C.settle_youngs_modulus_Pa > 0
             ? " (soft E = " + format_number(C.settle_youngs_modulus_Pa) + " Pa)"
-            : std::string()));
+            : std::string()) +
+       (C.settle_friction >= 0 ? " (friction " + format_number(C.settle_friction) + ")"
+                               : std::string()));
   StageRecord rec = run_steps(*sys, "settle", C.settle_min_time_s, C.settle_max_time_s,
                               C.settle_rms_speed_m_per_s);
   sleeve = false;  // the tube ends at its rim from now on
   tube_wall->set_rim_height_m(C.tube_length_m);
   check_below_rim(*sys, "the settled bed");
-  if (C.settle_youngs_modulus_Pa > 0 && C.settle_youngs_modulus_Pa != C.material.youngs_modulus_Pa)
-    sys = transfer(*sys, 0, nullptr);
+  const bool soft =
+      C.settle_youngs_modulus_Pa > 0 && C.settle_youngs_modulus_Pa != C.material.youngs_modulus_Pa;
+  const bool other_friction = C.settle_friction >= 0 && C.settle_friction != C.material.friction;
+  if (soft || other_friction) sys = transfer(*sys, 0, nullptr);
   return rec;
 }
 
@@ -325,17 +329,18 @@ StageRecord JetProtocol::Impl::withdraw() {
 
 // ------------------------------------------------------------------ the system
 
-Material JetProtocol::Impl::grain_material(double E) const {
+Material JetProtocol::Impl::grain_material(double E, double friction) const {
   Material m = cfg.material;
   m.name = "glass";
   if (E > 0) m.youngs_modulus_Pa = E;
+  if (friction >= 0) m.friction = friction;
   m.work_of_adhesion_J_per_m2 = cfg.cohesion == "jkr" ? cfg.cohesion_value : 0.0;
   m.cohesion_energy_density_J_per_m3 = cfg.cohesion == "sjkr" ? cfg.cohesion_value : 0.0;
   return m;
 }
 
-std::unique_ptr<System> JetProtocol::Impl::make_system(double E) {
-  const Material m = grain_material(E);
+std::unique_ptr<System> JetProtocol::Impl::make_system(double E, double friction) {
+  const Material m = grain_material(E, friction);
   SystemParams prm;
   prm.dt_s = cfg.dt_rayleigh_fraction * rayleigh_time_s(m, r);
   prm.gravity_m_per_s2 = {0, 0, -cfg.gravity_m_per_s2};

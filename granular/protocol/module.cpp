@@ -42,6 +42,10 @@ void validate(const Case& c) {
                   "the V_jet window [start, start + window] ends after the measurement time " +
                       std::to_string(c.real("granular_jet.measurement_time_s")) +
                       " s; shorten the window or run longer");
+  const double settle_mu = c.real("granular_jet.settle_friction");
+  if (settle_mu < 0 && settle_mu != -1)
+    throw c.error("granular_jet.settle_friction",
+                  "a friction coefficient in [0, 10], or -1 for granular.friction throughout");
   const std::string pf = resolve(c, "granular_jet.packing_file");
   if (!pf.empty() && !std::filesystem::exists(pf))
     throw c.error("granular_jet.packing_file", "file not found: " + pf);
@@ -501,6 +505,7 @@ JetConfig jet_config_from(const Case& c) {
   j.lattice_spacing_d = c.real(g + "lattice_spacing_d");
   j.lattice_jitter_d = c.real(g + "lattice_jitter_d");
   j.settle_youngs_modulus_Pa = c.real(g + "settle_youngs_modulus_Pa");
+  j.settle_friction = c.real(g + "settle_friction");
   j.settle_rms_speed_m_per_s = c.real(g + "settle_rms_speed_m_per_s");
   j.settle_min_time_s = c.real(g + "settle_min_time_s");
   j.settle_max_time_s = c.real(g + "settle_max_time_s");
@@ -598,6 +603,9 @@ void register_jet(Registry& r) {
   s.real(
       g + "settle_youngs_modulus_Pa", 0.0, Range::nonnegative(),
       "fill: Young's modulus while settling (0 = the material's; the baseline poured at 5e6) [Pa]");
+  s.real(g + "settle_friction", -1.0, Range::closed(-1.0, 10.0),
+         "fill: sliding friction of grains and walls while settling, then granular.friction "
+         "(-1 = granular.friction throughout; 0 settles denser, rougher looser) [-]");
   s.real(g + "settle_rms_speed_m_per_s", 2e-3, Range::nonnegative(),
          "settle ends when the rms grain speed is below this (0 = time only) [m/s]");
   s.real(g + "settle_min_time_s", 1e-3, Range::nonnegative(), "settle: minimum time [s]");

@@ -414,3 +414,29 @@ TEST(JetProtocol, FillThatCannotFitBelowTheRimIsRefused) {
         << e.what();
   }
 }
+
+// The fill protocol's friction sets the packing (granular_jet.settle_friction): frictionless
+// grains settle towards random close packing, rough ones towards random loose packing (about
+// 0.64 against 0.55 in bulk; Silbert, Phys. Rev. E 2010; Song, Wang & Makse, Nature 2008). The
+// impact then runs at the case's own friction.
+TEST(JetProtocol, SettleFrictionSetsThePackingAndTheImpactKeepsTheCasesFriction) {
+  JetConfig c = tiny();
+  c.n_particles = 600;
+  c.tube_diameter_m = 10 * c.diameter_m;
+  c.meniscus = "flat";
+  c.settle_min_time_s = 4e-3;
+  c.settle_max_time_s = 6e-3;
+  double phi[2] = {0, 0};
+  const double mu[2] = {0.0, 1.0};
+  for (int k = 0; k < 2; ++k) {
+    JetConfig s = c;
+    s.settle_friction = mu[k];
+    JetProtocol p(s, scratch("settle_friction_" + std::to_string(k)));
+    const JetResults r = p.run();
+    phi[k] = r.packing_fraction_global;
+    EXPECT_EQ(p.system().materials[0].friction, c.material.friction) << "settle friction " << mu[k];
+  }
+  std::printf("global packing fraction: frictionless settle %.4f, settle friction 1: %.4f\n",
+              phi[0], phi[1]);
+  EXPECT_GT(phi[0] - phi[1], 0.02);
+}
