@@ -11,7 +11,10 @@ base value of that factor (the paper's, the reference row) with the standard err
 difference, counted only above twice that error; the dissipated fraction of the impact kinetic
 energy in total and by mechanism (the engine's buckets, `dissipated_total_*_J` /
 `impact_kinetic_energy_J`); and the
-state of the bed at the stop (core packing fraction, rms grain speed / U0, how relax ended).
+state of the bed at the stop (core packing fraction, rms grain speed / U0, how relax ended); the
+jet's width in grains at the end of the window (`jet_width_over_d`, the full width at half maximum
+of its rise) and the crater's roughness, grain size over crater radius (`crater_roughness_d_over_Rc`;
+blank for runs written before focusjet measured them).
 
 Every granular.jet run found below a factor's directory (summary.json with status ok) is one
 packing of the value its resolved case gives (case.resolved.toml); a run whose relax stage ended on
@@ -109,6 +112,8 @@ def find_runs(top):
     for dirpath, _, files in os.walk(top):
         if "summary.json" not in files or "case.resolved.toml" not in files:
             continue
+        if os.path.basename(dirpath) == "remeasured":  # a run's impact re-run, not a packing
+            continue
         try:
             with open(os.path.join(dirpath, "summary.json"), encoding="utf-8") as f:
                 s = json.load(f)
@@ -117,6 +122,26 @@ def find_runs(top):
         if s.get("run_kind") == "granular.jet" and s.get("status") == "ok":
             runs.append((dirpath, s))
     return sorted(runs)
+
+
+def take_remeasured(run_dir, row):
+    """The jet width and crater roughness of a run written before focusjet measured them, from
+    its impact re-run (scripts/remeasure-jet.sh: RUN/remeasured/summary.json); row["remeasure"]
+    says whether that re-run reproduced the run's V_jet (it must, bitwise)."""
+    row["remeasure"] = ""
+    path = os.path.join(run_dir, "remeasured", "summary.json")
+    if not math.isnan(row["jet_width"]) or not os.path.exists(path):
+        return
+    with open(path, encoding="utf-8") as f:
+        s = json.load(f)
+    if s.get("status") != "ok":
+        return
+    v = s.get("vjet_over_U0_matched", math.nan)
+    same = v == row["vjet"]
+    row["remeasure"] = "re-measured" if same else f"re-measured, V_jet DIFFERS: {v:.6g}"
+    if same:
+        row["jet_width"] = s.get("jet_width_over_d", math.nan)
+        row["roughness"] = s.get("crater_roughness_d_over_Rc", math.nan)
 
 
 def stats(x):
@@ -154,9 +179,12 @@ def collect(root, factor):
                 "window_s": s.get("matched_window_s", math.nan),
                 "wall_s": s.get("wall_time_s", math.nan),
                 "steps": s.get("time_steps", 0),
+                "jet_width": s.get("jet_width_over_d", math.nan),
+                "roughness": s.get("crater_roughness_d_over_Rc", math.nan),
             }
             for m in MECHANISMS:
                 row[m] = s.get(f"dissipated_total_{m}_J", math.nan) / ke if ke else math.nan
+            take_remeasured(run_dir, row)
             by_value.setdefault(value_of(case), []).append(row)
     for rows in by_value.values():
         rows.sort(key=lambda r: r["seed"])
@@ -175,6 +203,8 @@ def summarise(by_value, ref, keep_relax_on_time=False):
         for k in ["dissipated", "phi", "prestop", "grains", "window_s", "wall_s",
                   "steps"] + MECHANISMS:
             out[v][k] = stats([r[k] for r in used])[1]
+        for k in ["jet_width", "roughness"]:  # (runs written before these observables lack them)
+            out[v][k] = stats([r[k] for r in used if not math.isnan(r[k])])[1]
     if ref in out:
         r = out[ref]
         for v, o in out.items():
@@ -194,8 +224,8 @@ def print_table(factor, summ, by_value):
     print(f"\n## {title}  (base value: {ref})\n")
     print(f"| {label} | n (seeds) | V_jet/U0 mean | std | s.e. | - base (s.e.) | "
           "> 2 s.e. | dissipated | normal damp. | tang. damp. | sliding | rolling | cohesion | "
-          "stiffness | core phi | rms/U0 at stop | grains at the stop |")
-    print("|" + "---|" * 17)
+          "stiffness | core phi | rms/U0 at stop | grains at the stop | jet width [d] | d / R_c |")
+    print("|" + "---|" * 19)
     for v, o in summ.items():
         seeds = ",".join(str(s) for s in o["seeds"])
         if o["left_out"]:
@@ -206,14 +236,16 @@ def print_table(factor, summ, by_value):
         print(f"| {vs} | {o['n']} ({seeds}) | {fmt(o['mean'])} | {fmt(o['std'])} | "
               f"{fmt(o['se'])} | {diff} | {sig} | {fmt(o['dissipated'])} | "
               + " | ".join(fmt(o[m]) for m in MECHANISMS)
-              + f" | {fmt(o['phi'])} | {fmt(o['prestop'], 4)} | {fmt(o['grains'], 0)} |")
+              + f" | {fmt(o['phi'])} | {fmt(o['prestop'], 4)} | {fmt(o['grains'], 0)} | "
+              f"{fmt(o['jet_width'], 1)} | {fmt(o['roughness'])} |")
     print("\nper run: value, seed, V_jet/U0, late slope, dissipated, relax ended by, wall [s], "
           "run dir")
     for v in sorted(by_value, key=sort_key):
         for r in by_value[v]:
             vs = f"{v:g}" if isinstance(v, float) else str(v)
             print(f"  {vs:>10} seed {r['seed']}: {fmt(r['vjet'], 4)}  {fmt(r['late_slope'])}  "
-                  f"{fmt(r['dissipated'])}  {r['relax']}  {fmt(r['wall_s'], 0)}  {r['dir']}")
+                  f"{fmt(r['dissipated'])}  {r['relax']}  {fmt(r['wall_s'], 0)}  {r['dir']}"
+                  + (f"  ({r['remeasure']})" if r["remeasure"] else ""))
 
 
 def fit_grains_across(summ):

@@ -229,6 +229,12 @@ struct JetResults {
          impulse_ratio_to_arrival = std::numeric_limits<double>::quiet_NaN();
   double packing_fraction = 0, packing_fraction_global = 0, fill_height_m = 0;
   double surface_axis_m = 0, surface_wall_m = 0;
+  /// the jet's full width at half maximum of its rise at the end of the window, half-way between
+  /// the crater's pole at the stop and the tip (jet_width_half_max) [m]; the grains it used
+  double jet_width_m = std::numeric_limits<double>::quiet_NaN();
+  int jet_width_slab_grains = 0;
+  /// the crater's radius: the cap's (hemisphere) or R_T / cos(theta) (spherical crater) [m]; 0 flat
+  double crater_radius_m = 0;
   MeniscusFit meniscus;
   int profile_bins = 0;  ///< radial bins of the surface profile that held grains
   std::size_t n_particles = 0, carved = 0;

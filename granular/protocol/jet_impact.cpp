@@ -311,6 +311,33 @@ StageRecord JetProtocol::Impl::impact() {
   return rec;
 }
 
+/// The jet's width at the end of the window (observables.hpp, jet_width_half_max), relative to
+/// the tube, half-way between the crater's pole at the stop and the tip.
+void JetProtocol::Impl::measure_jet_width() {
+  const System& S = *sys;
+  res.crater_radius_m = cfg.meniscus == "flat" ? 0.0 : Rc;
+  if (res.tip_z_m.empty() || cfg.meniscus == "flat") {
+    res.missing["jet_width_over_d"] = res.missing["jet_width_over_tube_diameter"] =
+        cfg.meniscus == "flat" ? "a flat surface: no crater to focus a jet" : "no tip history";
+    return;
+  }
+  const Vec3 off = tube_sched->offset(S.t_s), vw = tube_sched->velocity(S.t_s);
+  std::vector<Vec3> xrel(S.p.size()), vrel(S.p.size());
+  for (std::size_t i = 0; i < S.p.size(); ++i) {
+    xrel[i] = S.p.x_m[i] - off;
+    vrel[i] = S.p.v_m_per_s[i] - vw;
+  }
+  const double z_mid = 0.5 * (res.surface_axis_m + res.tip_z_m.back());
+  const JetWidth w = jet_width_half_max(xrel, vrel, S.p.lost, z_mid, cfg.diameter_m, R_T);
+  res.jet_width_m = w.full_width_m;
+  res.jet_width_slab_grains = w.slab_grains;
+  if (!std::isfinite(w.full_width_m))
+    res.missing["jet_width_over_d"] = res.missing["jet_width_over_tube_diameter"] =
+        "no grain rises on the axis half-way between the crater's pole and the tip at the end of "
+        "the window (" +
+        std::to_string(w.slab_grains) + " grains in the slab)";
+}
+
 JetResults JetProtocol::Impl::results() {
   const System& S = *sys;
   write_tip_history(outdir / "tip_trajectory.csv", res, R_T, cfg.U0_m_per_s);
@@ -322,6 +349,7 @@ JetResults JetProtocol::Impl::results() {
       mm += S.p.m_kg[i];
     }
   res.bed_mean_vz_end_m_per_s = mm > 0 ? mv / mm : 0.0;
+  measure_jet_width();
   derive_jet_observables(res, cfg, cfg.impact_time_s(), log);
   res.lost = S.lost_count();
   // the steps of the stages this run ran (a run from a checkpoint leaves out the stages the

@@ -91,8 +91,9 @@ struct JetProtocol::Impl {
   /// Presses the cap down to the crater centre zc; false (and the jam logged) if it jams.
   bool press_cap(double zc, StageRecord& rec);
   void carve_crater(double zc, StageRecord& rec);
-  void measure_pre_impact_geometry();  // jet_impact.cpp
-  void apply_stop(double t_imp);       // jet_impact.cpp
+  void measure_pre_impact_geometry();
+  void measure_jet_width();       // jet_impact.cpp
+  void apply_stop(double t_imp);  // jet_impact.cpp
 
   // ---- the system and its bookkeeping
   void info(const std::string& s) const {

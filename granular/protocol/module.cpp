@@ -185,6 +185,11 @@ void put_summary(RunContext& ctx, const JetConfig& cfg, const JetResults& r) {
   S.set("bed_mean_vz_end_over_U0", r.bed_mean_vz_end_m_per_s / U0);
   S.set("prestop_rms_speed_over_U0", r.prestop_rms_speed_m_per_s / U0);
   S.set("packing_fraction", r.packing_fraction);
+  put_measured("jet_width_over_d", r.jet_width_m / cfg.diameter_m);
+  put_measured("jet_width_over_tube_diameter", r.jet_width_m / cfg.tube_diameter_m);
+  S.set("jet_width_slab_grains", r.jet_width_slab_grains);
+  if (r.crater_radius_m > 0)
+    S.set("crater_roughness_d_over_Rc", cfg.diameter_m / r.crater_radius_m);
   S.set("packing_fraction_global", r.packing_fraction_global);
   S.set("n_particles", r.n_particles);
   S.set("carved_particles", r.carved);

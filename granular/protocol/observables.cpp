@@ -304,6 +304,39 @@ double packing_fraction_core(const std::vector<Vec3>& x, const std::vector<doubl
   return v / (kPiObs * rc * rc * (z_b - z_a));
 }
 
+JetWidth jet_width_half_max(const std::vector<Vec3>& x, const std::vector<Vec3>& v,
+                            const std::vector<std::uint8_t>& lost, double z_m, double d_m,
+                            double tube_radius_m) {
+  JetWidth w;
+  const int rings = std::max(1, static_cast<int>(std::ceil(tube_radius_m / d_m)));
+  std::vector<double> sum(static_cast<std::size_t>(rings), 0.0);
+  std::vector<int> count(static_cast<std::size_t>(rings), 0);
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    if (is_lost(lost, i) || std::abs(x[i].z - z_m) > d_m) continue;
+    const int k = static_cast<int>(std::hypot(x[i].x, x[i].y) / d_m);
+    if (k >= rings) continue;
+    sum[static_cast<std::size_t>(k)] += v[i].z;
+    ++count[static_cast<std::size_t>(k)];
+    ++w.slab_grains;
+  }
+  if (count[0] == 0 || !(sum[0] > 0)) return w;
+  const double half = 0.5 * sum[0] / count[0];
+  double r_prev = 0.5 * d_m, v_prev = 2 * half;
+  for (int k = 1; k < rings; ++k) {
+    if (count[static_cast<std::size_t>(k)] == 0) continue;
+    const double r_k = (k + 0.5) * d_m,
+                 v_k = sum[static_cast<std::size_t>(k)] / count[static_cast<std::size_t>(k)];
+    if (v_k <= half) {
+      w.full_width_m = 2 * (r_prev + (v_prev - half) / (v_prev - v_k) * (r_k - r_prev));
+      return w;
+    }
+    r_prev = r_k;
+    v_prev = v_k;
+  }
+  w.full_width_m = 2 * tube_radius_m;
+  return w;
+}
+
 std::vector<SliceRow> velocity_slice(const std::vector<std::uint64_t>& id,
                                      const std::vector<Vec3>& x, const std::vector<Vec3>& v,
                                      const std::vector<std::uint8_t>& lost,

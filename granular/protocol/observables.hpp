@@ -29,6 +29,10 @@
 //    grains is higher) the same at every radius, so a flat rough surface gives a flat h(r); the
 //    older "highest grain top per annulus" (surface_profile) takes the maximum over an area that
 //    grows with r and makes a flat surface look concave (test Meniscus.FlatRoughSurface*).
+//  * Jet width: the full width at half maximum of the rise v_z(r) (tube frame) across a slab 2 d
+//    thick half-way between the crater's pole at the stop and the tip at the end of the window,
+//    from ring means of width d (jet_width_half_max): the jet's width in grains, and 2 R_T when
+//    the whole cross-section rises alike.
 //  * Meniscus contact angle: a circle with its centre on the axis fitted (linear least squares,
 //    r^2 + z^2 = 2 z_c z + c) to the surface profile h(r) (surface_profile_cells); the
 //    angle between the wall and the surface measured through the grains is acos(R_T / R_s) for a
@@ -38,6 +42,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -147,6 +152,21 @@ MeniscusFit fit_meniscus(const std::vector<std::pair<double, double>>& profile,
 /// centres in the core r < R_T - wall_band and z in [z_a, z_b] (grain volume from each radius).
 double packing_fraction_core(const std::vector<Vec3>& x, const std::vector<double>& radius,
                              double tube_radius_m, double wall_band_m, double z_a, double z_b);
+
+/// The jet's width from the radial profile of its rise: the grains with centres in the
+/// horizontal slab |z - z_m| <= d are binned in rings of width d about the axis, and the mean v_z
+/// of each ring (tube frame) is taken at the ring's mid-radius; the half-width r_half is where
+/// that profile first falls to half the axial ring's (linear interpolation between ring
+/// mid-radii). full_width_m = 2 r_half; 2 R_T when the profile never falls to half inside the tube
+/// (the whole cross-section rises alike: no focused jet); NaN when the axial ring is empty or not
+/// rising.
+struct JetWidth {
+  double full_width_m = std::numeric_limits<double>::quiet_NaN();
+  int slab_grains = 0;  ///< grains in the slab
+};
+JetWidth jet_width_half_max(const std::vector<Vec3>& x, const std::vector<Vec3>& v,
+                            const std::vector<std::uint8_t>& lost, double z_m, double d_m,
+                            double tube_radius_m);
 
 /// One grain on the axial slice |y| < half_thickness: id, x, z, v_x, v_z (Fig. 5a).
 struct SliceRow {

@@ -323,3 +323,44 @@ TEST(Observables, FrontArrivalsFollowAWeakeningFrontSlabBySlab) {
   EXPECT_NEAR(tb[2], 2 * step + 0.1 * w, 1e-3 * dt);
   for (int s = 3; s < nslab; ++s) EXPECT_TRUE(std::isnan(tb[s])) << s;
 }
+
+namespace {
+/// Grains on a square grid of spacing d / 10 in the plane z = 0 inside radius R, rising at
+/// v_z = exp(-r^2 / (2 sigma^2)): the jet width of that profile with rings of width d.
+double gaussian_jet_width(double d, double sigma, double R) {
+  std::vector<Vec3> x, v;
+  const double h = d / 10;
+  for (double gx = -R; gx <= R; gx += h)
+    for (double gy = -R; gy <= R; gy += h) {
+      const double r2 = gx * gx + gy * gy;
+      if (r2 >= R * R) continue;
+      x.push_back({gx, gy, 0});
+      v.push_back({0, 0, std::exp(-r2 / (2 * sigma * sigma))});
+    }
+  return jet_width_half_max(x, v, {}, 0.0, d, R).full_width_m;
+}
+}  // namespace
+
+// The jet width of a Gaussian rise converges to its FWHM, 2 sigma sqrt(2 ln 2), at second order
+// in the ring width (the ring means against the profile at their mid-radii, and the linear
+// interpolation between them); a uniform rise gives the tube's diameter, a bed at rest none.
+TEST(JetWidth, GaussianRiseConvergesToItsFullWidthAtHalfMaximumAtSecondOrder) {
+  const double sigma = 1e-3, R = 3e-3, exact = 2 * sigma * std::sqrt(2 * std::log(2.0));
+  double err[3];
+  const double d[3] = {0.4e-3, 0.2e-3, 0.1e-3};
+  for (int k = 0; k < 3; ++k) {
+    err[k] = std::abs(gaussian_jet_width(d[k], sigma, R) - exact);
+    std::printf("ring width %.2g m: width error %.3g m (%.3g of the FWHM)\n", d[k], err[k],
+                err[k] / exact);
+  }
+  EXPECT_GT(std::log2(err[0] / err[1]), 1.8);
+  EXPECT_GT(std::log2(err[1] / err[2]), 1.8);
+  EXPECT_LT(err[2] / exact, 5e-3);
+  std::vector<Vec3> x = {{0, 0, 0}, {1.5e-3, 0, 0}, {0, 2.5e-3, 0}}, up(3, Vec3{0, 0, 1});
+  EXPECT_EQ(jet_width_half_max(x, up, {}, 0.0, 1e-3, R).full_width_m, 2 * R);
+  const std::vector<Vec3> rest(3, Vec3{});
+  EXPECT_TRUE(std::isnan(jet_width_half_max(x, rest, {}, 0.0, 1e-3, R).full_width_m));
+  // grains outside the slab |z - z_m| <= d do not count
+  std::vector<Vec3> above = {{0, 0, 5e-3}};
+  EXPECT_EQ(jet_width_half_max(above, up, {}, 0.0, 1e-3, R).slab_grains, 0);
+}
