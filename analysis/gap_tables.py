@@ -4,8 +4,8 @@
 Reads the run directories of the study's sweeps (one directory per factor under ROOT, as the
 commands of cases/granular/gap/*.toml write them: ROOT/restitution, ROOT/rolling_friction,
 ROOT/friction, ROOT/youngs_modulus, ROOT/cohesion, ROOT/cohesion_jkr, ROOT/grains_across,
-ROOT/settle_friction, ROOT/crater, ROOT/relax_state) and prints, for every factor, one row per value over its packings (seeds): V_jet/U0 over the matched
-window (`vjet_over_U0_matched`, Eq. 2 of Kobayashi, Pradipto & Tagawa, "Granular focused jet",
+ROOT/settle_friction, ROOT/crater, ROOT/glass, ROOT/relax_state) and prints, for every factor,
+one row per value over its packings (seeds): V_jet/U0 over the matched window (`vjet_over_U0_matched`, Eq. 2 of Kobayashi, Pradipto & Tagawa, "Granular focused jet",
 tube frame) as mean, sample standard deviation, standard error and n; its difference from the
 base value of that factor (the paper's, the reference row) with the standard error of the
 difference, counted only above twice that error; the dissipated fraction of the impact kinetic
@@ -73,6 +73,19 @@ def settle_friction(case):
     return v if v >= 0 else key(case, "granular.friction")
 
 
+def contact_set(case):
+    """"paper" (e 0.2, mu 0.5, mu_r 0.05, sjkr 1e-3: Table I), "glass" (e 0.9, mu 0.1, mu_r 0.001,
+    no cohesion: glass.toml), or None for a run of neither set (left out of that table)."""
+    e, mu, mur = (key(case, "granular." + k) for k in ("restitution", "friction",
+                                                        "rolling_friction"))
+    coh = cohesion_label(case)
+    if (e, mu, mur, coh) == (0.2, 0.5, 0.05, "sjkr 0.001"):
+        return "paper"
+    if (e, mu, mur, coh) == (0.9, 0.1, 0.001, "off"):
+        return "glass"
+    return None
+
+
 def grains_across(case):
     return round(key(case, "granular_jet.tube_diameter_m") /
                  key(case, "granular.particle_diameter_m"), 3)
@@ -98,6 +111,9 @@ FACTORS = {
     "crater": ("the crater: the hemisphere (0) or a sphere meeting the wall at theta [deg]",
                ["crater"], lambda c: key(c, "granular_jet.crater_contact_angle_deg"), 0.0,
                "crater theta [deg]"),
+    "glass": ("the contact set: the paper's (seeds 1-3) against glass beads' values together "
+              "(e 0.9, mu 0.1, mu_r 0.001, no cohesion; fresh seeds 4-6)",
+              ["restitution", "glass"], contact_set, "paper", "contact set"),
     "relax_state": ("the bed at the stop: relax to 0.005 U0 (limit 0.05 s) or cut at 2e-4 s",
                     ["relax_state"], lambda c: key(c, "granular_jet.relax_max_time_s"), 0.05,
                     "relax limit [s]"),
@@ -185,7 +201,9 @@ def collect(root, factor):
             for m in MECHANISMS:
                 row[m] = s.get(f"dissipated_total_{m}_J", math.nan) / ke if ke else math.nan
             take_remeasured(run_dir, row)
-            by_value.setdefault(value_of(case), []).append(row)
+            value = value_of(case)
+            if value is not None:
+                by_value.setdefault(value, []).append(row)
     for rows in by_value.values():
         rows.sort(key=lambda r: r["seed"])
     return by_value
