@@ -5,8 +5,9 @@ Reads the run directories of the study's sweeps (one directory per factor under 
 commands of cases/granular/gap/*.toml write them: ROOT/restitution, ROOT/rolling_friction,
 ROOT/friction, ROOT/youngs_modulus, ROOT/cohesion, ROOT/cohesion_jkr, ROOT/grains_across,
 ROOT/settle_friction, ROOT/crater, ROOT/glass, ROOT/relax_state) and prints, for every factor,
-one row per value over its packings (seeds): V_jet/U0 over the matched window (`vjet_over_U0_matched`, Eq. 2 of Kobayashi, Pradipto & Tagawa, "Granular focused jet",
-tube frame) as mean, sample standard deviation, standard error and n; its difference from the
+one row per value over its packings (seeds): V_jet/U0 over the matched window
+(`vjet_over_U0_matched`, Eq. 2 of Kobayashi, Pradipto & Tagawa, "Granular focused jet", tube
+frame) as mean, sample standard deviation, standard error and n; its difference from the
 base value of that factor (the paper's, the reference row) with the standard error of the
 difference, counted only above twice that error; the dissipated fraction of the impact kinetic
 energy in total and by mechanism (the engine's buckets, `dissipated_total_*_J` /
