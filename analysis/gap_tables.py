@@ -14,8 +14,9 @@ energy in total and by mechanism (the engine's buckets, `dissipated_total_*_J` /
 `impact_kinetic_energy_J`); and the
 state of the bed at the stop (core packing fraction, rms grain speed / U0, how relax ended); the
 jet's width in grains at the end of the window (`jet_width_over_d`, the full width at half maximum
-of its rise) and the crater's roughness, grain size over crater radius (`crater_roughness_d_over_Rc`;
-blank for runs written before focusjet measured them).
+of its rise) and the crater's roughness, grain size over crater radius
+(`crater_roughness_d_over_Rc`; from the impact's re-run, scripts/remeasure-jet.sh, for runs
+written before focusjet measured them; blank where neither exists).
 
 Every granular.jet run found below a factor's directory (summary.json with status ok) is one
 packing of the value its resolved case gives (case.resolved.toml); a run whose relax stage ended on
