@@ -135,8 +135,9 @@ void validate_sweep(const Case& c, const Registry& reg) {
   }
 }
 
+/// A key that measures the run itself (wall times, threads, peak memory), not its physics.
 bool is_timing_key(const std::string& k) {
-  return k == "wall_time_s" || k == "threads" ||
+  return k == "wall_time_s" || k == "threads" || k.rfind("peak_memory", 0) == 0 ||
          (k.rfind("time_", 0) == 0 && k.size() > 2 && k.substr(k.size() - 2) == "_s");
 }
 

@@ -3,6 +3,8 @@
 // Paper: Kobayashi, Pradipto & Tagawa, "Granular focused jet" (Eq. 2 for V_jet, Figs. 4-8).
 #include "granular/protocol/module.hpp"
 
+#include <sys/resource.h>
+
 #include "granular/module.hpp"
 
 #include <algorithm>
@@ -22,6 +24,12 @@
 namespace fj::granular::protocol {
 
 namespace {
+
+/// This process's peak resident memory so far (getrusage ru_maxrss) [bytes]; 0 if unavailable.
+double peak_resident_bytes() {
+  rusage u{};
+  return ::getrusage(RUSAGE_SELF, &u) == 0 ? 1024.0 * static_cast<double>(u.ru_maxrss) : 0.0;
+}
 
 std::string resolve(const Case& c, const std::string& key) {
   const std::string v = c.str(key);
@@ -185,6 +193,9 @@ void put_summary(RunContext& ctx, const JetConfig& cfg, const JetResults& r) {
   S.set("bed_mean_vz_end_over_U0", r.bed_mean_vz_end_m_per_s / U0);
   S.set("prestop_rms_speed_over_U0", r.prestop_rms_speed_m_per_s / U0);
   S.set("packing_fraction", r.packing_fraction);
+  // (the process's peak over the grains it filled: those at the stop and those carved)
+  const std::size_t filled = std::max<std::size_t>(1, r.n_particles + r.carved);
+  S.set("peak_memory_per_grain_bytes", peak_resident_bytes() / static_cast<double>(filled));
   put_measured("jet_width_over_d", r.jet_width_m / cfg.diameter_m);
   put_measured("jet_width_over_tube_diameter", r.jet_width_m / cfg.tube_diameter_m);
   S.set("jet_width_slab_grains", r.jet_width_slab_grains);

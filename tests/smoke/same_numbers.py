@@ -7,8 +7,9 @@ import sys
 
 
 # Wall-clock measures of the run itself (time_<section>_s, *_wall_s, assembly/solve times,
-# step rates), which differ between any two runs.
-WALL_CLOCK = re.compile(r"^time_.*_s$|(^|_)wall(_|$)|^(assembly|solve)_time_s$|steps_per_s$")
+# step rates) and its peak memory, which differ between any two runs.
+WALL_CLOCK = re.compile(r"^time_.*_s$|(^|_)wall(_|$)|^(assembly|solve)_time_s$|steps_per_s$|"
+                        r"^peak_memory")
 
 
 def is_timing(key):
