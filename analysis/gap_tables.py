@@ -4,8 +4,8 @@
 Reads the run directories of the study's sweeps (one directory per factor under ROOT, as the
 commands of cases/granular/gap/*.toml write them: ROOT/restitution, ROOT/rolling_friction,
 ROOT/friction, ROOT/youngs_modulus, ROOT/cohesion, ROOT/cohesion_jkr, ROOT/grains_across,
-ROOT/settle_friction, ROOT/crater, ROOT/glass, ROOT/relax_state) and prints, for every factor,
-one row per value over its packings (seeds): V_jet/U0 over the matched window
+ROOT/settle_friction, ROOT/crater, ROOT/glass, ROOT/grain_size, ROOT/relax_state) and prints,
+for every factor, one row per value over its packings (seeds): V_jet/U0 over the matched window
 (`vjet_over_U0_matched`, Eq. 2 of Kobayashi, Pradipto & Tagawa, "Granular focused jet", tube
 frame) as mean, sample standard deviation, standard error and n; its difference from the
 base value of that factor (the paper's, the reference row) with the standard error of the
@@ -88,6 +88,16 @@ def contact_set(case):
     return None
 
 
+def grain_size_in_the_wide_tube(case):
+    """"45 um, 28 d" / "70 um, 18 d" for a run in the DEM tube of 1.26 mm (the experiment's ratio
+    of grains across, 315 : 203), else None."""
+    d = key(case, "granular.particle_diameter_m")
+    n = grains_across(case)
+    if abs(key(case, "granular_jet.tube_diameter_m") - 1.26e-3) > 0.01e-3:
+        return None
+    return f"{d * 1e6:.0f} um, {n:.0f} d"
+
+
 def grains_across(case):
     return round(key(case, "granular_jet.tube_diameter_m") /
                  key(case, "granular.particle_diameter_m"), 3)
@@ -116,6 +126,9 @@ FACTORS = {
     "glass": ("the contact set: the paper's (seeds 1-3) against glass beads' values together "
               "(e 0.9, mu 0.1, mu_r 0.001, no cohesion; fresh seeds 4-6)",
               ["restitution", "glass"], contact_set, "paper", "contact set"),
+    "grain_size": ("the grain size in one DEM tube (1.26 mm) at the experiment's ratio of grains "
+                   "across (315 : 203 as 28 : 18)", ["grains_across", "grain_size"],
+                   grain_size_in_the_wide_tube, "45 um, 28 d", "d, D_T/d"),
     "relax_state": ("the bed at the stop: relax to 0.005 U0 (limit 0.05 s) or cut at 2e-4 s",
                     ["relax_state"], lambda c: key(c, "granular_jet.relax_max_time_s"), 0.05,
                     "relax limit [s]"),
