@@ -4,7 +4,8 @@
 Reads the run directories of the study's sweeps (one directory per factor under ROOT, as the
 commands of cases/granular/gap/*.toml write them: ROOT/restitution, ROOT/rolling_friction,
 ROOT/friction, ROOT/youngs_modulus, ROOT/cohesion, ROOT/cohesion_jkr, ROOT/grains_across,
-ROOT/settle_friction, ROOT/crater, ROOT/glass, ROOT/grain_size, ROOT/relax_state) and prints,
+ROOT/settle_friction, ROOT/crater, ROOT/glass, ROOT/grain_size, ROOT/handover,
+ROOT/relax_state) and prints,
 for every factor, one row per value over its packings (seeds): V_jet/U0 over the matched window
 (`vjet_over_U0_matched`, Eq. 2 of Kobayashi, Pradipto & Tagawa, "Granular focused jet", tube
 frame) as mean, sample standard deviation, standard error and n; its difference from the
@@ -129,6 +130,9 @@ FACTORS = {
     "grain_size": ("the grain size in one DEM tube (1.26 mm) at the experiment's ratio of grains "
                    "across (315 : 203 as 28 : 18)", ["grains_across", "grain_size"],
                    grain_size_in_the_wide_tube, "45 um, 28 d", "d, D_T/d"),
+    "handover": ("the hand-over from the pouring modulus (5 MPa) to 630 MPa: at once (1) or in "
+                 "steps held 0.2 ms each", ["handover"],
+                 lambda c: c["granular_jet"].get("handover_stages", 1), 1, "hand-over steps"),
     "relax_state": ("the bed at the stop: relax to 0.005 U0 (limit 0.05 s) or cut at 2e-4 s",
                     ["relax_state"], lambda c: key(c, "granular_jet.relax_max_time_s"), 0.05,
                     "relax limit [s]"),

@@ -70,6 +70,12 @@ struct JetConfig {
   /// sliding friction of grains and walls while settling (< 0 = the material's own): the fill
   /// protocol's packing fraction, frictionless settling packs denser, rough settling looser [-]
   double settle_friction = -1;
+  /// the hand-over from the settling modulus to the material's in this many geometric steps of
+  /// the modulus (1 = at once), each held for handover_stage_time_s: a bed poured soft holds
+  /// overlaps (E_real / E_soft)^(2/3) times the real ones, and switching at once releases their
+  /// elastic energy as a bounce of the whole bed that taps it denser
+  int handover_stages = 1;
+  double handover_stage_time_s = 2e-4;  ///< [s]
   double settle_rms_speed_m_per_s = 2e-3, settle_min_time_s = 1e-3, settle_max_time_s = 0.05;
   // meniscus
   std::string meniscus = "hemisphere";         ///< hemisphere | flat

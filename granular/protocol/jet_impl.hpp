@@ -104,9 +104,12 @@ struct JetProtocol::Impl {
   Material grain_material(double E, double friction = -1) const;
   std::unique_ptr<System> make_system(double E, double friction = -1);
   void sync_wall_time(System& s) const;
-  /// A new system (material of Young's modulus E) with the grains of `old` whose keep[i] is set;
-  /// time and step counters carried over, contact history dropped.
-  std::unique_ptr<System> transfer(const System& old, double E, const std::vector<bool>* keep);
+  /// A new system (material of Young's modulus E and sliding friction, as grain_material) with
+  /// the grains of `old` whose keep[i] is set; time and step counters carried over, contact
+  /// history dropped.
+  std::unique_ptr<System> transfer(const System& old, double E, const std::vector<bool>* keep,
+                                   double friction = -1);
+  void hand_over_to_the_material(StageRecord& settle);
   json state_json() const;
   void checkpoint(const System& s, StageRecord& rec);
   /// Steps until the criterion or the time limit. hook(k) runs before every step k (k counted

@@ -205,8 +205,32 @@ StageRecord JetProtocol::Impl::fill_and_settle() {
   const bool soft =
       C.settle_youngs_modulus_Pa > 0 && C.settle_youngs_modulus_Pa != C.material.youngs_modulus_Pa;
   const bool other_friction = C.settle_friction >= 0 && C.settle_friction != C.material.friction;
-  if (soft || other_friction) sys = transfer(*sys, 0, nullptr);
+  if (soft)
+    hand_over_to_the_material(rec);
+  else if (other_friction)
+    sys = transfer(*sys, 0, nullptr);
   return rec;
+}
+
+/// The settled bed from the settling modulus (and friction) to the material's: at once, or
+/// through handover_stages - 1 intermediate moduli E_soft (E / E_soft)^(k / K), each held for
+/// handover_stage_time_s, so that the soft overlaps relax as the bed stiffens; the steps count
+/// towards the settle stage.
+void JetProtocol::Impl::hand_over_to_the_material(StageRecord& settle) {
+  const JetConfig& C = cfg;
+  const int K = C.handover_stages;
+  const double E0 = C.settle_youngs_modulus_Pa, E1 = C.material.youngs_modulus_Pa;
+  for (int k = 1; k < K; ++k) {
+    const double E = E0 * std::pow(E1 / E0, static_cast<double>(k) / K);
+    sys = transfer(*sys, E, nullptr, C.settle_friction);
+    const StageRecord held =
+        run_steps(*sys, "settle hand-over", C.handover_stage_time_s, C.handover_stage_time_s, 0);
+    settle.steps += held.steps;
+    settle.time_s += held.time_s;
+    settle.wall_s += held.wall_s;
+    settle.rms_speed_m_per_s = held.rms_speed_m_per_s;
+  }
+  sys = transfer(*sys, 0, nullptr);
 }
 
 // ------------------------------------------------------------------ meniscus
@@ -376,8 +400,9 @@ void JetProtocol::Impl::sync_wall_time(System& s) const {
 }
 
 std::unique_ptr<System> JetProtocol::Impl::transfer(const System& old, double E,
-                                                    const std::vector<bool>* keep) {
-  auto s = make_system(E);
+                                                    const std::vector<bool>* keep,
+                                                    double friction) {
+  auto s = make_system(E, friction);
   for (std::size_t i = 0; i < old.p.size(); ++i) {
     if (old.p.lost[i] || (keep && !(*keep)[i])) continue;
     s->add_particle(old.p.id[i], old.p.x_m[i], old.p.v_m_per_s[i], old.p.w_rad_s[i], old.p.r_m[i],

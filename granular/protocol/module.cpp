@@ -522,6 +522,8 @@ JetConfig jet_config_from(const Case& c) {
   j.lattice_jitter_d = c.real(g + "lattice_jitter_d");
   j.settle_youngs_modulus_Pa = c.real(g + "settle_youngs_modulus_Pa");
   j.settle_friction = c.real(g + "settle_friction");
+  j.handover_stages = static_cast<int>(c.integer(g + "handover_stages"));
+  j.handover_stage_time_s = c.real(g + "handover_stage_time_s");
   j.settle_rms_speed_m_per_s = c.real(g + "settle_rms_speed_m_per_s");
   j.settle_min_time_s = c.real(g + "settle_min_time_s");
   j.settle_max_time_s = c.real(g + "settle_max_time_s");
@@ -622,6 +624,12 @@ void register_jet(Registry& r) {
   s.real(g + "settle_friction", -1.0, Range::closed(-1.0, 10.0),
          "fill: sliding friction of grains and walls while settling, then granular.friction "
          "(-1 = granular.friction throughout; 0 settles denser, rougher looser) [-]");
+  s.integer(g + "handover_stages", 1, Range::closed(1, 50),
+            "fill: the hand-over from settle_youngs_modulus_Pa to the material's modulus in this "
+            "many geometric steps, each held handover_stage_time_s (1 = at once: the soft bed's "
+            "overlaps then spring apart and the bed bounces, tapping itself denser) [-]");
+  s.real(g + "handover_stage_time_s", 2e-4, Range::positive(),
+         "fill: how long each intermediate modulus of the hand-over is held [s]");
   s.real(g + "settle_rms_speed_m_per_s", 2e-3, Range::nonnegative(),
          "settle ends when the rms grain speed is below this (0 = time only) [m/s]");
   s.real(g + "settle_min_time_s", 1e-3, Range::nonnegative(), "settle: minimum time [s]");

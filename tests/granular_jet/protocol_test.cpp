@@ -440,3 +440,39 @@ TEST(JetProtocol, SettleFrictionSetsThePackingAndTheImpactKeepsTheCasesFriction)
               phi[0], phi[1]);
   EXPECT_GT(phi[0] - phi[1], 0.02);
 }
+
+// The hand-over from the settling modulus: at once, the soft bed's overlaps spring apart and the
+// whole bed bounces, so the relax stage waits for it; through intermediate moduli
+// (granular_jet.handover_stages) the overlaps relax as the bed stiffens and relax ends at once.
+TEST(JetProtocol, HandOverInStagesSparesTheRelaxStageTheBedsBounce) {
+  JetConfig c = tiny();
+  c.n_particles = 600;
+  c.tube_diameter_m = 10 * c.diameter_m;
+  c.meniscus = "flat";
+  c.settle_min_time_s = 4e-3;
+  c.settle_max_time_s = 6e-3;
+  c.relax_rms_speed_over_U0 = 0.005;
+  c.relax_min_time_s = 1e-5;
+  c.relax_max_time_s = 2e-2;
+  std::int64_t relax_steps[2] = {0, 0};
+  for (int k = 0; k < 2; ++k) {
+    JetConfig s = c;
+    s.handover_stages = k == 0 ? 1 : 10;
+    s.handover_stage_time_s = 2e-4;
+    JetProtocol p(s, scratch("handover_" + std::to_string(k)));
+    p.on_stage = [&](const std::string& name, const System& sys) {
+      if (name == "settle") {
+        EXPECT_EQ(sys.materials[0].youngs_modulus_Pa, c.material.youngs_modulus_Pa);
+      }
+    };
+    const JetResults r = p.run();
+    for (const auto& st : r.stages)
+      if (st.name == "relax") {
+        relax_steps[k] = st.steps;
+        EXPECT_EQ(st.ended_by, "criterion") << "hand-over in " << s.handover_stages;
+      }
+  }
+  std::printf("relax steps: hand-over at once %lld, in 10 stages %lld\n",
+              static_cast<long long>(relax_steps[0]), static_cast<long long>(relax_steps[1]));
+  EXPECT_LT(3 * relax_steps[1], relax_steps[0]);
+}
