@@ -3,21 +3,19 @@
 
 Reads the run directories of the study's sweeps (one directory per factor under ROOT, as the
 commands of cases/granular/gap/*.toml write them: ROOT/restitution, ROOT/rolling_friction,
-ROOT/friction, ROOT/youngs_modulus, ROOT/cohesion, ROOT/cohesion_jkr, ROOT/grains_across,
-ROOT/settle_friction, ROOT/crater, ROOT/glass, ROOT/grain_size, ROOT/handover,
-ROOT/relax_state) and prints,
-for every factor, one row per value over its packings (seeds): V_jet/U0 over the matched window
-(`vjet_over_U0_matched`, Eq. 2 of Kobayashi, Pradipto & Tagawa, "Granular focused jet", tube
-frame) as mean, sample standard deviation, standard error and n; its difference from the
-base value of that factor (the paper's, the reference row) with the standard error of the
-difference, counted only above twice that error; the dissipated fraction of the impact kinetic
-energy in total and by mechanism (the engine's buckets, `dissipated_total_*_J` /
-`impact_kinetic_energy_J`); and the
-state of the bed at the stop (core packing fraction, rms grain speed / U0, how relax ended); the
-jet's width in grains at the end of the window (`jet_width_over_d`, the full width at half maximum
-of its rise) and the crater's roughness, grain size over crater radius
-(`crater_roughness_d_over_Rc`; from the impact's re-run, scripts/remeasure-jet.sh, for runs
-written before focusjet measured them; blank where neither exists).
+ROOT/friction, ROOT/youngs_modulus, ROOT/youngs_modulus_staged, ROOT/cohesion, ROOT/cohesion_jkr,
+ROOT/grains_across, ROOT/settle_friction, ROOT/crater, ROOT/glass, ROOT/grain_size, ROOT/handover,
+ROOT/relax_state) and prints, for every factor, one row per value over its packings (seeds):
+V_jet/U0 over the matched window (`vjet_over_U0_matched`, Eq. 2 of Kobayashi, Pradipto & Tagawa,
+"Granular focused jet", tube frame) as mean, sample standard deviation, standard error and n; its
+difference from the base value of that factor (the paper's, the reference row) with the standard
+error of the difference, counted only above twice that error; the dissipated fraction of the impact
+kinetic energy in total and by mechanism (the engine's buckets, `dissipated_total_*_J` /
+`impact_kinetic_energy_J`); and the state of the bed at the stop (core packing fraction, rms grain
+speed / U0, how relax ended); the jet's width in grains at the end of the window
+(`jet_width_over_d`, the full width at half maximum of its rise) and the crater's roughness, grain
+size over crater radius (`crater_roughness_d_over_Rc`; from the impact's re-run, scripts/
+remeasure-jet.sh, for runs written before focusjet measured them; blank where neither exists).
 
 Every granular.jet run found below a factor's directory (summary.json with status ok) is one
 packing of the value its resolved case gives (case.resolved.toml); a run whose relax stage ended on
@@ -115,6 +113,9 @@ FACTORS = {
                  lambda c: key(c, "granular.friction"), 0.5, "mu"),
     "youngs_modulus": ("Young's modulus E [Pa]", ["youngs_modulus"],
                        lambda c: key(c, "granular.youngs_modulus_Pa"), 630e6, "E [Pa]"),
+    "youngs_modulus_staged": ("Young's modulus E [Pa], the hand-over in 6 steps",
+                              ["youngs_modulus_staged"],
+                              lambda c: key(c, "granular.youngs_modulus_Pa"), 630e6, "E [Pa]"),
     "cohesion": ("cohesion (sjkr k [J/m^3], jkr W [J/m^2])", ["cohesion", "cohesion_jkr"],
                  cohesion_label, "sjkr 0.001", "cohesion"),
     "grains_across": ("grains across the tube D_T/d (L_G/D_T = 1.76)", ["grains_across"],
