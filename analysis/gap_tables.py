@@ -75,14 +75,14 @@ def settle_friction(case):
 
 
 def contact_set(case):
-    """"paper" (e 0.2, mu 0.5, mu_r 0.05, sjkr 1e-3: Table I), "glass" (e 0.9, mu 0.1, mu_r 0.001,
-    no cohesion: glass.toml), or None for a run of neither set (left out of that table)."""
-    e, mu, mur = (key(case, "granular." + k) for k in ("restitution", "friction",
-                                                        "rolling_friction"))
+    """"paper" (e 0.2, mu 0.5, mu_r 0.05, E 630 MPa, sjkr 1e-3: Table I), "glass" (e 0.9, mu 0.1,
+    mu_r 0.001, E 63 GPa, no cohesion: glass.toml), or None for a run of neither set."""
+    e, mu, mur, E = (key(case, "granular." + k) for k in ("restitution", "friction",
+                                                           "rolling_friction", "youngs_modulus_Pa"))
     coh = cohesion_label(case)
-    if (e, mu, mur, coh) == (0.2, 0.5, 0.05, "sjkr 0.001"):
+    if (e, mu, mur, E, coh) == (0.2, 0.5, 0.05, 630e6, "sjkr 0.001"):
         return "paper"
-    if (e, mu, mur, coh) == (0.9, 0.1, 0.001, "off"):
+    if (e, mu, mur, E, coh) == (0.9, 0.1, 0.001, 63e9, "off"):
         return "glass"
     return None
 
@@ -126,7 +126,7 @@ FACTORS = {
                ["crater"], lambda c: key(c, "granular_jet.crater_contact_angle_deg"), 0.0,
                "crater theta [deg]"),
     "glass": ("the contact set: the paper's (seeds 1-3) against glass beads' values together "
-              "(e 0.9, mu 0.1, mu_r 0.001, no cohesion; fresh seeds 4-6)",
+              "(e 0.9, mu 0.1, mu_r 0.001, E 63 GPa, no cohesion; fresh seeds 4-6)",
               ["restitution", "glass"], contact_set, "paper", "contact set"),
     "grain_size": ("the grain size in one DEM tube (1.26 mm) at the experiment's ratio of grains "
                    "across (315 : 203 as 28 : 18)", ["grains_across", "grain_size"],
