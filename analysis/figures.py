@@ -764,9 +764,11 @@ def claim_granular_two(groups, gate):
     if not verdicts:
         return (c, "no point with 3 seeds at L_G <= 50 mm", "n/a")
     v = "FAIL" if "FAIL" in verdicts else "pass" if all(x == "pass" for x in verdicts) else "n/a"
-    why = ("; the factors measured against the gap (grains across the tube, contact parameters, "
-           "the relax criterion): docs/granular_jet.md, 'What sets the granular V_jet/U0'"
-           if v == "FAIL" else "")
+    why = ("; why: the dry DEM bed dissipates most of the impact energy within the window, all of "
+           "it at the glass modulus (63 GPa), and its ~1 U0 at the paper's softened 630 MPa holds "
+           "the bed's elastic rebound; no factor measured (grains across the tube, contact "
+           "parameters, packing, crater, preparation) reaches ~2: docs/granular_jet.md, 'What sets "
+           "the granular V_jet/U0'" if v == "FAIL" else "")
     return (c, "; ".join(parts) + f" (band 2 +- {GRANULAR_BAND})" + why, v)
 
 

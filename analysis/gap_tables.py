@@ -12,9 +12,10 @@ difference from the base value of that factor (the paper's, the reference row) w
 error of the difference, counted only above twice that error; the dissipated fraction of the impact
 kinetic energy in total and by mechanism (the engine's buckets, `dissipated_total_*_J` /
 `impact_kinetic_energy_J`); and the state of the bed at the stop (core packing fraction, rms grain
-speed / U0, how relax ended); the jet's width in grains at the end of the window
-(`jet_width_over_d`, the full width at half maximum of its rise) and the crater's roughness, grain
-size over crater radius (`crater_roughness_d_over_Rc`; from the impact's re-run, scripts/
+speed / U0, how relax ended); the bed's mass-weighted mean v_z relative to the tube at the end of
+the window (`bed_mean_vz_end_over_U0`, its rebound); the jet's width in grains at the end of the
+window (`jet_width_over_d`, the full width at half maximum of its rise) and the crater's roughness,
+grain size over crater radius (`crater_roughness_d_over_Rc`; from the impact's re-run, scripts/
 remeasure-jet.sh, for runs written before focusjet measured them; blank where neither exists).
 
 Every granular.jet run found below a factor's directory (summary.json with status ok) is one
@@ -115,7 +116,8 @@ FACTORS = {
                        lambda c: key(c, "granular.youngs_modulus_Pa"), 630e6, "E [Pa]"),
     "youngs_modulus_staged": ("Young's modulus E [Pa], the hand-over in 6 steps",
                               ["youngs_modulus_staged"],
-                              lambda c: key(c, "granular.youngs_modulus_Pa"), 630e6, "E [Pa]"),
+                              lambda c: key(c, "granular.youngs_modulus_Pa"), 630e6,
+                              "E [Pa], hand-over in 6 steps"),
     "cohesion": ("cohesion (sjkr k [J/m^3], jkr W [J/m^2])", ["cohesion", "cohesion_jkr"],
                  cohesion_label, "sjkr 0.001", "cohesion"),
     "grains_across": ("grains across the tube D_T/d (L_G/D_T = 1.76)", ["grains_across"],
@@ -216,6 +218,7 @@ def collect(root, factor):
                 "wall_s": s.get("wall_time_s", math.nan),
                 "steps": s.get("time_steps", 0),
                 "jet_width": s.get("jet_width_over_d", math.nan),
+                "bed_vz_end": s.get("bed_mean_vz_end_over_U0", math.nan),
                 "roughness": s.get("crater_roughness_d_over_Rc", math.nan),
             }
             for m in MECHANISMS:
@@ -239,7 +242,7 @@ def summarise(by_value, ref, keep_relax_on_time=False):
                   "seeds": [r["seed"] for r in used],
                   "left_out": [r["seed"] for r in by_value[v] if r not in used]}
         for k in ["dissipated", "phi", "prestop", "grains", "window_s", "wall_s",
-                  "steps"] + MECHANISMS:
+                  "steps", "bed_vz_end"] + MECHANISMS:
             out[v][k] = stats([r[k] for r in used])[1]
         for k in ["jet_width", "roughness"]:  # (runs written before these observables lack them)
             out[v][k] = stats([r[k] for r in used if not math.isnan(r[k])])[1]
@@ -262,8 +265,9 @@ def print_table(factor, summ, by_value):
     print(f"\n## {title}  (base value: {ref})\n")
     print(f"| {label} | n (seeds) | V_jet/U0 mean | std | s.e. | - base (s.e.) | "
           "> 2 s.e. | dissipated | normal damp. | tang. damp. | sliding | rolling | cohesion | "
-          "stiffness | core phi | rms/U0 at stop | grains at the stop | jet width [d] | d / R_c |")
-    print("|" + "---|" * 19)
+          "stiffness | core phi | rms/U0 at stop | grains at the stop | bed v_z/U0 at the end | "
+          "jet width [d] | d / R_c |")
+    print("|" + "---|" * 20)
     for v, o in summ.items():
         seeds = ",".join(str(s) for s in o["seeds"])
         if o["left_out"]:
@@ -275,7 +279,7 @@ def print_table(factor, summ, by_value):
               f"{fmt(o['se'])} | {diff} | {sig} | {fmt(o['dissipated'])} | "
               + " | ".join(fmt(o[m]) for m in MECHANISMS)
               + f" | {fmt(o['phi'])} | {fmt(o['prestop'], 4)} | {fmt(o['grains'], 0)} | "
-              f"{fmt(o['jet_width'], 1)} | {fmt(o['roughness'])} |")
+              f"{fmt(o['bed_vz_end'])} | {fmt(o['jet_width'], 1)} | {fmt(o['roughness'])} |")
     print("\nper run: value, seed, V_jet/U0, late slope, dissipated, relax ended by, wall [s], "
           "run dir")
     for v in sorted(by_value, key=sort_key):
