@@ -415,17 +415,25 @@ TEST(JetProtocol, FillThatCannotFitBelowTheRimIsRefused) {
   }
 }
 
-// The fill protocol's friction sets the packing (granular_jet.settle_friction): frictionless
-// grains settle towards random close packing, rough ones towards random loose packing (about
-// 0.64 against 0.55 in bulk; Silbert, Phys. Rev. E 2010; Song, Wang & Makse, Nature 2008). The
-// impact then runs at the case's own friction.
-TEST(JetProtocol, SettleFrictionSetsThePackingAndTheImpactKeepsTheCasesFriction) {
+namespace {
+/// 600 grains settled in a tube 10 d across, flat surface (the fill protocol's tests).
+JetConfig flat_bed_of_600() {
   JetConfig c = tiny();
   c.n_particles = 600;
   c.tube_diameter_m = 10 * c.diameter_m;
   c.meniscus = "flat";
   c.settle_min_time_s = 4e-3;
   c.settle_max_time_s = 6e-3;
+  return c;
+}
+}  // namespace
+
+// The fill protocol's friction sets the packing (granular_jet.settle_friction): frictionless
+// grains settle towards random close packing, rough ones towards random loose packing (about
+// 0.64 against 0.55 in bulk; Silbert, Phys. Rev. E 2010; Song, Wang & Makse, Nature 2008). The
+// impact then runs at the case's own friction.
+TEST(JetProtocol, SettleFrictionSetsThePackingAndTheImpactKeepsTheCasesFriction) {
+  JetConfig c = flat_bed_of_600();
   double phi[2] = {0, 0};
   const double mu[2] = {0.0, 1.0};
   for (int k = 0; k < 2; ++k) {
@@ -445,12 +453,7 @@ TEST(JetProtocol, SettleFrictionSetsThePackingAndTheImpactKeepsTheCasesFriction)
 // whole bed bounces, so the relax stage waits for it; through intermediate moduli
 // (granular_jet.handover_stages) the overlaps relax as the bed stiffens and relax ends at once.
 TEST(JetProtocol, HandOverInStagesSparesTheRelaxStageTheBedsBounce) {
-  JetConfig c = tiny();
-  c.n_particles = 600;
-  c.tube_diameter_m = 10 * c.diameter_m;
-  c.meniscus = "flat";
-  c.settle_min_time_s = 4e-3;
-  c.settle_max_time_s = 6e-3;
+  JetConfig c = flat_bed_of_600();
   c.relax_rms_speed_over_U0 = 0.005;
   c.relax_min_time_s = 1e-5;
   c.relax_max_time_s = 2e-2;
