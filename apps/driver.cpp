@@ -24,6 +24,7 @@
 #include <stdexcept>
 
 #include "common/build_info.hpp"
+#include "common/output.hpp"
 #include "common/parallel.hpp"
 #include "common/registry.hpp"
 #if FOCUSJET_HAVE_PETSC
@@ -220,12 +221,6 @@ int claim_output_dir(const fs::path& out, const Case& c, bool force, DirLock& lo
 }
 }  // namespace
 
-double peak_resident_memory_MB() {
-  rusage u{};
-  if (::getrusage(RUSAGE_SELF, &u) != 0) return 0.0;
-  return static_cast<double>(u.ru_maxrss) / 1024.0;  // Linux: ru_maxrss in KiB
-}
-
 std::string recorded_case_hash(const fs::path& dir) {
   std::error_code ec;
   if (fs::exists(dir / "case.resolved.toml", ec)) {
@@ -373,7 +368,7 @@ int run_with(const fs::path& case_file, const GlobalOptions& opt, bool converge)
     ctx.summary.set(key, s);
   }
   ctx.summary.set("wall_time_s", ctx.timers.total_s());
-  ctx.summary.set("peak_memory_MB", peak_resident_memory_MB());
+  ctx.summary.set("peak_memory_MB", peak_resident_memory_bytes() / (1024.0 * 1024.0));
   try {
     ctx.summary.write(ctx.path("summary" + rank_tag + ".json"));
     g_interrupt = nullptr;  // the run's own summary stands

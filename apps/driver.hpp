@@ -30,8 +30,6 @@ int cmd_info();
 /// (or `case_file`), the convergence studies, then the paper's figures and report.md.
 int cmd_figures(const std::string& mode, const std::filesystem::path& case_file,
                 const GlobalOptions& opt);
-/// This process's peak resident memory so far (getrusage ru_maxrss) [MB]; 0 if unavailable.
-double peak_resident_memory_MB();
 /// The hash (Case::hash) of the case whose results `dir` holds: of its case.resolved.toml, else
 /// summary.json's case_hash; "" when it holds no run ("unknown"/"unreadable" when it cannot say).
 std::string recorded_case_hash(const std::filesystem::path& dir);

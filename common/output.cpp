@@ -3,6 +3,7 @@
 
 #include <fcntl.h>
 #include <hdf5.h>
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -392,5 +393,10 @@ void XdmfIndex::write(const fs::path& path) const {
     os << " </Domain>\n</Xdmf>\n";
   });
 }
+
+double peak_resident_memory_bytes() {
+  rusage u{};
+  return ::getrusage(RUSAGE_SELF, &u) == 0 ? 1024.0 * static_cast<double>(u.ru_maxrss) : 0.0;
+}  // (Linux: ru_maxrss in KiB)
 
 }  // namespace fj

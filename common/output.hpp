@@ -52,6 +52,9 @@ class Log {
   bool quiet_ = false;
 };
 
+/// This process's peak resident memory so far (getrusage ru_maxrss) [bytes]; 0 if unavailable.
+double peak_resident_memory_bytes();
+
 /// Section timers. `ScopedTimer t(timers, "pair forces");` accumulates wall seconds. A section
 /// first timed inside another (a ScopedTimer open, or add() called, while another is open) is
 /// its child: the table indents it under its parent and "other" counts the top level only. A

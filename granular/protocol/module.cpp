@@ -3,8 +3,6 @@
 // Paper: Kobayashi, Pradipto & Tagawa, "Granular focused jet" (Eq. 2 for V_jet, Figs. 4-8).
 #include "granular/protocol/module.hpp"
 
-#include <sys/resource.h>
-
 #include "granular/module.hpp"
 
 #include <algorithm>
@@ -15,6 +13,7 @@
 #include <iomanip>
 #include <sstream>
 
+#include "common/output.hpp"
 #include "common/scene.hpp"
 #include "granular/gas/module.hpp"
 #include "granular/protocol/jet.hpp"
@@ -24,12 +23,6 @@
 namespace fj::granular::protocol {
 
 namespace {
-
-/// This process's peak resident memory so far (getrusage ru_maxrss) [bytes]; 0 if unavailable.
-double peak_resident_bytes() {
-  rusage u{};
-  return ::getrusage(RUSAGE_SELF, &u) == 0 ? 1024.0 * static_cast<double>(u.ru_maxrss) : 0.0;
-}
 
 std::string resolve(const Case& c, const std::string& key) {
   const std::string v = c.str(key);
@@ -195,7 +188,7 @@ void put_summary(RunContext& ctx, const JetConfig& cfg, const JetResults& r) {
   S.set("packing_fraction", r.packing_fraction);
   // (the process's peak over the grains it filled: those at the stop and those carved)
   const std::size_t filled = std::max<std::size_t>(1, r.n_particles + r.carved);
-  S.set("peak_memory_per_grain_bytes", peak_resident_bytes() / static_cast<double>(filled));
+  S.set("peak_memory_per_grain_bytes", peak_resident_memory_bytes() / static_cast<double>(filled));
   put_measured("jet_width_over_d", r.jet_width_m / cfg.diameter_m);
   put_measured("jet_width_over_tube_diameter", r.jet_width_m / cfg.tube_diameter_m);
   S.set("jet_width_slab_grains", r.jet_width_slab_grains);
