@@ -359,17 +359,19 @@ class BlockPass {
         std::lower_bound(ngr, ngr + ngrains, static_cast<std::uint32_t>(i0)) - ngr;
     const std::ptrdiff_t g1 =
         std::lower_bound(ngr, ngr + ngrains, static_cast<std::uint32_t>(i1)) - ngr;
+    std::int64_t skips = 0;  // (counted here: the threads' counters share a cache line)
     for (std::ptrdiff_t g_i = g0; g_i < g1; ++g_i) {
       if (g_i + 4 < g1) __builtin_prefetch(es.wall_hist.data() + ngr[g_i + 4]);
       const std::size_t i = ngr[g_i];
       if (P.lost[i]) continue;
       dis_row(i);
       if (e_.gap_skip && !es.wall_on[i] && walls_out_of_reach(i)) {
-        ++e_.skips[tt];
+        ++skips;
         continue;
       }
       wall_grain(i, hits, old, wadd);
     }
+    e_.skips[tt] += skips;
     if (e_.track && i0 < i1) gd_[cur_g_] = d_;
     e_.mark(t, "walls");
   }

@@ -221,6 +221,7 @@ void System::load(const std::filesystem::path& file) try {
     get_vec(is, eng_.nb.hist);
   }
   get_vec(is, eng_.nb.x_ref);
+  eng_.nb.gap_ref_m.clear();  // (taken from x_ref by the next candidate build)
   if (v1) {
     std::vector<WallSlotsV1> w1;
     get_vec(is, w1);

@@ -16,12 +16,26 @@
 namespace fj::granular {
 
 namespace {
+/// v[k] = v[perm[k]], through the build's second array of the type (scratch, which then holds
+/// v's old array: kept for the next build, no page faults), the copy split over the threads.
 template <class T>
-void permute(std::vector<T>& v, const std::vector<std::size_t>& perm) {
-  std::vector<T> out;  // (no value-initialisation: eng_.wall_hist is 0.7 kB per grain)
-  out.reserve(perm.size());
-  for (std::size_t k = 0; k < perm.size(); ++k) out.push_back(v[perm[k]]);
-  v.swap(out);
+void permute(std::vector<T>& v, const std::vector<std::size_t>& perm, std::vector<T>& scratch,
+             int threads) {
+  scratch.resize(perm.size());
+  const auto n = static_cast<std::ptrdiff_t>(perm.size());
+  T* const out = scratch.data();
+  const T* const in = v.data();
+  const std::size_t* const pk = perm.data();
+#pragma omp parallel for schedule(static) num_threads(threads)
+  for (std::ptrdiff_t k = 0; k < n; ++k) out[k] = in[pk[k]];
+  v.swap(scratch);
+}
+
+/// Rows [r0, r1) of n split in contiguous chunks over TT threads: thread t's chunk (the same
+/// split in every phase of a build, so that their parts concatenate in row order).
+std::pair<std::size_t, std::size_t> row_chunk(std::size_t n, int t, int TT) {
+  return {n * static_cast<std::size_t>(t) / static_cast<std::size_t>(TT),
+          n * static_cast<std::size_t>(t + 1) / static_cast<std::size_t>(TT)};
 }
 
 /// v[k] = v[perm[k]] for the wall slots, in place by cycles: no second 1.2 kB per grain (a fresh
@@ -174,37 +188,81 @@ void System::set_dt(double dt_s) {
 }
 
 void System::sort_by_cell(const std::vector<std::size_t>& perm) {
-  permute(p.id, perm);
-  permute(p.x_m, perm);
-  permute(p.v_m_per_s, perm);
-  permute(p.w_rad_s, perm);
-  permute(p.f_N, perm);
-  permute(p.t_Nm, perm);
-  permute(p.r_m, perm);
-  permute(p.m_kg, perm);
-  permute(p.I_kg_m2, perm);
-  permute(p.mat, perm);
-  permute(p.lost, perm);
+  ListBuildScratch& sc = eng_.scratch;
+  const int T = force_threads();
+  permute(p.id, perm, sc.u64, T);
+  permute(p.x_m, perm, sc.vec3, T);
+  permute(p.v_m_per_s, perm, sc.vec3, T);
+  permute(p.w_rad_s, perm, sc.vec3, T);
+  permute(p.f_N, perm, sc.vec3, T);
+  permute(p.t_Nm, perm, sc.vec3, T);
+  permute(p.r_m, perm, sc.real, T);
+  permute(p.m_kg, perm, sc.real, T);
+  permute(p.I_kg_m2, perm, sc.real, T);
+  permute(p.mat, perm, sc.i32, T);
+  permute(p.lost, perm, sc.u8, T);
   permute_slots(eng_.wall_hist, perm);
-  if (eng_.wall_on.size() == perm.size()) permute(eng_.wall_on, perm);
+  if (eng_.wall_on.size() == perm.size()) permute(eng_.wall_on, perm, sc.u8, T);
 }
 
 void System::rebuild() {
-  const std::size_t n = p.size();
+  ScopedTimerOpt timer(timers, "list build");
   for (auto& gw : eng_.team.group_weight)
     gw.clear();  // (weighed afresh by the next force evaluation)
-  // 1. the active contacts of the old list (old slots i < j, entry k); their history follows the
-  //    grains through the re-sort below (a contact is a pair of grains, i.e. of stable ids)
-  struct Active {
-    std::uint32_t i, j, k;
-  };
-  std::vector<Active> act;
-  for (std::size_t i = 0; i + 1 < eng_.nb.start.size(); ++i)
-    for (std::size_t k = eng_.nb.start[i]; k < eng_.nb.start[i + 1]; ++k)
-      if (eng_.nb.hist[k].flags & ContactState::kActive)
-        act.push_back({static_cast<std::uint32_t>(i), eng_.nb.j[k], static_cast<std::uint32_t>(k)});
-  std::vector<ContactState> old_hist = std::move(eng_.nb.hist);
-  // 2. cell grid over the active particles
+  collect_active_contacts();
+  const CellGrid grid = bin_into_cells();
+  sort_into_cells(grid);
+  index_active_contacts_by_row();
+  build_half_list(grid);
+  sync_grain_flags();
+  eng_.nb.x_ref = p.x_m;
+  ++rebuilds_;
+  eng_.near.valid = false;  // slots were re-sorted: rebuilt by the next compute_forces()
+}
+
+/// The active contacts of the old list (slots i < j, in list order) with their histories, into
+/// scratch.act_*: they follow the grains through the re-sort (a contact is a pair of grains, i.e.
+/// of stable ids). Read from nb.on, the pair loop's mirror of the active flags.
+void System::collect_active_contacts() {
+  if (eng_.nb.on.size() != eng_.nb.hist.size()) sync_active();
+  ListBuildScratch& sc = eng_.scratch;
+  const NeighbourList& nb = eng_.nb;
+  const std::size_t rows = nb.start.empty() ? 0 : nb.start.size() - 1;
+  const int T = force_threads();
+  sc.act_offset.assign(static_cast<std::size_t>(T) + 1, 0);
+#pragma omp parallel num_threads(T)
+  {
+    const int t = omp_get_thread_num(), TT = omp_get_num_threads();
+    const auto [r0, r1] = row_chunk(rows, t, TT);
+    std::size_t count = 0;
+    if (r1 > r0)
+      for (std::size_t k = nb.start[r0]; k < nb.start[r1]; ++k) count += nb.on[k];
+    sc.act_offset[static_cast<std::size_t>(t) + 1] = count;
+#pragma omp barrier
+#pragma omp single
+    {
+      for (std::size_t u = 1; u < sc.act_offset.size(); ++u)
+        sc.act_offset[u] += sc.act_offset[u - 1];
+      sc.act_i.resize(sc.act_offset.back());
+      sc.act_j.resize(sc.act_offset.back());
+      sc.act_hist.resize(sc.act_offset.back());
+    }
+    std::size_t q = sc.act_offset[static_cast<std::size_t>(t)];
+    for (std::size_t i = r0; i < r1; ++i)
+      for (std::size_t k = nb.start[i]; k < nb.start[i + 1]; ++k)
+        if (nb.on[k]) {
+          sc.act_i[q] = static_cast<std::uint32_t>(i);
+          sc.act_j[q] = nb.j[k];
+          sc.act_hist[q] = nb.hist[k];
+          ++q;
+        }
+  }
+}
+
+/// The cell grid over the grains still in the domain (cells of the list's cutoff, grown if a
+/// sparse cloud would make too many), and each slot's cell in scratch.cid.
+System::CellGrid System::bin_into_cells() {
+  const std::size_t n = p.size();
   Vec3 lo{1e300, 1e300, 1e300}, hi{-1e300, -1e300, -1e300};
   double rmax = 0;
   std::size_t nact = 0;
@@ -216,80 +274,118 @@ void System::rebuild() {
     hi = {std::max(hi.x, x.x), std::max(hi.y, x.y), std::max(hi.z, x.z)};
     rmax = std::max(rmax, p.r_m[i]);
   }
-  double cell = 2.0 * rmax + prm.skin_m + eng_.nb.range_ext_m;
+  CellGrid g;
+  g.cell_m = 2.0 * rmax + prm.skin_m + eng_.nb.range_ext_m;
   if (nact == 0) lo = hi = {};
+  g.lo = lo;
   auto dims = [&](double c) {
     return std::array<std::int64_t, 3>{
         std::max<std::int64_t>(1, static_cast<std::int64_t>((hi.x - lo.x) / c) + 1),
         std::max<std::int64_t>(1, static_cast<std::int64_t>((hi.y - lo.y) / c) + 1),
         std::max<std::int64_t>(1, static_cast<std::int64_t>((hi.z - lo.z) / c) + 1)};
   };
-  auto nd = dims(cell);
+  g.nd = dims(g.cell_m);
   // a sparse cloud (a grain far away) must not blow the grid up: grow cells instead
   const double max_cells = 4.0 * static_cast<double>(nact) + 64.0;
-  while (static_cast<double>(nd[0]) * static_cast<double>(nd[1]) * static_cast<double>(nd[2]) >
+  while (static_cast<double>(g.nd[0]) * static_cast<double>(g.nd[1]) *
+             static_cast<double>(g.nd[2]) >
          max_cells) {
-    cell *= 1.5;
-    nd = dims(cell);
+    g.cell_m *= 1.5;
+    g.nd = dims(g.cell_m);
   }
-  const std::int64_t ncell = nd[0] * nd[1] * nd[2];
-  std::vector<std::int64_t> cid(n);
+  g.ncell = g.nd[0] * g.nd[1] * g.nd[2];
   // Cell layers in z, from the top when gravity points down: the dense bottom (more contacts, the
   // bottom wall) goes to the last row block. A block waits only for the reactions queued by the
   // blocks before it (forces.cpp), so the slower pair and wall phase of the bottom overlaps the
   // second half kick of the blocks above instead of holding them up.
   const bool top_first = prm.gravity_m_per_s2.z < 0;
+  std::vector<std::int64_t>& cid = eng_.scratch.cid;
+  cid.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
     if (p.lost[i]) {
-      cid[i] = ncell;
+      cid[i] = g.ncell;
       continue;
     }
     const Vec3& x = p.x_m[i];
-    const std::int64_t cx = std::min(nd[0] - 1, static_cast<std::int64_t>((x.x - lo.x) / cell));
-    const std::int64_t cy = std::min(nd[1] - 1, static_cast<std::int64_t>((x.y - lo.y) / cell));
-    std::int64_t cz = std::min(nd[2] - 1, static_cast<std::int64_t>((x.z - lo.z) / cell));
-    if (top_first) cz = nd[2] - 1 - cz;
-    cid[i] = (cz * nd[1] + cy) * nd[0] + cx;
+    const std::int64_t cx =
+        std::min(g.nd[0] - 1, static_cast<std::int64_t>((x.x - lo.x) / g.cell_m));
+    const std::int64_t cy =
+        std::min(g.nd[1] - 1, static_cast<std::int64_t>((x.y - lo.y) / g.cell_m));
+    std::int64_t cz = std::min(g.nd[2] - 1, static_cast<std::int64_t>((x.z - lo.z) / g.cell_m));
+    if (top_first) cz = g.nd[2] - 1 - cz;
+    cid[i] = (cz * g.nd[1] + cy) * g.nd[0] + cx;
   }
-  // 3. counting sort by cell (stable): particles re-sorted in cell order
-  std::vector<std::size_t> cstart(static_cast<std::size_t>(ncell) + 2, 0);
-  for (std::size_t i = 0; i < n; ++i) ++cstart[static_cast<std::size_t>(cid[i]) + 1];
-  for (std::size_t c = 1; c < cstart.size(); ++c) cstart[c] += cstart[c - 1];
-  std::vector<std::size_t> perm(n), fill(cstart.begin(), cstart.end());
-  for (std::size_t i = 0; i < n; ++i) perm[fill[static_cast<std::size_t>(cid[i])]++] = i;
-  sort_by_cell(perm);
-  permute(cid, perm);
-  // the active contacts by new row (the lower new slot): partner slot and old entry, CSR
-  std::vector<std::uint32_t> inv(n);
-  for (std::size_t k = 0; k < n; ++k) inv[perm[k]] = static_cast<std::uint32_t>(k);
-  std::vector<std::uint32_t> act_start(n + 1, 0);
-  std::vector<std::pair<std::uint32_t, std::uint32_t>> act_row(act.size());
-  for (const Active& a : act) ++act_start[std::min(inv[a.i], inv[a.j]) + 1];
-  for (std::size_t i = 0; i < n; ++i) act_start[i + 1] += act_start[i];
-  {
-    std::vector<std::uint32_t> pos(act_start.begin(), act_start.end() - 1);
-    for (const Active& a : act) {
-      const std::uint32_t x = inv[a.i], y = inv[a.j];
-      act_row[pos[std::min(x, y)]++] = {std::max(x, y), a.k};
-    }
+  return g;
+}
+
+/// Counting sort of the slots by cell (stable): the grains re-sorted in cell order, the cell
+/// starts in scratch.cstart and the old slot of each new one in scratch.perm.
+void System::sort_into_cells(const CellGrid& g) {
+  const std::size_t n = p.size();
+  ListBuildScratch& sc = eng_.scratch;
+  sc.cstart.assign(static_cast<std::size_t>(g.ncell) + 2, 0);
+  for (std::size_t i = 0; i < n; ++i) ++sc.cstart[static_cast<std::size_t>(sc.cid[i]) + 1];
+  for (std::size_t c = 1; c < sc.cstart.size(); ++c) sc.cstart[c] += sc.cstart[c - 1];
+  sc.perm.resize(n);
+  sc.fill.assign(sc.cstart.begin(), sc.cstart.end());
+  for (std::size_t i = 0; i < n; ++i) sc.perm[sc.fill[static_cast<std::size_t>(sc.cid[i])]++] = i;
+  sort_by_cell(sc.perm);
+  permute(sc.cid, sc.perm, sc.i64, force_threads());
+}
+
+/// The active contacts by new row (the lower new slot), CSR in scratch.act_start: partner slot
+/// and active entry.
+void System::index_active_contacts_by_row() {
+  const std::size_t n = p.size();
+  ListBuildScratch& sc = eng_.scratch;
+  sc.inv.resize(n);
+  for (std::size_t k = 0; k < n; ++k) sc.inv[sc.perm[k]] = static_cast<std::uint32_t>(k);
+  const std::size_t na = sc.act_i.size();
+  sc.act_start.assign(n + 1, 0);
+  for (std::size_t a = 0; a < na; ++a)
+    ++sc.act_start[std::min(sc.inv[sc.act_i[a]], sc.inv[sc.act_j[a]]) + 1];
+  for (std::size_t i = 0; i < n; ++i) sc.act_start[i + 1] += sc.act_start[i];
+  sc.act_pos.assign(sc.act_start.begin(), sc.act_start.end() - 1);
+  sc.act_row.resize(na);
+  for (std::size_t a = 0; a < na; ++a) {
+    const std::uint32_t x = sc.inv[sc.act_i[a]], y = sc.inv[sc.act_j[a]];
+    sc.act_row[sc.act_pos[std::min(x, y)]++] = {std::max(x, y), static_cast<std::uint32_t>(a)};
   }
-  // 4. half list: j > i within the cutoff r_i + r_j + skin (+ JKR neck range). Rows are split in
-  //    contiguous chunks over the threads and concatenated in order: the same list for any count.
+}
+
+/// The half list: j > i within the cutoff r_i + r_j + skin (+ JKR neck range), each entry with
+/// its history if the pair was active (else a fresh one), nb.on and nb.reach with it. Rows are
+/// split in contiguous chunks over the threads: each finds its rows' entries, then writes them
+/// at their place in the list (the same list for any thread count).
+void System::build_half_list(const CellGrid& g) {
+  const std::size_t n = p.size();
+  ListBuildScratch& sc = eng_.scratch;
+  NeighbourList& nb = eng_.nb;
   const int T = force_threads();
-  std::vector<std::vector<std::uint32_t>> part_j(static_cast<std::size_t>(T));
-  std::vector<std::vector<ContactState>> part_h(static_cast<std::size_t>(T));
-  std::vector<std::size_t> row_len(n, 0);
+  sc.part_j.resize(static_cast<std::size_t>(T));
+  sc.part_src.resize(static_cast<std::size_t>(T));
+  sc.part_gap.resize(static_cast<std::size_t>(T));
+  sc.part_reach.assign(static_cast<std::size_t>(T), 0);
+  sc.row_len.resize(n);
+  nb.start.resize(n + 1);
+  const auto& nd = g.nd;
 #pragma omp parallel num_threads(T)
   {
     const int t = omp_get_thread_num(), TT = omp_get_num_threads();
-    const std::size_t r0 = n * static_cast<std::size_t>(t) / static_cast<std::size_t>(TT);
-    const std::size_t r1 = n * static_cast<std::size_t>(t + 1) / static_cast<std::size_t>(TT);
-    auto& lj = part_j[static_cast<std::size_t>(t)];
-    auto& lh = part_h[static_cast<std::size_t>(t)];
+    const auto [r0, r1] = row_chunk(n, t, TT);
+    // (each thread's arrays are taken out for the build: the vector objects of neighbouring
+    // threads share a cache line, which every push_back would otherwise pass between the cores)
+    const auto ut = static_cast<std::size_t>(t);
+    std::vector<std::uint32_t> lj = std::move(sc.part_j[ut]), ls = std::move(sc.part_src[ut]);
+    std::vector<double> lg = std::move(sc.part_gap[ut]);
+    lj.clear();
+    ls.clear();
+    lg.clear();
+    std::size_t reach = 0;
     for (std::size_t i = r0; i < r1; ++i) {
       const std::size_t before = lj.size();
       if (!p.lost[i]) {
-        const std::int64_t c = cid[i];
+        const std::int64_t c = sc.cid[i];
         const std::int64_t cx = c % nd[0], cy = (c / nd[0]) % nd[1], cz = c / (nd[0] * nd[1]);
         for (std::int64_t dz = -1; dz <= 1; ++dz)
           for (std::int64_t dy = -1; dy <= 1; ++dy)
@@ -297,75 +393,119 @@ void System::rebuild() {
               const std::int64_t x = cx + dx, y = cy + dy, z = cz + dz;
               if (x < 0 || y < 0 || z < 0 || x >= nd[0] || y >= nd[1] || z >= nd[2]) continue;
               const auto cc = static_cast<std::size_t>((z * nd[1] + y) * nd[0] + x);
-              for (std::size_t j = std::max(cstart[cc], i + 1); j < cstart[cc + 1]; ++j) {
-                const double cut = p.r_m[i] + p.r_m[j] + prm.skin_m + eng_.nb.range_ext_m;
-                if (norm2(p.x_m[i] - p.x_m[j]) < cut * cut) {
+              for (std::size_t j = std::max(sc.cstart[cc], i + 1); j < sc.cstart[cc + 1]; ++j) {
+                const double cut = p.r_m[i] + p.r_m[j] + prm.skin_m + nb.range_ext_m;
+                const double d2 = norm2(p.x_m[i] - p.x_m[j]);
+                if (d2 < cut * cut) {
                   lj.push_back(static_cast<std::uint32_t>(j));
-                  ContactState h;
-                  for (std::uint32_t q = act_start[i]; q < act_start[i + 1]; ++q)
-                    if (act_row[q].first == j) {
-                      h = old_hist[act_row[q].second];
+                  lg.push_back(std::sqrt(d2) - ((p.r_m[i] + nb.range_ext_m) + p.r_m[j]));
+                  std::uint32_t src = ListBuildScratch::kNone;
+                  for (std::uint32_t q = sc.act_start[i]; q < sc.act_start[i + 1]; ++q)
+                    if (sc.act_row[q].first == j) {
+                      src = sc.act_row[q].second;
                       break;
                     }
-                  lh.push_back(h);
+                  ls.push_back(src);
+                  reach = std::max(reach, j - i);
                 }
               }
             }
       }
-      row_len[i] = lj.size() - before;
+      sc.row_len[i] = lj.size() - before;
     }
-  }
-  std::vector<ContactState>().swap(old_hist);  // (peak memory: at most two copies of the history)
-  eng_.nb.start.assign(n + 1, 0);
-  for (std::size_t i = 0; i < n; ++i) eng_.nb.start[i + 1] = eng_.nb.start[i] + row_len[i];
-  if (T == 1) {
-    eng_.nb.j.swap(part_j[0]);
-    eng_.nb.hist.swap(part_h[0]);
-  } else {
-    eng_.nb.j.clear();
-    eng_.nb.j.reserve(eng_.nb.start[n]);
-    eng_.nb.hist.clear();
-    eng_.nb.hist.reserve(eng_.nb.start[n]);
-    for (std::size_t t = 0; t < part_j.size(); ++t) {
-      eng_.nb.j.insert(eng_.nb.j.end(), part_j[t].begin(), part_j[t].end());
-      eng_.nb.hist.insert(eng_.nb.hist.end(), part_h[t].begin(), part_h[t].end());
-      std::vector<std::uint32_t>().swap(part_j[t]);
-      std::vector<ContactState>().swap(part_h[t]);
+    sc.part_reach[static_cast<std::size_t>(t)] = reach;
+#pragma omp barrier
+#pragma omp single
+    {
+      nb.start[0] = 0;
+      for (std::size_t i = 0; i < n; ++i) nb.start[i + 1] = nb.start[i] + sc.row_len[i];
+      nb.j.resize(nb.start[n]);
+      nb.hist.resize(nb.start[n]);
+      nb.on.resize(nb.start[n]);
+      nb.gap_ref_m.resize(nb.start[n]);
+      nb.reach = 0;
+      for (std::size_t r : sc.part_reach) nb.reach = std::max(nb.reach, r);
     }
+    const std::size_t k0 = nb.start[r0];
+    for (std::size_t e = 0; e < lj.size(); ++e) {
+      nb.j[k0 + e] = lj[e];
+      const std::uint32_t src = ls[e];
+      nb.hist[k0 + e] = src == ListBuildScratch::kNone ? ContactState{} : sc.act_hist[src];
+      nb.on[k0 + e] = src == ListBuildScratch::kNone ? 0 : 1;
+      nb.gap_ref_m[k0 + e] = lg[e];
+    }
+    sc.part_j[ut] = std::move(lj);
+    sc.part_src[ut] = std::move(ls);
+    sc.part_gap[ut] = std::move(lg);
   }
-  sync_active();
-  eng_.nb.x_ref = p.x_m;
-  ++rebuilds_;
-  eng_.near.valid = false;  // slots were re-sorted: rebuilt by the next compute_forces()
 }
 
 void System::build_candidates(double tau_m) {
+  ScopedTimerOpt timer(timers, "candidate list");
   const std::size_t n = p.size();
   if (eng_.nb.on.size() != eng_.nb.hist.size() || eng_.wall_on.size() != eng_.wall_hist.size())
     sync_active();
-  eng_.nb.cand_k.clear();
-  eng_.nb.cand_i.clear();
-  for (std::size_t i = 0; i + 1 < eng_.nb.start.size() && i < n; ++i) {
-    const Vec3 xi = eng_.nb.x_ref[i];
-    const double ri = p.r_m[i] + eng_.nb.range_ext_m;
-    for (std::size_t k = eng_.nb.start[i]; k < eng_.nb.start[i + 1]; ++k) {
-      const std::uint32_t j = eng_.nb.j[k];
-      const double gap = std::sqrt(norm2(xi - eng_.nb.x_ref[j])) - (ri + p.r_m[j]);
-      if (gap <= tau_m || eng_.nb.on[k]) {
-        eng_.nb.cand_k.push_back(static_cast<std::uint32_t>(k));
-        eng_.nb.cand_i.push_back(static_cast<std::uint32_t>(i));
-      }
+  NeighbourList& nb = eng_.nb;
+  ListBuildScratch& sc = eng_.scratch;
+  const std::size_t rows = std::min(n, nb.start.empty() ? 0 : nb.start.size() - 1);
+  const int T = force_threads();
+  if (nb.gap_ref_m.size() != nb.j.size()) take_reference_gaps();
+  sc.part_cand_k.resize(static_cast<std::size_t>(T));
+  sc.part_cand_i.resize(static_cast<std::size_t>(T));
+  sc.part_offset.assign(static_cast<std::size_t>(T) + 1, 0);
+#pragma omp parallel num_threads(T)
+  {
+    const int t = omp_get_thread_num(), TT = omp_get_num_threads();
+    const auto [r0, r1] = row_chunk(rows, t, TT);
+    const auto ut = static_cast<std::size_t>(t);  // (taken out: see build_half_list)
+    std::vector<std::uint32_t> ck = std::move(sc.part_cand_k[ut]),
+                               ci = std::move(sc.part_cand_i[ut]);
+    ck.clear();
+    ci.clear();
+    const double* const gap = nb.gap_ref_m.data();
+    const std::uint8_t* const on = nb.on.data();
+    for (std::size_t i = r0; i < r1; ++i)
+      for (std::size_t k = nb.start[i]; k < nb.start[i + 1]; ++k)
+        if (gap[k] <= tau_m || on[k]) {
+          ck.push_back(static_cast<std::uint32_t>(k));
+          ci.push_back(static_cast<std::uint32_t>(i));
+        }
+    sc.part_offset[static_cast<std::size_t>(t) + 1] = ck.size();
+#pragma omp barrier
+#pragma omp single
+    {
+      for (std::size_t u = 1; u < sc.part_offset.size(); ++u)
+        sc.part_offset[u] += sc.part_offset[u - 1];
+      nb.cand_k.resize(sc.part_offset.back());
+      nb.cand_i.resize(sc.part_offset.back());
+    }
+    const auto at = static_cast<std::ptrdiff_t>(sc.part_offset[static_cast<std::size_t>(t)]);
+    std::copy(ck.begin(), ck.end(), nb.cand_k.begin() + at);
+    std::copy(ci.begin(), ci.end(), nb.cand_i.begin() + at);
+    sc.part_cand_k[ut] = std::move(ck);
+    sc.part_cand_i[ut] = std::move(ci);
+  }
+  nb.cand_tau_m = tau_m;
+  ++nb.cand_builds;
+}
+
+void System::take_reference_gaps() {
+  NeighbourList& nb = eng_.nb;
+  nb.gap_ref_m.resize(nb.j.size());
+  const auto rows =
+      static_cast<std::ptrdiff_t>(std::min(p.size(), nb.start.empty() ? 0 : nb.start.size() - 1));
+#pragma omp parallel for schedule(static) num_threads(force_threads())
+  for (std::ptrdiff_t i = 0; i < rows; ++i) {
+    const Vec3 xi = nb.x_ref[i];
+    const double ri = p.r_m[i] + nb.range_ext_m;
+    for (std::size_t k = nb.start[i]; k < nb.start[i + 1]; ++k) {
+      const std::uint32_t j = nb.j[k];
+      nb.gap_ref_m[k] = std::sqrt(norm2(xi - nb.x_ref[j])) - (ri + p.r_m[j]);
     }
   }
-  eng_.nb.cand_tau_m = tau_m;
-  ++eng_.nb.cand_builds;
 }
 
 void System::sync_active() {
-  eng_.nb.cand_tau_m = -1;  // the active flags may have changed outside the pair loop
-  eng_.grain_material = p.mat.empty() ? -1 : p.mat[0];
-  for (int m : p.mat)
-    if (m != eng_.grain_material) eng_.grain_material = -1;
   eng_.nb.reach = 0;
   for (std::size_t i = 0; i + 1 < eng_.nb.start.size(); ++i)
     for (std::size_t k = eng_.nb.start[i]; k < eng_.nb.start[i + 1]; ++k)
@@ -373,6 +513,14 @@ void System::sync_active() {
   eng_.nb.on.resize(eng_.nb.hist.size());
   for (std::size_t k = 0; k < eng_.nb.hist.size(); ++k)
     eng_.nb.on[k] = (eng_.nb.hist[k].flags & ContactState::kActive) ? 1 : 0;
+  sync_grain_flags();
+}
+
+void System::sync_grain_flags() {
+  eng_.nb.cand_tau_m = -1;  // the active flags may have changed outside the pair loop
+  eng_.grain_material = p.mat.empty() ? -1 : p.mat[0];
+  for (int m : p.mat)
+    if (m != eng_.grain_material) eng_.grain_material = -1;
   eng_.wall_on.resize(eng_.wall_hist.size());
   for (std::size_t i = 0; i < eng_.wall_hist.size(); ++i)
     eng_.wall_on[i] = eng_.wall_hist[i].n > 0 ? 1 : 0;
@@ -392,7 +540,7 @@ void System::build_near_walls() {
   // per grain and wall: listed?, and the wall's candidate cache (a mesh: its triangles in reach).
   // Rows are split in contiguous chunks over the threads, each filling flat arrays that are
   // concatenated in row order (the same list for any thread count, no per-grain allocation).
-  struct Part {
+  struct alignas(64) Part {  // (a cache line of its own: the threads push into their parts)
     std::vector<std::uint32_t> n_listed;  // per row of the chunk
     std::vector<std::uint32_t> w, cand_len, cand;
     std::vector<std::uint8_t> cached;

@@ -148,8 +148,11 @@ struct NeighbourList {
   /// the sizes disagree)
   std::vector<std::uint8_t> on;
   std::vector<Vec3> x_ref;  ///< positions at the last build [m]
-  std::size_t reach = 0;    ///< the largest j - i of the entries (i, j) [slots] (by sync_active)
-  double range_ext_m = 0;   ///< how far beyond touch a contact may hold (JKR neck) [m]
+  /// per entry: its gap at the last build, |x_ref_i - x_ref_j| - (r_i + r_j + range_ext_m) [m]
+  /// (written by the list build; a restart leaves it empty and the next candidate build takes it)
+  std::vector<double> gap_ref_m;
+  std::size_t reach = 0;   ///< the largest j - i of the entries (i, j) [slots] (by sync_active)
+  double range_ext_m = 0;  ///< how far beyond touch a contact may hold (JKR neck) [m]
   // Candidate entries of the pair loop: the entries (k, in list order, with their rows i) whose
   // gap at the list build, |x_ref_i - x_ref_j| - (r_i + r_j + range_ext), is at most
   // cand_tau_m, plus the entries active when the candidates were taken. Since a gap shrinks by
@@ -221,12 +224,40 @@ struct ThreadBlocks {
   std::vector<std::vector<std::uint32_t>> leaving;
 };
 
+/// Working arrays of the list builds (System::rebuild, System::build_candidates), kept from one
+/// build to the next so that a build reuses their pages: fresh arrays of tens of MB (the
+/// history is 128 B per entry) are page-faulted in at every build, which at 10^5 grains cost
+/// more than the build's own work. They carry nothing from one build to the next.
+struct ListBuildScratch {
+  std::vector<std::uint32_t> act_i, act_j;  ///< the old list's active entries: their slots
+  std::vector<ContactState> act_hist;       ///< ... and their histories
+  std::vector<std::size_t> act_offset;      ///< per thread: its first active entry
+  std::vector<std::int64_t> cid;            ///< per slot: its cell
+  std::vector<std::size_t> cstart, perm, fill;
+  std::vector<std::uint32_t> inv, act_start, act_pos;
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> act_row;  ///< (partner, active entry)
+  std::vector<std::size_t> row_len;
+  /// per thread: the new entries of its rows (partner slot, active entry or kNone) and reach
+  std::vector<std::vector<std::uint32_t>> part_j, part_src, part_cand_k, part_cand_i;
+  std::vector<std::vector<double>> part_gap;
+  std::vector<std::size_t> part_reach, part_offset;
+  // the re-sort's second arrays, one per element type (System::sort_by_cell)
+  std::vector<Vec3> vec3;
+  std::vector<double> real;
+  std::vector<std::uint64_t> u64;
+  std::vector<std::int64_t> i64;
+  std::vector<int> i32;
+  std::vector<std::uint8_t> u8;
+  static constexpr std::uint32_t kNone = 0xffffffffu;  ///< a new entry without history
+};
+
 /// The engine's working state: the lists and histories written by the list builds (system.cpp),
 /// the force routines (forces.cpp) and restarts (restart.cpp), and read by the contact queries.
 /// System keeps it private and passes it to its force routine; diagnostics read it through
 /// System::engine().
 struct EngineState {
   NeighbourList nb;                  ///< the pair contacts' list and history
+  ListBuildScratch scratch;          ///< the list builds' working arrays
   std::vector<WallSlots> wall_hist;  ///< per slot: its wall contacts' history
   /// per slot: 1 if wall_hist may hold a contact (conservative; a compact mirror, so the force
   /// loops skip wall-free grains without reading their history; System::sync_active)
@@ -375,10 +406,15 @@ class System {
 
   /// Re-syncs nb.on / wall_on from the histories (and drops the candidate list).
   void sync_active();
+  /// The part of sync_active() that needs no pass over the pair list: wall_on, the grains'
+  /// common material and the candidate list dropped (System::rebuild sets nb.on and reach).
+  void sync_grain_flags();
   /// Safety margin of the candidate test [m], far above the roundoff of the gaps.
   double cand_eps_m() const { return 1e-6 * prm.skin_m; }
-  /// Takes the candidates for threshold tau_m from nb.x_ref and the active flags.
+  /// Takes the candidates for threshold tau_m from nb.gap_ref_m and the active flags.
   void build_candidates(double tau_m);
+  /// nb.gap_ref_m from nb.x_ref (after a restart, which does not store it).
+  void take_reference_gaps();
   /// True if the current force evaluation may visit only the candidates.
   bool candidates_valid() const {
     return disp_bound_m_ >= 0 && eng_.nb.cand_tau_m >= 2.0 * disp_bound_m_ + cand_eps_m();
@@ -405,6 +441,18 @@ class System {
  private:
   void build_table();
   void sort_by_cell(const std::vector<std::size_t>& perm);
+  // the phases of rebuild()
+  void collect_active_contacts();
+  struct CellGrid {
+    Vec3 lo;
+    double cell_m = 0;
+    std::array<std::int64_t, 3> nd{1, 1, 1};
+    std::int64_t ncell = 1;
+  };
+  CellGrid bin_into_cells();
+  void sort_into_cells(const CellGrid& g);
+  void index_active_contacts_by_row();
+  void build_half_list(const CellGrid& g);
   void replay_walls();
   bool restored_ = false, replayed_ = false;
   double loaded_dt_s_ = 0;
