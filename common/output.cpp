@@ -14,6 +14,7 @@
 #include <iostream>
 #include <sstream>
 #include <stdexcept>
+#include <vector>
 
 namespace fj {
 
@@ -39,6 +40,61 @@ void write_all(int fd, const char* data, std::size_t n, const fs::path& path) {
     n -= static_cast<std::size_t>(w);
   }
 }
+
+/// An output stream buffer over a file descriptor (1 MiB buffer, write_all): a producer streams
+/// into the file without a copy of the whole content in memory. A failed write throws
+/// OutputError (through the stream, which rethrows it: exceptions set on badbit).
+class FdStreamBuf : public std::streambuf {
+ public:
+  FdStreamBuf(int fd, const fs::path& path) : fd_(fd), path_(path), buf_(1u << 20) {
+    setp(buf_.data(), buf_.data() + buf_.size());
+  }
+  void flush_buffer() {
+    write_all(fd_, pbase(), static_cast<std::size_t>(pptr() - pbase()), path_);
+    setp(buf_.data(), buf_.data() + buf_.size());
+  }
+
+ protected:
+  int_type overflow(int_type c) override {
+    flush_buffer();
+    if (!traits_type::eq_int_type(c, traits_type::eof())) {
+      *pptr() = traits_type::to_char_type(c);
+      pbump(1);
+    }
+    return traits_type::not_eof(c);
+  }
+  std::streamsize xsputn(const char* s, std::streamsize n) override {
+    if (n >= static_cast<std::streamsize>(buf_.size())) {  // large arrays: straight to the file
+      flush_buffer();
+      write_all(fd_, s, static_cast<std::size_t>(n), path_);
+      return n;
+    }
+    return std::streambuf::xsputn(s, n);
+  }
+  int sync() override {
+    flush_buffer();
+    return 0;
+  }
+
+ private:
+  int fd_;
+  fs::path path_;
+  std::vector<char> buf_;
+};
+
+/// fsync, close and rename of a finished temporary file (flushed to disk before the rename, so
+/// a power cut cannot leave an empty final file); on failure the temporary is removed.
+void commit_temporary(int fd, const fs::path& tmp, const fs::path& path) {
+  const char* what = nullptr;
+  int err = 0;
+  if (::fsync(fd) != 0 && errno != EINVAL) what = "fsync", err = errno;
+  if (::close(fd) != 0 && !what) what = "close", err = errno;
+  if (!what && ::rename(tmp.c_str(), path.c_str()) != 0) what = "rename", err = errno;
+  if (what) {
+    ::unlink(tmp.c_str());
+    throw_write_error(path, what, err);
+  }
+}
 }  // namespace
 
 void atomic_write(const fs::path& path, const std::string& content) {
@@ -52,22 +108,27 @@ void atomic_write(const fs::path& path, const std::string& content) {
     ::unlink(tmp.c_str());
     throw;
   }
-  // Flushed to disk before the rename, so a power cut cannot leave an empty final file.
-  const char* what = nullptr;
-  int err = 0;
-  if (::fsync(fd) != 0 && errno != EINVAL) what = "fsync", err = errno;
-  if (::close(fd) != 0 && !what) what = "close", err = errno;
-  if (!what && ::rename(tmp.c_str(), path.c_str()) != 0) what = "rename", err = errno;
-  if (what) {
-    ::unlink(tmp.c_str());
-    throw_write_error(path, what, err);
-  }
+  commit_temporary(fd, tmp, path);
 }
 
 void atomic_write(const fs::path& path, const std::function<void(std::ostream&)>& produce) {
-  std::ostringstream os;  // produced in memory: a throwing producer leaves no file at all
-  produce(os);
-  atomic_write(path, os.str());
+  // streamed into the temporary file (a checkpoint holds hundreds of MB: no copy in memory); a
+  // throwing producer or a failed write removes it and leaves no file at all
+  const fs::path tmp = temporary_name(path);
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) throw_write_error(path, "open", errno);
+  try {
+    FdStreamBuf buf(fd, path);
+    std::ostream os(&buf);
+    os.exceptions(std::ios::badbit);
+    produce(os);
+    buf.flush_buffer();
+  } catch (...) {
+    ::close(fd);
+    ::unlink(tmp.c_str());
+    throw;
+  }
+  commit_temporary(fd, tmp, path);
 }
 
 // ------------------------------------------------------------------------------------------- Log

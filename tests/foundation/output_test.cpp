@@ -241,8 +241,25 @@ TEST(DiskFull, FailedWritesNameTheFileAndLeaveNothingPartial) {
                                        });
                                      }),
             0);
+  // a producer streamed into the file (a checkpoint): the write fails in the middle of an array
+  // written straight through and in the middle of the small ones that fill the buffer
+  for (const std::size_t chunk : {std::size_t{1} << 21, std::size_t{100}})
+    EXPECT_EQ(
+        in_child_with_file_limit(64 << 10,
+                                 [&] {
+                                   return expect_error(dir / "c.restart", [&] {
+                                     fj::atomic_write(dir / "c.restart", [&](std::ostream& os) {
+                                       const std::string part(chunk, 'x');
+                                       for (std::size_t n = 0; n < (4u << 20); n += chunk)
+                                         os.write(part.data(), static_cast<std::streamsize>(chunk));
+                                     });
+                                   });
+                                 }),
+        0)
+        << "chunks of " << chunk << " B";
   EXPECT_FALSE(fs::exists(dir / "f.h5"));
   EXPECT_FALSE(fs::exists(dir / "t.csv"));
+  EXPECT_FALSE(fs::exists(dir / "c.restart"));
   EXPECT_TRUE(no_temporaries(dir));
 }
 
