@@ -751,14 +751,11 @@ void System::step() {
     }
     check_near_walls();
     // candidates for this and the next steps, retaken once 2 dmax has grown past the threshold:
-    // 2 dmax plus a margin of a sixteenth of the skin, or twice the growth of 2 dmax since the
-    // last take if that is more (grains that move fast retake less often, with more entries)
+    // 2 dmax plus a margin of a quarter of the skin (at 169k grains the pair loop took the same
+    // time as with a sixteenth, with a quarter of the takes)
     if (prm.candidate_list) {
       if (eng_.nb.cand_tau_m < 2.0 * bound + cand_eps_m()) {
-        const double grown = eng_.nb.cand_tau_m < 0 || bound < eng_.nb.cand_bound_m
-                                 ? 0
-                                 : bound - eng_.nb.cand_bound_m;
-        build_candidates(2.0 * bound + std::max(prm.skin_m / 16.0, 0.0 * grown) + cand_eps_m());
+        build_candidates(2.0 * bound + prm.skin_m / 4.0 + cand_eps_m());
         eng_.nb.cand_bound_m = bound;
       }
       disp_bound_m_ = bound;

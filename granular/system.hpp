@@ -102,7 +102,7 @@ struct SystemParams {
   /// cohesion none/sjkr); false: the scalar kernel everywhere. Bitwise the same forces either way.
   bool batched_pairs = true;
   /// Candidate list (System::build_candidates): the pair loop skips the list entries that cannot
-  /// touch before the grains have moved by more than a sixteenth of the skin (false: it tests
+  /// touch before the grains have moved by more than a quarter of the skin (false: it tests
   /// every entry every step; the forces are the same bitwise either way).
   bool candidate_list = true;
   /// Wall-gap skip (NearWallList::gap_m): a grain without wall history skips the wall queries while
