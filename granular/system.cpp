@@ -7,6 +7,7 @@
 #include <cstring>
 #include <fstream>
 #include <limits>
+#include <numeric>
 #include <stdexcept>
 #include <type_traits>
 
@@ -241,8 +242,7 @@ void System::collect_active_contacts() {
 #pragma omp barrier
 #pragma omp single
     {
-      for (std::size_t u = 1; u < sc.act_offset.size(); ++u)
-        sc.act_offset[u] += sc.act_offset[u - 1];
+      std::partial_sum(sc.act_offset.begin(), sc.act_offset.end(), sc.act_offset.begin());
       sc.act_i.resize(sc.act_offset.back());
       sc.act_j.resize(sc.act_offset.back());
       sc.act_hist.resize(sc.act_offset.back());
@@ -325,7 +325,7 @@ void System::sort_into_cells(const CellGrid& g) {
   ListBuildScratch& sc = eng_.scratch;
   sc.cstart.assign(static_cast<std::size_t>(g.ncell) + 2, 0);
   for (std::size_t i = 0; i < n; ++i) ++sc.cstart[static_cast<std::size_t>(sc.cid[i]) + 1];
-  for (std::size_t c = 1; c < sc.cstart.size(); ++c) sc.cstart[c] += sc.cstart[c - 1];
+  std::partial_sum(sc.cstart.begin(), sc.cstart.end(), sc.cstart.begin());
   sc.perm.resize(n);
   sc.fill.assign(sc.cstart.begin(), sc.cstart.end());
   for (std::size_t i = 0; i < n; ++i) sc.perm[sc.fill[static_cast<std::size_t>(sc.cid[i])]++] = i;
@@ -474,8 +474,7 @@ void System::build_candidates(double tau_m) {
 #pragma omp barrier
 #pragma omp single
     {
-      for (std::size_t u = 1; u < sc.part_offset.size(); ++u)
-        sc.part_offset[u] += sc.part_offset[u - 1];
+      std::partial_sum(sc.part_offset.begin(), sc.part_offset.end(), sc.part_offset.begin());
       nb.cand_k.resize(sc.part_offset.back());
       nb.cand_i.resize(sc.part_offset.back());
     }
