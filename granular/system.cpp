@@ -755,7 +755,6 @@ void System::step() {
     if (prm.candidate_list) {
       if (eng_.nb.cand_tau_m < 2.0 * bound + cand_eps_m()) {
         build_candidates(2.0 * bound + prm.skin_m / 4.0 + cand_eps_m());
-        eng_.nb.cand_bound_m = bound;
       }
       disp_bound_m_ = bound;
     }

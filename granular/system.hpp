@@ -162,8 +162,7 @@ struct NeighbourList {
   // are entries the distance filter rejects anyway, so the forces are bitwise those of the full
   // list.
   std::vector<std::uint32_t> cand_k, cand_i;
-  double cand_tau_m = -1;   ///< < 0: no candidate list (the pair loop filters every entry) [m]
-  double cand_bound_m = 0;  ///< dmax when the candidates were taken [m]
+  double cand_tau_m = -1;  ///< < 0: no candidate list (the pair loop filters every entry) [m]
   std::int64_t cand_builds = 0;
 };
 
